@@ -1,0 +1,289 @@
+"""Collocation solves of the shape equations with ``scipy.integrate.solve_bvp``.
+
+The contour is split at a junction into two segments, each integrated from its
+own pole on t ∈ [0, 1] (the thesis's two-sided shooting of Appendix B, here as
+one boundary-value problem).  The south segment is written in the frame
+reflected through the equatorial plane, where it obeys the same equations:
+ψ̃ = π − ψ, ũ = u, γ̃ = −γ, r̃ = r.  At the junction r, ψ, u and γ match.
+Up/down-symmetric shapes use one segment from the pole to the equator
+(ψ = π/2, γ = 0 there).  Starting each segment at its own pole avoids the
+round-off that spoils a single pole-to-pole segment near the far pole.
+
+Boundary conditions per segment at its pole: ψ = r = z = A = V = M = G = 0 and,
+on the north segment, γ = 0 (H = 0, (3.15)); γ̃ = 0 at the south pole then
+follows from the conservation of H and is reported as a diagnostic.
+
+Ensembles: (A, V) fixes A = 4π, V = 4πv/3 with σ, p unknown; (σ, p) fixes the
+multipliers and leaves A, V free (the sheets Φ_n(σ, p), (3.16)).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+from scipy.integrate import solve_bvp
+
+from . import equations as eq
+from .equations import NSTATE, PSI, U, GAMMA, R, Z, AREA, VOLUME, MEANCURV, BENDING
+from .geometry import Contour
+from .models import Model
+from .shape import Shape
+
+DEFAULT_TOL = 1e-7
+DEFAULT_MAX_NODES = 20000
+
+
+class ConvergenceError(RuntimeError):
+    """The collocation solve did not converge; no shape is returned."""
+
+
+@dataclass(frozen=True)
+class Guess:
+    """Initial (or warm-start) data for a solve.
+
+    ``x`` is the shared mesh on t ∈ [0, 1]; ``y`` stacks the segment states
+    (9 rows for a symmetric half contour, 18 for north + reflected south);
+    ``lengths`` the segment arclengths; multipliers in solver length units.
+    """
+
+    x: np.ndarray
+    y: np.ndarray
+    lengths: tuple[float, ...]
+    sigma_hat: float
+    p: float
+    q: float
+
+    @property
+    def symmetric(self) -> bool:
+        return self.y.shape[0] == NSTATE
+
+
+@dataclass(frozen=True)
+class Ensemble:
+    """What is held fixed: ``"AV"`` (area 4π·scale², volume) or ``"sigma_p"``.
+
+    In the (σ, p) ensemble ``sigma_hat``, ``p`` are the fixed multipliers in
+    solver length units (C0 = 1 units when c0 = 1).
+    """
+
+    kind: str = "AV"
+    sigma_hat: float | None = None
+    p: float | None = None
+
+
+class _Problem:
+    """Packs unknown parameters and boundary conditions for one solve."""
+
+    def __init__(self, model: Model, ensemble: Ensemble, symmetric: bool,
+                 junction: float | str, c0_solver: float):
+        self.model, self.ensemble, self.symmetric = model, ensemble, symmetric
+        self.junction = junction
+        self.av = ensemble.kind == "AV"
+        self.q_free = model.q_fixed is None
+        self.q_fixed = None if self.q_free else -2.0 * c0_solver
+        self.nseg = 1 if symmetric else 2
+
+    def pack(self, g: Guess) -> np.ndarray:
+        p = list(g.lengths)
+        if self.av:
+            p += [g.sigma_hat, g.p]
+        if self.q_free:
+            p += [g.q]
+        return np.array(p, float)
+
+    def unpack(self, params):
+        lengths = params[: self.nseg]
+        i = self.nseg
+        if self.av:
+            sigma_hat, p = params[i], params[i + 1]
+            i += 2
+        else:
+            sigma_hat, p = self.ensemble.sigma_hat, self.ensemble.p
+        q = params[i] if self.q_free else self.q_fixed
+        return lengths, sigma_hat, p, q
+
+    def fun(self, x, y, params):
+        lengths, sigma_hat, p, q = self.unpack(params)
+        out = np.empty_like(y)
+        for k in range(self.nseg):
+            sl = slice(k * NSTATE, (k + 1) * NSTATE)
+            out[sl] = eq.segment_rhs(x, y[sl], lengths[k], sigma_hat, p, q)
+        return out
+
+    def bc(self, ya, yb, params):
+        lengths, sigma_hat, p, q = self.unpack(params)
+        n = ya[:NSTATE]
+        res = [n[PSI], n[R], n[GAMMA], n[Z], n[AREA], n[VOLUME], n[MEANCURV], n[BENDING]]
+        if self.symmetric:
+            nb = yb[:NSTATE]
+            res += [nb[PSI] - np.pi / 2, nb[GAMMA]]
+            total = 2.0 * nb
+        else:
+            s, nb, sb = ya[NSTATE:], yb[:NSTATE], yb[NSTATE:]
+            res += [s[PSI], s[R], s[Z], s[AREA], s[VOLUME], s[MEANCURV], s[BENDING]]
+            res += [nb[R] - sb[R], nb[PSI] + sb[PSI] - np.pi, nb[U] - sb[U],
+                    nb[GAMMA] + sb[GAMMA]]
+            if self.junction == "neck":
+                res += [nb[PSI] - np.pi / 2]
+            else:
+                res += [lengths[0] - self.junction * (lengths[0] + lengths[1])]
+            total = nb + sb
+        if self.av:
+            res += [total[AREA] - self.model.area, total[VOLUME] - self.model.volume]
+        if self.q_free:
+            res += [self.model.q_condition(q, total[MEANCURV])]
+        return np.array(res)
+
+
+def solve(model: Model, guess: Guess, *, branch: str = "", ensemble: Ensemble = Ensemble(),
+          junction: float | str = 0.5, tol: float = DEFAULT_TOL,
+          max_nodes: int = DEFAULT_MAX_NODES, c0_solver: float | None = None,
+          hamiltonian_tol: float | None = None) -> Shape:
+    """Solve the shape equations from ``guess``; raise ConvergenceError on failure.
+
+    ``junction`` is where the two segments meet on a full contour: a fraction of
+    the total arclength, or ``"neck"`` for the point where ψ = π/2 that the
+    guess places there (an equator or a neck).  In the (A, V) ensemble the
+    solver works in R_A = 1 units (``c0_solver = model.c0``).
+    """
+    if c0_solver is None:
+        c0_solver = model.c0
+    prob = _Problem(model, ensemble, guess.symmetric, junction, c0_solver)
+    sol = solve_bvp(prob.fun, prob.bc, guess.x, guess.y, p=prob.pack(guess),
+                    tol=tol, max_nodes=max_nodes)
+    if sol.status != 0:
+        raise ConvergenceError(f"solve_bvp did not converge ({branch or 'shape'}): {sol.message}")
+    lengths, sigma_hat, p, q = prob.unpack(sol.p)
+    if np.any(lengths <= 0) or np.any(sol.y[R] < -1e-12) or (
+            not guess.symmetric and np.any(sol.y[NSTATE + R] < -1e-12)):
+        raise ConvergenceError("solve_bvp converged to a non-physical contour (r < 0)")
+    warm = Guess(sol.x, sol.y, tuple(lengths), sigma_hat, p, q)
+    shape = _to_shape(model, prob, sol, warm, branch)
+    htol = 10.0 * tol if hamiltonian_tol is None else hamiltonian_tol
+    if shape.hamiltonian_max > htol * max(1.0, abs(shape.sigma), abs(shape.pressure)):
+        raise ConvergenceError(
+            f"Hamiltonian check failed: max|H| = {shape.hamiltonian_max:.2e} > {htol:.1e}")
+    return shape
+
+
+def _to_shape(model: Model, prob: _Problem, sol, warm: Guess, branch: str) -> Shape:
+    x, y = sol.x, sol.y
+    lengths, sigma_hat, p, q = warm.lengths, warm.sigma_hat, warm.p, warm.q
+    north = y[:NSTATE]
+    south = north if prob.symmetric else y[NSTATE:]
+    at_pole = x == 0.0
+    ham = max(np.max(np.abs(eq.hamiltonian(north, sigma_hat, p, q, at_pole))),
+              np.max(np.abs(eq.hamiltonian(south, sigma_hat, p, q, at_pole))))
+    ln, ls = lengths[0], lengths[-1]
+    total = north[:, -1] + south[:, -1]
+    area, volume = total[AREA], total[VOLUME]
+    mint, bending = total[MEANCURV], total[BENDING]
+    # Rescale to R_A = 1 (a no-op in the (A, V) ensemble).
+    scale = np.sqrt(4 * np.pi / area)
+    zc = north[Z, -1] + south[Z, -1]
+    s = np.concatenate([ln * x, ln + ls - ls * x[::-1][1:]]) * scale
+    r = np.concatenate([north[R], south[R, ::-1][1:]]) * scale
+    z = np.concatenate([north[Z], (zc - south[Z])[::-1][1:]]) * scale
+    psi = np.concatenate([north[PSI], (np.pi - south[PSI])[::-1][1:]])
+    cm = np.concatenate([north[U], south[U, ::-1][1:]]) / scale
+    with np.errstate(divide="ignore", invalid="ignore"):
+        cp = np.where(r > 0, np.sin(psi) / r, cm)
+    cp[0], cp[-1] = cm[0], cm[-1]
+    c0 = prob.q_fixed / -2.0 / scale if prob.q_fixed is not None else model.c0
+    v = volume * scale**3 / (4 * np.pi / 3)
+    reduced = replace(model, v=min(float(v), 1.0), c0=float(c0)) if prob.ensemble.kind != "AV" else model
+    mint_r = mint * scale
+    energy = reduced.energy(bending, mint_r, 4 * np.pi)
+    sigma = reduced.sigma_from_hat(sigma_hat / scale**2)
+    return Shape(
+        model=model.name, branch=branch, v=float(v), c0=float(c0),
+        s=s, r=r, z=z, psi=psi, c_meridional=cm, c_parallel=cp,
+        sigma=float(sigma), pressure=float(p / scale**3), q=float(q / scale),
+        energy=float(energy), bending_energy=float(bending),
+        area=float(area * scale**2), volume=float(volume * scale**3),
+        mean_curvature_integral=float(mint_r),
+        nodes=int(x.size * prob.nseg), residual=float(np.max(sol.rms_residuals)),
+        hamiltonian_max=float(ham / scale), m0=model.m0, alpha=model.alpha,
+        symmetric=prob.symmetric,
+        extras={"warm": warm, "scale": float(scale), "junction": prob.junction},
+    )
+
+
+# --- building guesses from contours ------------------------------------------
+
+def fit_multipliers(c: Contour, q: float | None):
+    """Least-squares (σ̂, p[, q]) making a trial contour nearly satisfy the u' equation.
+
+    γ(s) = ∫₀ˢ γ' ds is linear in the multipliers, so the residual of the u'
+    equation is too; returns (σ̂, p, q, γ(s)).
+    """
+    from scipy.integrate import cumulative_trapezoid as ctrap
+
+    s, psi, u, r = c.s, c.psi, c.u, c.r
+    cp = c.c_parallel
+    sin, cos = np.sin(psi), np.cos(psi)
+    du = np.gradient(u, s)
+    g0 = ctrap(0.5 * u**2 - 0.5 * cp**2, s, initial=0.0)
+    gu = ctrap(0.5 * u, s, initial=0.0)
+    grs = ctrap(r * sin, s, initial=0.0)
+    inner = (r > 1e-3 * r.max())
+    w = r[inner]
+    rr = r[inner]
+    base = du[inner] - (cos[inner] * (cp[inner] - u[inner]) + g0[inner] * sin[inner]) / rr
+    cols = [s[inner] * sin[inner] / rr, -grs[inner] * sin[inner] / rr - 0.5 * rr * cos[inner]]
+    if q is None:
+        cols.append(gu[inner] * sin[inner] / rr)
+    else:
+        base = base - q * gu[inner] * sin[inner] / rr
+    a = np.stack(cols, axis=1) * w[:, None]
+    coef = np.linalg.lstsq(a, base * w, rcond=None)[0]
+    sigma_hat, p = coef[0], coef[1]
+    q = coef[2] if q is None else q
+    gamma = g0 + q * gu + sigma_hat * s - p * grs
+    return float(sigma_hat), float(p), float(q), gamma
+
+
+def guess_from_contour(c: Contour, *, symmetric: bool, q: float | None,
+                       junction_s: float | None = None, n: int = 60,
+                       sigma_hat: float | None = None, p: float | None = None) -> Guess:
+    """Cut a full trial contour into solver segments and estimate the multipliers."""
+    sh, pp, qq, gamma = fit_multipliers(c, q)
+    if sigma_hat is not None:
+        sh, pp = sigma_hat, p
+        gamma = fit_multipliers_gamma(c, qq, sh, pp)
+    length = c.s[-1]
+    if junction_s is None:
+        junction_s = 0.5 * length
+    t = np.linspace(0.0, 1.0, n)
+    north = _segment_state(c, gamma, t * junction_s, +1)
+    if symmetric:
+        return Guess(t, north, (junction_s,), sh, pp, qq)
+    south = _segment_state(c, gamma, length - t * (length - junction_s), -1)
+    return Guess(t, np.vstack([north, south]), (junction_s, length - junction_s), sh, pp, qq)
+
+
+def fit_multipliers_gamma(c: Contour, q, sigma_hat, p):
+    from scipy.integrate import cumulative_trapezoid as ctrap
+
+    cp = c.c_parallel
+    dg = 0.5 * c.u**2 - 0.5 * cp**2 + 0.5 * q * c.u + sigma_hat - p * c.r * np.sin(c.psi)
+    return ctrap(dg, c.s, initial=0.0)
+
+
+def _segment_state(c: Contour, gamma, s_nodes, direction):
+    """State rows of a segment sampled at contour arclengths ``s_nodes``."""
+    y = np.zeros((NSTATE, s_nodes.size))
+    interp = lambda f: np.interp(s_nodes, c.s, f)  # noqa: E731
+    psi, u, r = interp(c.psi), interp(c.u), interp(c.r)
+    if direction > 0:
+        y[PSI], y[GAMMA], y[Z] = psi, interp(gamma), interp(c.z)
+    else:
+        y[PSI], y[GAMMA], y[Z] = np.pi - psi, -interp(gamma), -(interp(c.z) - c.z[-1])
+    y[U], y[R] = u, r
+    ds = np.abs(np.diff(s_nodes))
+    sin = np.sin(y[PSI])
+    cp = np.where(r > 0, np.sin(psi) / np.where(r > 0, r, 1), u)
+    for row, f in ((AREA, 2 * np.pi * r), (VOLUME, np.pi * r**2 * sin),
+                   (MEANCURV, np.pi * (r * u + sin)), (BENDING, np.pi * r * (u + cp) ** 2)):
+        y[row] = np.concatenate([[0.0], np.cumsum(0.5 * (f[1:] + f[:-1]) * ds)])
+    return y

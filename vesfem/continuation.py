@@ -1,0 +1,89 @@
+"""Branch following: natural-parameter continuation with a secant predictor.
+
+A branch is followed in one model parameter (v, c0, m, m0, …) from a solved
+shape.  Each step is warm-started from the secant extrapolation of the last
+two shapes; a failed step is retried with half the step, down to ``min_step``.
+"""
+from __future__ import annotations
+
+from dataclasses import replace
+from typing import Callable, Iterable, Iterator
+
+import numpy as np
+from scipy.interpolate import interp1d
+
+from .collocation import ConvergenceError, Guess, solve
+from .models import Model
+from .shape import Shape
+
+
+def _on_mesh(g: Guess, x: np.ndarray) -> np.ndarray:
+    return interp1d(g.x, g.y, kind="cubic", assume_sorted=True)(x)
+
+
+def secant_guess(prev: Guess, last: Guess, ratio: float) -> Guess:
+    """Extrapolate ``last + ratio (last − prev)`` on the mesh of ``last``."""
+    y = last.y + ratio * (last.y - _on_mesh(prev, last.x))
+    lerp = lambda a, b: b + ratio * (b - a)  # noqa: E731
+    return Guess(last.x, y, tuple(lerp(a, b) for a, b in zip(prev.lengths, last.lengths)),
+                 lerp(prev.sigma_hat, last.sigma_hat), lerp(prev.p, last.p),
+                 lerp(prev.q, last.q))
+
+
+def follow(start: Shape, model: Model, parameter: str, values: Iterable[float], *,
+           min_step: float = 1e-4, on_failure: str = "stop",
+           solve_kwargs: dict | None = None) -> Iterator[Shape]:
+    """Yield shapes along ``values`` of ``parameter`` starting from ``start``.
+
+    Intermediate steps are inserted automatically when a step fails to
+    converge; if even ``min_step`` fails, iteration stops (``on_failure="stop"``)
+    or raises ConvergenceError (``"raise"``).  Shapes already yielded are kept
+    by the caller, so an interrupted sweep loses nothing computed.
+    """
+    kw = dict(branch=start.branch, junction=start.extras["junction"])
+    kw.update(solve_kwargs or {})
+    history = [(getattr(model, parameter), start.extras["warm"])]
+    current = history[0][0]
+    for target in values:
+        step = target - current
+        while abs(target - current) > 1e-15:
+            nxt = current + step if abs(step) < abs(target - current) else target
+            shape = _try_step(history, model, parameter, nxt, kw)
+            if shape is None:
+                step /= 2.0
+                if abs(step) < min_step:
+                    if on_failure == "raise":
+                        raise ConvergenceError(
+                            f"continuation in {parameter} stalled at {current:.6g} "
+                            f"(step below {min_step:g})")
+                    return
+                continue
+            history = history[-1:] + [(nxt, shape.extras["warm"])]
+            current = nxt
+            if nxt == target:
+                yield shape
+            step = min(abs(step) * 1.5, abs(target - current) or abs(step)) * np.sign(step)
+
+
+def _try_step(history, model, parameter, value, kw) -> Shape | None:
+    (v_last, g_last) = history[-1]
+    if len(history) > 1:
+        v_prev, g_prev = history[-2]
+        guess = secant_guess(g_prev, g_last, (value - v_last) / (v_last - v_prev))
+    else:
+        guess = g_last
+    try:
+        return solve(replace(model, **{parameter: value}), guess, **kw)
+    except (ConvergenceError, ValueError, FloatingPointError):
+        return None
+
+
+def branch(start: Shape, model: Model, parameter: str, values: Iterable[float],
+           progress: Callable[[Shape], None] | None = None, **kw) -> list[Shape]:
+    """Collect :func:`follow` into a list, calling ``progress`` after each shape."""
+    out = []
+    for shape in follow(start, model, parameter, values, **kw):
+        out.append(shape)
+        if progress is not None:
+            progress(shape)
+    return out

@@ -1,0 +1,127 @@
+"""Contours of axisymmetric shapes: arclength, tangent angle, curvatures, A, V, M, G.
+
+A contour runs from the north pole to the south pole (r = 0 at both ends);
+ψ is the tangent angle from the radial direction (r' = cos ψ, z' = −sin ψ),
+C_m = ψ', C_p = sin ψ / r (3.7).  These routines evaluate integrals by
+quadrature on sampled contours: they build initial guesses and check results,
+while the solver integrates the same quantities alongside the shape equations.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.interpolate import CubicSpline
+from scipy.optimize import brentq
+
+
+@dataclass(frozen=True)
+class Contour:
+    """A sampled meridian: arclength s, r, z, tangent angle ψ and C_m = dψ/ds."""
+
+    s: np.ndarray
+    r: np.ndarray
+    z: np.ndarray
+    psi: np.ndarray
+    u: np.ndarray
+
+    def scaled(self, factor: float) -> "Contour":
+        return Contour(self.s * factor, self.r * factor, self.z * factor,
+                       self.psi, self.u / factor)
+
+    @property
+    def c_parallel(self) -> np.ndarray:
+        with np.errstate(divide="ignore", invalid="ignore"):
+            cp = np.sin(self.psi) / self.r
+        return np.where(self.r > 0, cp, self.u)
+
+
+def contour_from_curve(r, z, n: int = 401) -> Contour:
+    """Resample a polyline (north pole → south pole) by arclength with splines."""
+    r, z = np.asarray(r, float), np.asarray(z, float)
+    seg = np.hypot(np.diff(r), np.diff(z))
+    keep = np.concatenate([[True], seg > 0])
+    r, z = r[keep], z[keep]
+    s = np.concatenate([[0.0], np.cumsum(np.hypot(np.diff(r), np.diff(z)))])
+    rs, zs = CubicSpline(s, r), CubicSpline(s, z)
+    t = np.linspace(0.0, s[-1], n)
+    psi = np.unwrap(np.arctan2(-zs(t, 1), rs(t, 1)))
+    psi -= psi[0]
+    u = CubicSpline(t, psi)(t, 1)
+    rr = rs(t)
+    rr[0] = rr[-1] = 0.0
+    return Contour(t, rr, zs(t) - zs(t[0]), psi, u)
+
+
+def contour_from_pieces(curvatures, lengths, n: int = 2001) -> Contour:
+    """Contour of piecewise-constant meridional curvature, integrated from the pole.
+
+    ψ is piecewise linear (exact); r' = cos ψ and z' = −sin ψ by the trapezoid rule.
+    """
+    from scipy.integrate import cumulative_trapezoid
+
+    knots = np.concatenate([[0.0], np.cumsum(lengths)])
+    psi_knots = np.concatenate([[0.0], np.cumsum(np.multiply(curvatures, lengths))])
+    t = np.linspace(0.0, knots[-1], n)
+    psi = np.interp(t, knots, psi_knots)
+    piece = np.clip(np.searchsorted(knots, t, side="right") - 1, 0, len(lengths) - 1)
+    u = np.asarray(curvatures, float)[piece]
+    r = cumulative_trapezoid(np.cos(psi), t, initial=0.0)
+    z = cumulative_trapezoid(-np.sin(psi), t, initial=0.0)
+    return Contour(t, r, z, psi, u)
+
+
+def integrals(c: Contour) -> dict:
+    """A, V, M = ½∮(C1+C2) dA and G = ½∮(C1+C2)² dA by trapezoidal quadrature."""
+    cp = c.c_parallel
+    trap = np.trapezoid
+    return {
+        "area": 2 * np.pi * trap(c.r, c.s),
+        "volume": np.pi * trap(c.r**2 * np.sin(c.psi), c.s),
+        "mean_curvature_integral": np.pi * trap(c.r * c.u + np.sin(c.psi), c.s),
+        "bending": np.pi * trap(c.r * (c.u + cp) ** 2, c.s),
+    }
+
+
+def unit_area(c: Contour) -> Contour:
+    """Scale a contour to area 4π (R_A = 1)."""
+    return c.scaled(np.sqrt(4 * np.pi / integrals(c)["area"]))
+
+
+def reduced_volume(c: Contour) -> float:
+    """v = V / (4π R_A³/3)."""
+    ii = integrals(c)
+    ra = np.sqrt(ii["area"] / (4 * np.pi))
+    return ii["volume"] / (4 * np.pi * ra**3 / 3)
+
+
+def spheroid(aspect: float, n: int = 401) -> Contour:
+    """Spheroid with polar/equatorial semi-axis ratio ``aspect``, unit area."""
+    th = np.linspace(0.0, np.pi, 2 * n)
+    return unit_area(contour_from_curve(np.sin(th), aspect * np.cos(th), n))
+
+
+def spheroid_with_volume(v: float, prolate: bool, n: int = 401) -> Contour:
+    """Prolate (aspect > 1) or oblate (aspect < 1) spheroid of reduced volume v."""
+    if v >= 1.0:
+        return spheroid(1.0, n)
+
+    def f(k):
+        return _spheroid_reduced_volume(k) - v
+
+    k = brentq(f, 1.0, 50.0) if prolate else brentq(f, 1e-3, 1.0)
+    return spheroid(k, n)
+
+
+def _spheroid_reduced_volume(k: float) -> float:
+    """Exact reduced volume of a spheroid x²+y² + z²/k² = 1."""
+    if abs(k - 1.0) < 1e-12:
+        return 1.0
+    if k > 1.0:
+        e = np.sqrt(1.0 - 1.0 / k**2)
+        area = 2 * np.pi * (1 + k * np.arcsin(e) / e)
+    else:
+        e = np.sqrt(1.0 - k**2)
+        area = 2 * np.pi * (1 + k**2 * np.arctanh(e) / e)
+    ra = np.sqrt(area / (4 * np.pi))
+    return k / ra**3
