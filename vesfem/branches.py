@@ -39,7 +39,7 @@ def sphere_guess(c0: float, n: int = 40) -> Guess:
     t = np.linspace(0.0, 1.0, n)
     s = t * np.pi / 2
     q = -2.0 * c0
-    sigma_hat = 2.0 * c0 - 6.0  # the l = 2 point (3.38), where the ellipses leave
+    sigma_hat = 2.0 * c0 + 1.0  # above every l-line σ̂_l = 2c0 − l(l+1) (3.38)
     p = 2.0 * sigma_hat + q
     y = np.zeros((9, n))
     y[0], y[1], y[2] = s, 1.0, 0.5 * p * np.sin(s) * np.cos(s)
@@ -60,7 +60,7 @@ def pear_contour(v: float, n: int = 401) -> Contour:
         rad = 1 + a * p2 + 0.6 * a * p3
         return contour_from_curve(rad * np.sin(th), rad * np.cos(th), n)
 
-    a = brentq(lambda a: reduced_volume(shape(a)) - v, 1e-4, 0.6)
+    a = brentq(lambda a: reduced_volume(shape(a)) - v, 1e-4, 0.9)
     return unit_area(shape(a))
 
 
@@ -139,9 +139,9 @@ def _continue(shape: Shape, model: Model, parameter: str, target: float, solve_k
 
 
 def _sphere_shape(model: Model) -> Shape:
-    """The sphere is degenerate in the (A, V) ensemble (any σ on (3.28) works);
-    it is solved at the multipliers of the l = 2 bifurcation (3.38), the limit
-    v → 1 of the prolate and oblate branches."""
+    """The sphere is degenerate in the (A, V) ensemble: any (σ, p) on its line
+    (3.28) is a solution.  It is solved in the (σ, p) ensemble at σ̂ = 2c0 + 1,
+    above all bifurcation lines (3.38), where the solution is isolated."""
     g = sphere_guess(model.c0)
     return solve(model, g, branch="sphere",
                  ensemble=Ensemble("sigma_p", sigma_hat=g.sigma_hat, p=g.p))

@@ -40,7 +40,9 @@ def follow(start: Shape, model: Model, parameter: str, values: Iterable[float], 
     or raises ConvergenceError (``"raise"``).  Shapes already yielded are kept
     by the caller, so an interrupted sweep loses nothing computed.
     """
-    kw = dict(branch=start.branch, junction=start.extras["junction"])
+    # A failing step should fail fast: cap the mesh at a few times the start's.
+    kw = dict(branch=start.branch, junction=start.extras["junction"],
+              max_nodes=max(5000, 4 * start.nodes))
     kw.update(solve_kwargs or {})
     history = [(getattr(model, parameter), start.extras["warm"])]
     current = history[0][0]

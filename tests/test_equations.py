@@ -1,0 +1,58 @@
+"""The shape equations: spheres (3.28), the conserved Hamiltonian (3.13)."""
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from vesfem import equations as eq
+
+
+def sphere_state(s, radius, sigma_hat, q):
+    """Exact sphere of radius R (ψ = s/R) with γ from the u' equation."""
+    p = eq.sphere_pressure(radius, sigma_hat, q)
+    psi = s / radius
+    y = np.zeros((eq.NSTATE, s.size))
+    y[eq.PSI], y[eq.U], y[eq.R] = psi, 1 / radius, radius * np.sin(psi)
+    y[eq.GAMMA] = 0.5 * p * radius**2 * np.sin(psi) * np.cos(psi)
+    return y, p
+
+
+@pytest.mark.parametrize("radius,sigma_hat,q", [(1.0, -6.0, 0.0), (2.0, 0.5, -2.0),
+                                                 (3.97, 0.3, -2.0), (0.7, 4.0, 1.5)])
+def test_sphere_solves_shape_equations(radius, sigma_hat, q):
+    s = np.linspace(0, np.pi * radius, 201)
+    t = s / s[-1]
+    y, p = sphere_state(s, radius, sigma_hat, q)
+    dy = eq.segment_rhs(t, y, s[-1], sigma_hat, p, q) / s[-1]
+    inner = slice(1, -1)  # the far pole is not a pole of this segment
+    np.testing.assert_allclose(dy[eq.U][inner], 0.0, atol=1e-9)
+    dgamma_exact = 0.5 * p * radius * np.cos(2 * s / radius)
+    np.testing.assert_allclose(dy[eq.GAMMA][inner], dgamma_exact[inner], atol=1e-9)
+    np.testing.assert_allclose(eq.hamiltonian(y, sigma_hat, p, q)[inner], 0.0, atol=1e-9)
+
+
+def test_sphere_pressure_is_eq_3_28():
+    # C0 = 1 units: σ̂ = σ + 1/2, q = −2  ⇒  p = (1 + 2σ)/R − 2/R²  (3.28)
+    for sigma, radius in [(0.5, 2.0), (-0.2, 4.02), (1.3, 0.8)]:
+        expected = (1 + 2 * sigma) / radius - 2 / radius**2
+        assert eq.sphere_pressure(radius, sigma + 0.5, -2.0) == pytest.approx(expected, rel=1e-14)
+
+
+@pytest.mark.parametrize("curvature,sigma_hat,p,q", [(1.3, -2.0, 1.5, 0.0), (0.4, 0.7, -0.3, -2.0)])
+def test_hamiltonian_is_conserved_off_closure(curvature, sigma_hat, p, q):
+    """H is a first integral of the equations for *any* pole curvature, closed or not.
+
+    This checks the derivation: a wrong sign or factor in u' or γ' breaks it.
+    """
+    s0 = 1e-3
+    # regular series at the pole: ψ ≈ a s, r ≈ s, γ ≈ (σ̂ + q a/2) s
+    y0 = np.zeros(eq.NSTATE)
+    y0[eq.PSI], y0[eq.U], y0[eq.R] = curvature * s0, curvature, s0
+    y0[eq.GAMMA] = (sigma_hat + 0.5 * q * curvature) * s0
+
+    def rhs(s, y):
+        return eq.segment_rhs(np.array([s]), y[:, None], 1.0, sigma_hat, p, q)[:, 0]
+
+    sol = solve_ivp(rhs, (s0, 1.5), y0, rtol=1e-11, atol=1e-13, dense_output=True)
+    h = eq.hamiltonian(sol.y, sigma_hat, p, q)
+    assert np.ptp(h) < 1e-8
+    assert abs(h[0]) < 1e-5  # O(s0²) from the truncated series
