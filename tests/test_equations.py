@@ -13,6 +13,7 @@ def sphere_state(s, radius, sigma_hat, q):
     y = np.zeros((eq.NSTATE, s.size))
     y[eq.PSI], y[eq.U], y[eq.R] = psi, 1 / radius, radius * np.sin(psi)
     y[eq.GAMMA] = 0.5 * p * radius**2 * np.sin(psi) * np.cos(psi)
+    y[eq.DIFF] = 0.0   # C_p = C_m on a sphere
     return y, p
 
 
@@ -56,3 +57,18 @@ def test_hamiltonian_is_conserved_off_closure(curvature, sigma_hat, p, q):
     h = eq.hamiltonian(sol.y, sigma_hat, p, q)
     assert np.ptp(h) < 1e-8
     assert abs(h[0]) < 1e-5  # O(s0²) from the truncated series
+
+
+def test_curvature_difference_stays_consistent():
+    """D = C_p − C_m integrated as a state equals sin ψ / r − u along any solution."""
+    sigma_hat, p, q, a, s0 = 0.4, 0.7, -2.0, 0.9, 1e-4
+    y0 = np.zeros(eq.NSTATE)
+    y0[eq.PSI], y0[eq.U], y0[eq.R] = a * s0, a, s0
+    y0[eq.GAMMA] = (sigma_hat + 0.5 * q * a) * s0
+
+    def rhs(s, y):
+        return eq.segment_rhs(np.array([s]), y[:, None], 1.0, sigma_hat, p, q)[:, 0]
+
+    sol = solve_ivp(rhs, (s0, 2.0), y0, rtol=1e-11, atol=1e-13)
+    y = sol.y[:, sol.t > 0.1]
+    np.testing.assert_allclose(y[eq.DIFF], np.sin(y[eq.PSI]) / y[eq.R] - y[eq.U], atol=1e-7)

@@ -21,6 +21,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from .collocation import Ensemble, Guess, guess_from_contour, solve
+from .equations import NSTATE
 from .continuation import follow
 from .geometry import (Contour, contour_from_pieces, contour_from_curve, reduced_volume,
                        spheroid_with_volume, unit_area)
@@ -41,7 +42,7 @@ def sphere_guess(c0: float, n: int = 40) -> Guess:
     q = -2.0 * c0
     sigma_hat = 2.0 * c0 + 1.0  # above every l-line σ̂_l = 2c0 − l(l+1) (3.38)
     p = 2.0 * sigma_hat + q
-    y = np.zeros((9, n))
+    y = np.zeros((NSTATE, n))
     y[0], y[1], y[2] = s, 1.0, 0.5 * p * np.sin(s) * np.cos(s)
     y[3], y[4] = np.sin(s), np.cos(s) - 1.0
     y[5] = y[7] = 2 * np.pi * (1 - np.cos(s))

@@ -24,7 +24,7 @@ import numpy as np
 from scipy.integrate import solve_bvp
 
 from . import equations as eq
-from .equations import NSTATE, PSI, U, GAMMA, R, Z, AREA, VOLUME, MEANCURV, BENDING
+from .equations import NSTATE, PSI, U, GAMMA, R, Z, AREA, VOLUME, MEANCURV, BENDING, DIFF
 from .geometry import Contour
 from .models import Model
 from .shape import Shape
@@ -60,33 +60,55 @@ class Guess:
 
 @dataclass(frozen=True)
 class Ensemble:
-    """What is held fixed: ``"AV"`` (area 4π·scale², volume) or ``"sigma_p"``.
+    """What is held fixed.
 
-    In the (σ, p) ensemble ``sigma_hat``, ``p`` are the fixed multipliers in
-    solver length units (C0 = 1 units when c0 = 1).
+    ``"AV"``: area 4π and volume 4πv/3 (R_A = 1 units), σ and p unknown.
+    ``"sigma_p"``: the multipliers ``sigma_hat``, ``p`` (solver length units,
+    C0 = 1 units when c0 = 1); A and V follow.
+    ``"neck"``: ``p`` and the radius ``neck_radius`` of the junction (a neck
+    when the junction is ``"neck"``); σ̂ is unknown.  This parametrises a
+    family of necked shapes by its neck radius a, as needed near a kissing
+    boundary where σ(a) is flat.
     """
 
     kind: str = "AV"
     sigma_hat: float | None = None
     p: float | None = None
+    neck_radius: float | None = None
 
 
 class _Problem:
-    """Packs unknown parameters and boundary conditions for one solve."""
+    """Packs unknown parameters and boundary conditions for one solve.
+
+    Only the states that enter boundary conditions are collocated: ψ, u, γ, r, D,
+    plus A and V in the (A, V) ensemble and M when q is free.  z, G (and A, V,
+    M otherwise) are integrated afterwards from the collocation interpolant.
+    """
 
     def __init__(self, model: Model, ensemble: Ensemble, symmetric: bool,
                  junction: float | str, c0_solver: float):
         self.model, self.ensemble, self.symmetric = model, ensemble, symmetric
         self.junction = junction
         self.av = ensemble.kind == "AV"
+        self.neck = ensemble.kind == "neck"
         self.q_free = model.q_fixed is None
         self.q_fixed = None if self.q_free else -2.0 * c0_solver
         self.nseg = 1 if symmetric else 2
+        self.rows = [PSI, U, GAMMA, R, DIFF] + ([AREA, VOLUME] if self.av else []) + (
+            [MEANCURV] if self.q_free else [])
+        self.nrow = len(self.rows)
+        self._at = {row: i for i, row in enumerate(self.rows)}
+
+    def active(self, y_full: np.ndarray) -> np.ndarray:
+        """The collocated rows of a full (9 per segment) state array."""
+        return np.vstack([y_full[k * NSTATE + np.array(self.rows)] for k in range(self.nseg)])
 
     def pack(self, g: Guess) -> np.ndarray:
         p = list(g.lengths)
         if self.av:
             p += [g.sigma_hat, g.p]
+        elif self.neck:
+            p += [g.sigma_hat]
         if self.q_free:
             p += [g.q]
         return np.array(p, float)
@@ -97,6 +119,9 @@ class _Problem:
         if self.av:
             sigma_hat, p = params[i], params[i + 1]
             i += 2
+        elif self.neck:
+            sigma_hat, p = params[i], self.ensemble.p
+            i += 1
         else:
             sigma_hat, p = self.ensemble.sigma_hat, self.ensemble.p
         q = params[i] if self.q_free else self.q_fixed
@@ -105,34 +130,74 @@ class _Problem:
     def fun(self, x, y, params):
         lengths, sigma_hat, p, q = self.unpack(params)
         out = np.empty_like(y)
+        nr = self.nrow
         for k in range(self.nseg):
-            sl = slice(k * NSTATE, (k + 1) * NSTATE)
-            out[sl] = eq.segment_rhs(x, y[sl], lengths[k], sigma_hat, p, q)
+            psi, u, gamma, r, d = y[k * nr:k * nr + 5]
+            rates = eq.core_rates(x, psi, u, gamma, r, d, sigma_hat, p, q)
+            if nr > 5:
+                z, area, volume, mint, bending = eq.integral_rates(psi, u, r, d)
+                rates += (area, volume) if self.av else ()
+                rates += (mint,) if self.q_free else ()
+            out[k * nr:(k + 1) * nr] = rates
+            out[k * nr:(k + 1) * nr] *= lengths[k]
         return out
 
     def bc(self, ya, yb, params):
         lengths, sigma_hat, p, q = self.unpack(params)
-        n = ya[:NSTATE]
-        res = [n[PSI], n[R], n[GAMMA], n[Z], n[AREA], n[VOLUME], n[MEANCURV], n[BENDING]]
+        at, nr = self._at, self.nrow
+        n, nb = ya[:nr], yb[:nr]
+        integrals = [at[row] for row in (AREA, VOLUME, MEANCURV) if row in at]
+        res = [n[at[PSI]], n[at[R]], n[at[GAMMA]], n[at[DIFF]]] + [n[i] for i in integrals]
         if self.symmetric:
-            nb = yb[:NSTATE]
-            res += [nb[PSI] - np.pi / 2, nb[GAMMA]]
+            res += [nb[at[PSI]] - np.pi / 2, nb[at[GAMMA]]]
             total = 2.0 * nb
         else:
-            s, nb, sb = ya[NSTATE:], yb[:NSTATE], yb[NSTATE:]
-            res += [s[PSI], s[R], s[Z], s[AREA], s[VOLUME], s[MEANCURV], s[BENDING]]
-            res += [nb[R] - sb[R], nb[PSI] + sb[PSI] - np.pi, nb[U] - sb[U],
-                    nb[GAMMA] + sb[GAMMA]]
+            s, sb = ya[nr:], yb[nr:]
+            res += [s[at[PSI]], s[at[R]], s[at[DIFF]]] + [s[i] for i in integrals]
+            res += [nb[at[R]] - sb[at[R]], nb[at[PSI]] + sb[at[PSI]] - np.pi,
+                    nb[at[U]] - sb[at[U]], nb[at[GAMMA]] + sb[at[GAMMA]]]
             if self.junction == "neck":
-                res += [nb[PSI] - np.pi / 2]
+                res += [nb[at[PSI]] - np.pi / 2]
             else:
                 res += [lengths[0] - self.junction * (lengths[0] + lengths[1])]
             total = nb + sb
         if self.av:
-            res += [total[AREA] - self.model.area, total[VOLUME] - self.model.volume]
+            res += [total[at[AREA]] - self.model.area, total[at[VOLUME]] - self.model.volume]
+        elif self.neck:
+            res += [nb[at[R]] - self.ensemble.neck_radius]
         if self.q_free:
-            res += [self.model.q_condition(q, total[MEANCURV])]
+            res += [self.model.q_condition(q, total[at[MEANCURV]])]
         return np.array(res)
+
+    def full_state(self, sol) -> np.ndarray:
+        """All rows per segment on ``sol.x``.
+
+        The running integrals that were not collocated are integrated with the
+        collocation's own Simpson rule, y_{i+1} − y_i = h/6 (f_i + 4 f_mid + f_{i+1})
+        at the collocation midpoint state, so they are exactly what collocating
+        them would have given.
+        """
+        x, y, h = sol.x, sol.y, np.diff(sol.x)
+        f = self.fun(x, y, sol.p)
+        xm = x[:-1] + 0.5 * h
+        ym = 0.5 * (y[:, 1:] + y[:, :-1]) - 0.125 * h * (f[:, 1:] - f[:, :-1])
+        lengths, _, _, _ = self.unpack(sol.p)
+        out = np.zeros((NSTATE * self.nseg, x.size))
+        for k in range(self.nseg):
+            seg, segm = y[k * self.nrow:(k + 1) * self.nrow], ym[k * self.nrow:(k + 1) * self.nrow]
+            full = out[k * NSTATE:(k + 1) * NSTATE]
+            for row in (PSI, U, GAMMA, R, DIFF):
+                full[row] = seg[self._at[row]]
+            core = (PSI, U, R, DIFF)
+            ends = eq.integral_rates(*(seg[self._at[row]] for row in core))
+            mids = eq.integral_rates(*(segm[self._at[row]] for row in core))
+            for row, fe, fm in zip((Z, AREA, VOLUME, MEANCURV, BENDING), ends, mids):
+                if row in self._at:
+                    full[row] = seg[self._at[row]]
+                    continue
+                step = lengths[k] * h / 6.0 * (fe[:-1] + 4.0 * fm + fe[1:])
+                full[row] = np.concatenate([[0.0], np.cumsum(step)])
+        return out
 
 
 def solve(model: Model, guess: Guess, *, branch: str = "", ensemble: Ensemble = Ensemble(),
@@ -149,15 +214,16 @@ def solve(model: Model, guess: Guess, *, branch: str = "", ensemble: Ensemble = 
     if c0_solver is None:
         c0_solver = model.c0
     prob = _Problem(model, ensemble, guess.symmetric, junction, c0_solver)
-    sol = solve_bvp(prob.fun, prob.bc, guess.x, guess.y, p=prob.pack(guess),
+    sol = solve_bvp(prob.fun, prob.bc, guess.x, prob.active(guess.y), p=prob.pack(guess),
                     tol=tol, max_nodes=max_nodes)
     if sol.status != 0:
         raise ConvergenceError(f"solve_bvp did not converge ({branch or 'shape'}): {sol.message}")
     lengths, sigma_hat, p, q = prob.unpack(sol.p)
-    if np.any(lengths <= 0) or np.any(sol.y[R] < -1e-12) or (
-            not guess.symmetric and np.any(sol.y[NSTATE + R] < -1e-12)):
+    y = prob.full_state(sol)
+    if np.any(lengths <= 0) or np.any(y[R] < -1e-12) or (
+            not guess.symmetric and np.any(y[NSTATE + R] < -1e-12)):
         raise ConvergenceError("solve_bvp converged to a non-physical contour (r < 0)")
-    warm = Guess(sol.x, sol.y, tuple(lengths), sigma_hat, p, q)
+    warm = Guess(sol.x, y, tuple(lengths), sigma_hat, p, q)
     shape = _to_shape(model, prob, sol, warm, branch)
     htol = 10.0 * tol if hamiltonian_tol is None else hamiltonian_tol
     if shape.hamiltonian_max > htol * max(1.0, abs(shape.sigma), abs(shape.pressure)):
@@ -167,13 +233,12 @@ def solve(model: Model, guess: Guess, *, branch: str = "", ensemble: Ensemble = 
 
 
 def _to_shape(model: Model, prob: _Problem, sol, warm: Guess, branch: str) -> Shape:
-    x, y = sol.x, sol.y
+    x, y = warm.x, warm.y
     lengths, sigma_hat, p, q = warm.lengths, warm.sigma_hat, warm.p, warm.q
     north = y[:NSTATE]
     south = north if prob.symmetric else y[NSTATE:]
-    at_pole = x == 0.0
-    ham = max(np.max(np.abs(eq.hamiltonian(north, sigma_hat, p, q, at_pole))),
-              np.max(np.abs(eq.hamiltonian(south, sigma_hat, p, q, at_pole))))
+    ham = max(np.max(np.abs(eq.hamiltonian(north, sigma_hat, p, q))),
+              np.max(np.abs(eq.hamiltonian(south, sigma_hat, p, q))))
     ln, ls = lengths[0], lengths[-1]
     total = north[:, -1] + south[:, -1]
     area, volume = total[AREA], total[VOLUME]
@@ -186,9 +251,7 @@ def _to_shape(model: Model, prob: _Problem, sol, warm: Guess, branch: str) -> Sh
     z = np.concatenate([north[Z], (zc - south[Z])[::-1][1:]]) * scale
     psi = np.concatenate([north[PSI], (np.pi - south[PSI])[::-1][1:]])
     cm = np.concatenate([north[U], south[U, ::-1][1:]]) / scale
-    with np.errstate(divide="ignore", invalid="ignore"):
-        cp = np.where(r > 0, np.sin(psi) / r, cm)
-    cp[0], cp[-1] = cm[0], cm[-1]
+    cp = cm + np.concatenate([north[DIFF], south[DIFF, ::-1][1:]]) / scale
     c0 = prob.q_fixed / -2.0 / scale if prob.q_fixed is not None else model.c0
     v = volume * scale**3 / (4 * np.pi / 3)
     reduced = replace(model, v=min(float(v), 1.0), c0=float(c0)) if prob.ensemble.kind != "AV" else model
@@ -283,6 +346,7 @@ def _segment_state(c: Contour, gamma, s_nodes, direction):
     ds = np.abs(np.diff(s_nodes))
     sin = np.sin(y[PSI])
     cp = np.where(r > 0, np.sin(psi) / np.where(r > 0, r, 1), u)
+    y[DIFF] = cp - u
     for row, f in ((AREA, 2 * np.pi * r), (VOLUME, np.pi * r**2 * sin),
                    (MEANCURV, np.pi * (r * u + sin)), (BENDING, np.pi * r * (u + cp) ** 2)):
         y[row] = np.concatenate([[0.0], np.cumsum(0.5 * (f[1:] + f[:-1]) * ds)])

@@ -25,57 +25,61 @@ and the conserved Hamiltonian (the analogue of (3.13)), zero on a closed shape,
 A sphere of radius R (ψ = s/R, γ = (p/2) R² sin ψ cos ψ) solves them when
 p R² = 2 σ̂ R + q, which is (3.28) in C0 = 1 units.
 
-Each contour segment starts at a pole (r = 0, ψ = 0); at t = 0 the regular
-limits sin ψ / r → u, u' → 0 are used, so nothing is evaluated at r = 0.
+Each contour segment starts at a pole (r = 0, ψ = 0, D = 0); at t = 0 the
+regular limits D/r → 0, γ sin ψ / r → 0 are used, so nothing is evaluated at r = 0.
 The state vector of one segment, on t ∈ [0, 1] with s = ℓ t, is
-(ψ, u, γ, r, z, A, V, M, G) with A, V, M, G the running integrals.
+(ψ, u, γ, r, z, A, V, M, G, D) with z, A, V, M, G the running integrals and
+D = C_p − C_m; the solver carries only those its boundary conditions need
+(collocation.py).  In terms of D, ½(u² − sin²ψ/r²) = −½ D (2u + D).
 """
 from __future__ import annotations
 
 import numpy as np
 
-PSI, U, GAMMA, R, Z, AREA, VOLUME, MEANCURV, BENDING = range(9)
-NSTATE = 9
+PSI, U, GAMMA, R, Z, AREA, VOLUME, MEANCURV, BENDING, DIFF = range(10)
+NSTATE = 10
 
 
-def _parallel_curvature(psi, u, r, at_pole):
-    """sin ψ / r with its pole limit u (C_p = C_m at a pole)."""
+def core_rates(t, psi, u, gamma, r, d, sigma_hat, p, q):
+    """dψ/ds, du/ds, dγ/ds, dr/ds, dD/ds (pole limits at t = 0).
+
+    D = C_p − C_m is carried as a state of its own, with
+    D' = −2 cos ψ D / r − γ sin ψ / r + (p/2) r cos ψ (from C_p' = −cos ψ D / r),
+    so that no difference of two nearly equal curvatures is divided by r:
+    near a pole D ∝ s², and the u' equation only sees D / r.
+    """
+    at_pole = t == 0.0
+    sin, cos = np.sin(psi), np.cos(psi)
     with np.errstate(divide="ignore", invalid="ignore"):
-        cp = np.sin(psi) / r
-    return np.where(at_pole, u, cp)
+        d_over_r = np.where(at_pole, 0.0, d / r)
+        g_over_r = np.where(at_pole, 0.0, gamma * sin / r)
+    du = cos * d_over_r + g_over_r - 0.5 * p * r * cos
+    dd = -2.0 * cos * d_over_r - g_over_r + 0.5 * p * r * cos
+    dgamma = -0.5 * d * (2.0 * u + d) + 0.5 * q * u + sigma_hat - p * r * sin
+    return u, du, dgamma, cos, dd
+
+
+def integral_rates(psi, u, r, d):
+    """d/ds of z, A, V, M and G: they depend on ψ, u, r, D only."""
+    sin = np.sin(psi)
+    return (-sin, 2.0 * np.pi * r, np.pi * r * r * sin, np.pi * (r * u + sin),
+            np.pi * r * (2.0 * u + d) ** 2)
 
 
 def segment_rhs(t, y, length, sigma_hat, p, q):
-    """d/dt of one segment's state; ``t`` is the segment coordinate, s = ℓ t."""
-    psi, u, gamma, r = y[PSI], y[U], y[GAMMA], y[R]
-    at_pole = t == 0.0
-    sin, cos = np.sin(psi), np.cos(psi)
-    cp = _parallel_curvature(psi, u, r, at_pole)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        du = (cos * (cp - u) + gamma * sin) / r - 0.5 * p * r * cos
-    du = np.where(at_pole, 0.0, du)
-    dgamma = 0.5 * u * u - 0.5 * cp * cp + 0.5 * q * u + sigma_hat - p * r * sin
+    """d/dt of one segment's full state; ``t`` is the segment coordinate, s = ℓ t."""
     dy = np.empty_like(y)
-    dy[PSI] = u
-    dy[U] = du
-    dy[GAMMA] = dgamma
-    dy[R] = cos
-    dy[Z] = -sin
-    dy[AREA] = 2.0 * np.pi * r
-    dy[VOLUME] = np.pi * r * r * sin
-    dy[MEANCURV] = np.pi * (r * u + sin)
-    dy[BENDING] = np.pi * r * (u + cp) ** 2
+    dy[[PSI, U, GAMMA, R, DIFF]] = core_rates(t, y[PSI], y[U], y[GAMMA], y[R], y[DIFF],
+                                              sigma_hat, p, q)
+    dy[[Z, AREA, VOLUME, MEANCURV, BENDING]] = integral_rates(y[PSI], y[U], y[R], y[DIFF])
     return dy * length
 
 
-def hamiltonian(y, sigma_hat, p, q, at_pole=None):
+def hamiltonian(y, sigma_hat, p, q):
     """Conserved quantity H of the shape equations (analogue of (3.13))."""
-    psi, u, gamma, r = y[PSI], y[U], y[GAMMA], y[R]
-    if at_pole is None:
-        at_pole = r == 0.0
-    cp = _parallel_curvature(psi, u, r, at_pole)
+    psi, u, gamma, r, d = y[PSI], y[U], y[GAMMA], y[R], y[DIFF]
     sin = np.sin(psi)
-    return (0.5 * r * (u * u - cp * cp) - 0.5 * q * sin - sigma_hat * r
+    return (-0.5 * r * d * (2.0 * u + d) - 0.5 * q * sin - sigma_hat * r
             + 0.5 * p * r * r * sin + gamma * np.cos(psi))
 
 
