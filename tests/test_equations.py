@@ -11,7 +11,7 @@ def sphere_state(s, radius, sigma_hat, q):
     p = eq.sphere_pressure(radius, sigma_hat, q)
     psi = s / radius
     y = np.zeros((eq.NSTATE, s.size))
-    y[eq.PSI], y[eq.U], y[eq.R] = psi, 1 / radius, radius * np.sin(psi)
+    y[eq.PSI], y[eq.J], y[eq.R] = psi, 2 / radius, radius * np.sin(psi)
     y[eq.GAMMA] = 0.5 * p * radius**2 * np.sin(psi) * np.cos(psi)
     y[eq.DIFF] = 0.0   # C_p = C_m on a sphere
     return y, p
@@ -25,7 +25,8 @@ def test_sphere_solves_shape_equations(radius, sigma_hat, q):
     y, p = sphere_state(s, radius, sigma_hat, q)
     dy = eq.segment_rhs(t, y, s[-1], sigma_hat, p, q) / s[-1]
     inner = slice(1, -1)  # the far pole is not a pole of this segment
-    np.testing.assert_allclose(dy[eq.U][inner], 0.0, atol=1e-9)
+    np.testing.assert_allclose(dy[eq.J][inner], 0.0, atol=1e-9)
+    np.testing.assert_allclose(dy[eq.DIFF][inner], 0.0, atol=1e-9)
     dgamma_exact = 0.5 * p * radius * np.cos(2 * s / radius)
     np.testing.assert_allclose(dy[eq.GAMMA][inner], dgamma_exact[inner], atol=1e-9)
     np.testing.assert_allclose(eq.hamiltonian(y, sigma_hat, p, q)[inner], 0.0, atol=1e-9)
@@ -47,7 +48,7 @@ def test_hamiltonian_is_conserved_off_closure(curvature, sigma_hat, p, q):
     s0 = 1e-3
     # regular series at the pole: ψ ≈ a s, r ≈ s, γ ≈ (σ̂ + q a/2) s
     y0 = np.zeros(eq.NSTATE)
-    y0[eq.PSI], y0[eq.U], y0[eq.R] = curvature * s0, curvature, s0
+    y0[eq.PSI], y0[eq.J], y0[eq.R] = curvature * s0, 2 * curvature, s0
     y0[eq.GAMMA] = (sigma_hat + 0.5 * q * curvature) * s0
 
     def rhs(s, y):
@@ -60,10 +61,10 @@ def test_hamiltonian_is_conserved_off_closure(curvature, sigma_hat, p, q):
 
 
 def test_curvature_difference_stays_consistent():
-    """D = C_p − C_m integrated as a state equals sin ψ / r − u along any solution."""
+    """J and D integrated as states keep (J + D)/2 = sin ψ / r along any solution."""
     sigma_hat, p, q, a, s0 = 0.4, 0.7, -2.0, 0.9, 1e-4
     y0 = np.zeros(eq.NSTATE)
-    y0[eq.PSI], y0[eq.U], y0[eq.R] = a * s0, a, s0
+    y0[eq.PSI], y0[eq.J], y0[eq.R] = a * s0, 2 * a, s0
     y0[eq.GAMMA] = (sigma_hat + 0.5 * q * a) * s0
 
     def rhs(s, y):
@@ -71,4 +72,4 @@ def test_curvature_difference_stays_consistent():
 
     sol = solve_ivp(rhs, (s0, 2.0), y0, rtol=1e-11, atol=1e-13)
     y = sol.y[:, sol.t > 0.1]
-    np.testing.assert_allclose(y[eq.DIFF], np.sin(y[eq.PSI]) / y[eq.R] - y[eq.U], atol=1e-7)
+    np.testing.assert_allclose(eq.parallel_curvature(y), np.sin(y[eq.PSI]) / y[eq.R], atol=1e-7)

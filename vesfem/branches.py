@@ -43,7 +43,7 @@ def sphere_guess(c0: float, n: int = 40) -> Guess:
     sigma_hat = 2.0 * c0 + 1.0  # above every l-line σ̂_l = 2c0 − l(l+1) (3.38)
     p = 2.0 * sigma_hat + q
     y = np.zeros((NSTATE, n))
-    y[0], y[1], y[2] = s, 1.0, 0.5 * p * np.sin(s) * np.cos(s)
+    y[0], y[1], y[2] = s, 2.0, 0.5 * p * np.sin(s) * np.cos(s)  # ψ, J = 2/R, γ
     y[3], y[4] = np.sin(s), np.cos(s) - 1.0
     y[5] = y[7] = 2 * np.pi * (1 - np.cos(s))
     y[6] = np.pi * (2 / 3 - np.cos(s) + np.cos(s) ** 3 / 3)

@@ -24,7 +24,7 @@ import numpy as np
 from scipy.integrate import solve_bvp
 
 from . import equations as eq
-from .equations import NSTATE, PSI, U, GAMMA, R, Z, AREA, VOLUME, MEANCURV, BENDING, DIFF
+from .equations import NSTATE, PSI, J, GAMMA, R, Z, AREA, VOLUME, MEANCURV, BENDING, DIFF
 from .geometry import Contour
 from .models import Model
 from .shape import Shape
@@ -52,10 +52,42 @@ class Guess:
     sigma_hat: float
     p: float
     q: float
+    stretch: float = 0.0
 
     @property
     def symmetric(self) -> bool:
         return self.y.shape[0] == NSTATE
+
+    def with_stretch(self, stretch: float) -> "Guess":
+        """The same samples in the coordinate of another ``stretch`` (same points)."""
+        x = t_of_fraction(fraction(self.x, self.stretch), stretch)
+        x[0], x[-1] = 0.0, 1.0
+        return replace(self, x=x, stretch=stretch)
+
+
+def fraction(t, stretch: float):
+    """s/ℓ at segment coordinate t: φ(t) = 1 − (e^{κ(1−t)} − 1)/(e^κ − 1).
+
+    κ > 0 grades a uniform t-mesh geometrically toward the junction at t = 1
+    (a neck), κ = 0 is the identity; dφ/dt is largest at the pole.
+    """
+    if stretch == 0.0:
+        return np.asarray(t, float)
+    return 1.0 - np.expm1(stretch * (1.0 - np.asarray(t))) / np.expm1(stretch)
+
+
+def fraction_rate(t, stretch: float):
+    """dφ/dt."""
+    if stretch == 0.0:
+        return np.ones_like(np.asarray(t, float))
+    return stretch * np.exp(stretch * (1.0 - np.asarray(t))) / np.expm1(stretch)
+
+
+def t_of_fraction(phi, stretch: float):
+    """Inverse of :func:`fraction`."""
+    if stretch == 0.0:
+        return np.asarray(phi, float).copy()
+    return 1.0 - np.log1p((1.0 - np.asarray(phi)) * np.expm1(stretch)) / stretch
 
 
 @dataclass(frozen=True)
@@ -86,15 +118,16 @@ class _Problem:
     """
 
     def __init__(self, model: Model, ensemble: Ensemble, symmetric: bool,
-                 junction: float | str, c0_solver: float):
+                 junction: float | str, c0_solver: float, stretch: float = 0.0):
         self.model, self.ensemble, self.symmetric = model, ensemble, symmetric
+        self.stretch = stretch
         self.junction = junction
         self.av = ensemble.kind == "AV"
         self.neck = ensemble.kind == "neck"
         self.q_free = model.q_fixed is None
         self.q_fixed = None if self.q_free else -2.0 * c0_solver
         self.nseg = 1 if symmetric else 2
-        self.rows = [PSI, U, GAMMA, R, DIFF] + ([AREA, VOLUME] if self.av else []) + (
+        self.rows = [PSI, J, GAMMA, R, DIFF] + ([AREA, VOLUME] if self.av else []) + (
             [MEANCURV] if self.q_free else [])
         self.nrow = len(self.rows)
         self._at = {row: i for i, row in enumerate(self.rows)}
@@ -131,6 +164,7 @@ class _Problem:
         lengths, sigma_hat, p, q = self.unpack(params)
         out = np.empty_like(y)
         nr = self.nrow
+        rate = fraction_rate(x, self.stretch)
         for k in range(self.nseg):
             psi, u, gamma, r, d = y[k * nr:k * nr + 5]
             rates = eq.core_rates(x, psi, u, gamma, r, d, sigma_hat, p, q)
@@ -139,7 +173,7 @@ class _Problem:
                 rates += (area, volume) if self.av else ()
                 rates += (mint,) if self.q_free else ()
             out[k * nr:(k + 1) * nr] = rates
-            out[k * nr:(k + 1) * nr] *= lengths[k]
+            out[k * nr:(k + 1) * nr] *= lengths[k] * rate
         return out
 
     def bc(self, ya, yb, params):
@@ -155,7 +189,7 @@ class _Problem:
             s, sb = ya[nr:], yb[nr:]
             res += [s[at[PSI]], s[at[R]], s[at[DIFF]]] + [s[i] for i in integrals]
             res += [nb[at[R]] - sb[at[R]], nb[at[PSI]] + sb[at[PSI]] - np.pi,
-                    nb[at[U]] - sb[at[U]], nb[at[GAMMA]] + sb[at[GAMMA]]]
+                    nb[at[J]] - sb[at[J]], nb[at[GAMMA]] + sb[at[GAMMA]]]
             if self.junction == "neck":
                 res += [nb[at[PSI]] - np.pi / 2]
             else:
@@ -182,19 +216,21 @@ class _Problem:
         xm = x[:-1] + 0.5 * h
         ym = 0.5 * (y[:, 1:] + y[:, :-1]) - 0.125 * h * (f[:, 1:] - f[:, :-1])
         lengths, _, _, _ = self.unpack(sol.p)
+        rate, rate_mid = fraction_rate(x, self.stretch), fraction_rate(xm, self.stretch)
         out = np.zeros((NSTATE * self.nseg, x.size))
         for k in range(self.nseg):
             seg, segm = y[k * self.nrow:(k + 1) * self.nrow], ym[k * self.nrow:(k + 1) * self.nrow]
             full = out[k * NSTATE:(k + 1) * NSTATE]
-            for row in (PSI, U, GAMMA, R, DIFF):
+            for row in (PSI, J, GAMMA, R, DIFF):
                 full[row] = seg[self._at[row]]
-            core = (PSI, U, R, DIFF)
+            core = (PSI, J, R, DIFF)
             ends = eq.integral_rates(*(seg[self._at[row]] for row in core))
             mids = eq.integral_rates(*(segm[self._at[row]] for row in core))
             for row, fe, fm in zip((Z, AREA, VOLUME, MEANCURV, BENDING), ends, mids):
                 if row in self._at:
                     full[row] = seg[self._at[row]]
                     continue
+                fe, fm = fe * rate, fm * rate_mid
                 step = lengths[k] * h / 6.0 * (fe[:-1] + 4.0 * fm + fe[1:])
                 full[row] = np.concatenate([[0.0], np.cumsum(step)])
         return out
@@ -213,7 +249,7 @@ def solve(model: Model, guess: Guess, *, branch: str = "", ensemble: Ensemble = 
     """
     if c0_solver is None:
         c0_solver = model.c0
-    prob = _Problem(model, ensemble, guess.symmetric, junction, c0_solver)
+    prob = _Problem(model, ensemble, guess.symmetric, junction, c0_solver, guess.stretch)
     sol = solve_bvp(prob.fun, prob.bc, guess.x, prob.active(guess.y), p=prob.pack(guess),
                     tol=tol, max_nodes=max_nodes)
     if sol.status != 0:
@@ -223,7 +259,7 @@ def solve(model: Model, guess: Guess, *, branch: str = "", ensemble: Ensemble = 
     if np.any(lengths <= 0) or np.any(y[R] < -1e-12) or (
             not guess.symmetric and np.any(y[NSTATE + R] < -1e-12)):
         raise ConvergenceError("solve_bvp converged to a non-physical contour (r < 0)")
-    warm = Guess(sol.x, y, tuple(lengths), sigma_hat, p, q)
+    warm = Guess(sol.x, y, tuple(lengths), sigma_hat, p, q, guess.stretch)
     shape = _to_shape(model, prob, sol, warm, branch)
     htol = 10.0 * tol if hamiltonian_tol is None else hamiltonian_tol
     if shape.hamiltonian_max > htol * max(1.0, abs(shape.sigma), abs(shape.pressure)):
@@ -233,7 +269,8 @@ def solve(model: Model, guess: Guess, *, branch: str = "", ensemble: Ensemble = 
 
 
 def _to_shape(model: Model, prob: _Problem, sol, warm: Guess, branch: str) -> Shape:
-    x, y = warm.x, warm.y
+    y = warm.y
+    x = fraction(warm.x, warm.stretch)
     lengths, sigma_hat, p, q = warm.lengths, warm.sigma_hat, warm.p, warm.q
     north = y[:NSTATE]
     south = north if prob.symmetric else y[NSTATE:]
@@ -250,8 +287,10 @@ def _to_shape(model: Model, prob: _Problem, sol, warm: Guess, branch: str) -> Sh
     r = np.concatenate([north[R], south[R, ::-1][1:]]) * scale
     z = np.concatenate([north[Z], (zc - south[Z])[::-1][1:]]) * scale
     psi = np.concatenate([north[PSI], (np.pi - south[PSI])[::-1][1:]])
-    cm = np.concatenate([north[U], south[U, ::-1][1:]]) / scale
-    cp = cm + np.concatenate([north[DIFF], south[DIFF, ::-1][1:]]) / scale
+    cm = np.concatenate([eq.meridional_curvature(north),
+                         eq.meridional_curvature(south)[::-1][1:]]) / scale
+    cp = np.concatenate([eq.parallel_curvature(north),
+                         eq.parallel_curvature(south)[::-1][1:]]) / scale
     c0 = prob.q_fixed / -2.0 / scale if prob.q_fixed is not None else model.c0
     v = volume * scale**3 / (4 * np.pi / 3)
     reduced = replace(model, v=min(float(v), 1.0), c0=float(c0)) if prob.ensemble.kind != "AV" else model
@@ -342,11 +381,11 @@ def _segment_state(c: Contour, gamma, s_nodes, direction):
         y[PSI], y[GAMMA], y[Z] = psi, interp(gamma), interp(c.z)
     else:
         y[PSI], y[GAMMA], y[Z] = np.pi - psi, -interp(gamma), -(interp(c.z) - c.z[-1])
-    y[U], y[R] = u, r
+    y[R] = r
     ds = np.abs(np.diff(s_nodes))
     sin = np.sin(y[PSI])
     cp = np.where(r > 0, np.sin(psi) / np.where(r > 0, r, 1), u)
-    y[DIFF] = cp - u
+    y[J], y[DIFF] = u + cp, cp - u
     for row, f in ((AREA, 2 * np.pi * r), (VOLUME, np.pi * r**2 * sin),
                    (MEANCURV, np.pi * (r * u + sin)), (BENDING, np.pi * r * (u + cp) ** 2)):
         y[row] = np.concatenate([[0.0], np.cumsum(0.5 * (f[1:] + f[:-1]) * ds)])

@@ -28,59 +28,76 @@ p R² = 2 σ̂ R + q, which is (3.28) in C0 = 1 units.
 Each contour segment starts at a pole (r = 0, ψ = 0, D = 0); at t = 0 the
 regular limits D/r → 0, γ sin ψ / r → 0 are used, so nothing is evaluated at r = 0.
 The state vector of one segment, on t ∈ [0, 1] with s = ℓ t, is
-(ψ, u, γ, r, z, A, V, M, G, D) with z, A, V, M, G the running integrals and
-D = C_p − C_m; the solver carries only those its boundary conditions need
-(collocation.py).  In terms of D, ½(u² − sin²ψ/r²) = −½ D (2u + D).
+(ψ, J, γ, r, z, A, V, M, G, D) with J = C_m + C_p, D = C_p − C_m and z, A, V,
+M, G the running integrals; the solver carries only those its boundary
+conditions need (collocation.py).  In these variables
+½(u² − sin²ψ/r²) = −½ D J and H = −(r/2) D J − (q/2) sin ψ − σ̂ r + (p/2) r² sin ψ + γ cos ψ.
 """
 from __future__ import annotations
 
 import numpy as np
 
-PSI, U, GAMMA, R, Z, AREA, VOLUME, MEANCURV, BENDING, DIFF = range(10)
+PSI, J, GAMMA, R, Z, AREA, VOLUME, MEANCURV, BENDING, DIFF = range(10)
 NSTATE = 10
 
 
-def core_rates(t, psi, u, gamma, r, d, sigma_hat, p, q):
-    """dψ/ds, du/ds, dγ/ds, dr/ds, dD/ds (pole limits at t = 0).
+def core_rates(t, psi, j, gamma, r, d, sigma_hat, p, q):
+    """dψ/ds, dJ/ds, dγ/ds, dr/ds, dD/ds (pole limits at t = 0).
 
-    D = C_p − C_m is carried as a state of its own, with
-    D' = −2 cos ψ D / r − γ sin ψ / r + (p/2) r cos ψ (from C_p' = −cos ψ D / r),
-    so that no difference of two nearly equal curvatures is divided by r:
-    near a pole D ∝ s², and the u' equation only sees D / r.
+    The curvatures are carried as J = C_m + C_p and D = C_p − C_m rather than
+    as u = ψ' = (J − D)/2.  With C_p' = −cos ψ D / r and the u' equation,
+
+        J' = γ sin ψ / r − (p/2) r cos ψ,
+        D' = −2 cos ψ D / r − γ sin ψ / r + (p/2) r cos ψ,
+        γ' = −½ D J + (q/2) u + σ̂ − p r sin ψ,
+
+    so no difference of nearly equal curvatures is formed: near a pole D ∝ s²,
+    and at a narrow neck of radius a the bounded J is not the difference of
+    C_m ≈ −1/a and C_p ≈ 1/a.
     """
     at_pole = t == 0.0
     sin, cos = np.sin(psi), np.cos(psi)
     with np.errstate(divide="ignore", invalid="ignore"):
         d_over_r = np.where(at_pole, 0.0, d / r)
         g_over_r = np.where(at_pole, 0.0, gamma * sin / r)
-    du = cos * d_over_r + g_over_r - 0.5 * p * r * cos
-    dd = -2.0 * cos * d_over_r - g_over_r + 0.5 * p * r * cos
-    dgamma = -0.5 * d * (2.0 * u + d) + 0.5 * q * u + sigma_hat - p * r * sin
-    return u, du, dgamma, cos, dd
+    force = g_over_r - 0.5 * p * r * cos
+    u = 0.5 * (j - d)
+    dgamma = -0.5 * d * j + 0.5 * q * u + sigma_hat - p * r * sin
+    return u, force, dgamma, cos, -2.0 * cos * d_over_r - force
 
 
-def integral_rates(psi, u, r, d):
-    """d/ds of z, A, V, M and G: they depend on ψ, u, r, D only."""
+def integral_rates(psi, j, r, d):
+    """d/ds of z, A, V, M and G: they depend on ψ, J, r, D only."""
     sin = np.sin(psi)
-    return (-sin, 2.0 * np.pi * r, np.pi * r * r * sin, np.pi * (r * u + sin),
-            np.pi * r * (2.0 * u + d) ** 2)
+    return (-sin, 2.0 * np.pi * r, np.pi * r * r * sin, np.pi * (0.5 * r * (j - d) + sin),
+            np.pi * r * j * j)
 
 
 def segment_rhs(t, y, length, sigma_hat, p, q):
     """d/dt of one segment's full state; ``t`` is the segment coordinate, s = ℓ t."""
     dy = np.empty_like(y)
-    dy[[PSI, U, GAMMA, R, DIFF]] = core_rates(t, y[PSI], y[U], y[GAMMA], y[R], y[DIFF],
+    dy[[PSI, J, GAMMA, R, DIFF]] = core_rates(t, y[PSI], y[J], y[GAMMA], y[R], y[DIFF],
                                               sigma_hat, p, q)
-    dy[[Z, AREA, VOLUME, MEANCURV, BENDING]] = integral_rates(y[PSI], y[U], y[R], y[DIFF])
+    dy[[Z, AREA, VOLUME, MEANCURV, BENDING]] = integral_rates(y[PSI], y[J], y[R], y[DIFF])
     return dy * length
 
 
 def hamiltonian(y, sigma_hat, p, q):
     """Conserved quantity H of the shape equations (analogue of (3.13))."""
-    psi, u, gamma, r, d = y[PSI], y[U], y[GAMMA], y[R], y[DIFF]
+    psi, j, gamma, r, d = y[PSI], y[J], y[GAMMA], y[R], y[DIFF]
     sin = np.sin(psi)
-    return (-0.5 * r * d * (2.0 * u + d) - 0.5 * q * sin - sigma_hat * r
+    return (-0.5 * r * d * j - 0.5 * q * sin - sigma_hat * r
             + 0.5 * p * r * r * sin + gamma * np.cos(psi))
+
+
+def meridional_curvature(y):
+    """C_m = ψ' = (J − D)/2 of a state array."""
+    return 0.5 * (y[J] - y[DIFF])
+
+
+def parallel_curvature(y):
+    """C_p = sin ψ / r = (J + D)/2 of a state array (regular at the poles)."""
+    return 0.5 * (y[J] + y[DIFF])
 
 
 def sphere_pressure(radius, sigma_hat, q):

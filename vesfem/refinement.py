@@ -13,22 +13,21 @@ from __future__ import annotations
 import numpy as np
 from scipy.interpolate import interp1d
 
-from .collocation import Guess
-from .equations import NSTATE, PSI, R, U
+from dataclasses import replace
+
+from .collocation import Guess, fraction_rate
+from .equations import NSTATE, meridional_curvature, parallel_curvature
 
 
 def curvature_density(g: Guess) -> np.ndarray:
     """Nodes needed per unit t at each node of ``g.x`` (per radian of turning)."""
     total = sum(g.lengths)
     density = np.zeros_like(g.x)
+    rate = fraction_rate(g.x, g.stretch)
     for k, length in enumerate(g.lengths):
         y = g.y[k * NSTATE:(k + 1) * NSTATE]
-        r = y[R]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            cp = np.where(r > 0, np.sin(y[PSI]) / r, y[U])
-        cp[g.x == 0.0] = y[U][g.x == 0.0]
-        scale = np.hypot(y[U], cp) + 2 * np.pi / total
-        density = np.maximum(density, length * scale)
+        scale = np.hypot(meridional_curvature(y), parallel_curvature(y)) + 2 * np.pi / total
+        density = np.maximum(density, length * rate * scale)
     return density
 
 
@@ -41,4 +40,4 @@ def adapted(g: Guess, nodes_per_radian: float = 12.0, min_nodes: int = 30) -> Gu
     x[0], x[-1] = 0.0, 1.0
     x = np.unique(x)
     y = interp1d(g.x, g.y, kind="cubic", assume_sorted=True)(x)
-    return Guess(x, y, g.lengths, g.sigma_hat, g.p, g.q)
+    return replace(g, x=x, y=y)

@@ -1,0 +1,121 @@
+"""Necked shapes: two bodies joined by a narrow neck (thesis 3.2.3, Appendix C).
+
+The contour is solved as two segments, one from each pole, that meet at the
+neck (ψ = π/2, the waist), so the neck is a boundary of both segments and the
+mesh of :mod:`vesfem.refinement` concentrates there.  Guesses are two spheres
+joined by a toroidal neck whose meridional curvature −1/a cancels the parallel
+curvature 1/a at the waist, as in the neck scaling solution (C.26): C_m = −C_p
+to leading order.  A family of necks is followed in ln a at fixed p (the
+"neck" ensemble), which pins the branch even where σ(a) is flat; a → 0 is
+the kissing boundary, (C.14)–(C.18).
+"""
+from __future__ import annotations
+
+from dataclasses import replace
+from typing import Iterator
+
+import numpy as np
+
+from .collocation import ConvergenceError, Ensemble, Guess, guess_from_contour, solve
+from .equations import R
+from .geometry import Contour, contour_from_pieces
+from .models import Model
+from .refinement import adapted
+from .shape import Shape
+
+NODES_PER_RADIAN = 40.0
+
+
+def two_sphere_neck_contour(r1: float, r2: float, neck: float, n: int = 20001):
+    """Spheres R1 (north) and R2 (south) joined by a toroidal neck of waist ``neck``.
+
+    Each sphere runs to the angle β_i with sin β_i = 2a/(R_i + a), where a torus
+    of radius a reaches the waist r = a with a vertical tangent.  Returns the
+    contour and the arclength of the waist.
+    """
+    b1, b2 = np.arcsin(2 * neck / (r1 + neck)), np.arcsin(2 * neck / (r2 + neck))
+    lengths = [(np.pi - b1) * r1, (np.pi / 2 - b1) * neck, (np.pi / 2 - b2) * neck,
+               (np.pi - b2) * r2]
+    c = contour_from_pieces([1 / r1, -1 / neck, -1 / neck, 1 / r2], lengths, n)
+    c = Contour(c.s, np.maximum(c.r, 0.0), c.z, c.psi, c.u)
+    return c, lengths[0] + lengths[1]
+
+
+def neck_stretch(g: Guess, neck: float) -> float:
+    """Stretch κ of the segment coordinate that resolves a neck of radius ``neck``:
+    e^κ − 1 = ℓ/a puts the first interval at the neck on the scale of a."""
+    return float(np.log1p(min(g.lengths) / neck))
+
+
+def prepared(g: Guess, neck: float) -> Guess:
+    """``g`` in the coordinate stretched for ``neck``, on a curvature-adapted mesh."""
+    return adapted(g.with_stretch(neck_stretch(g, neck)), NODES_PER_RADIAN)
+
+
+def neck_guess(r1: float, r2: float, neck: float, sigma_hat: float, p: float, q: float) -> Guess:
+    """Solver guess of a two-sphere necked shape with the given multipliers."""
+    c, waist = two_sphere_neck_contour(r1, r2, neck)
+    g = guess_from_contour(c, symmetric=False, q=q, junction_s=waist, n=4000,
+                           sigma_hat=sigma_hat, p=p)
+    return prepared(g, neck)
+
+
+def solve_staged(model: Model, guess: Guess, *, tols=(1e-3, 1e-6), **kw) -> Shape:
+    """Solve with a loose then a tight tolerance, re-meshing in between."""
+    shape = None
+    for i, tol in enumerate(tols):
+        last = i == len(tols) - 1
+        shape = solve(model, guess, tol=tol, junction="neck",
+                      hamiltonian_tol=None if last else 1.0, **kw)
+        guess = prepared(shape.extras["warm"], shape.extras["warm"].y[R, -1])
+    return shape
+
+
+def _c0_units_model() -> Model:
+    # The (σ, p) and neck ensembles work in C0 = 1 units; v is an output.
+    return Model("sc", v=0.5, c0=1.0)
+
+
+def kissing_family(p: float, radii: tuple[float, float], neck_values, *, start_neck: float = 0.03,
+                   sigma_guess: float | None = None, tol: float = 1e-6,
+                   min_factor: float = 1.02) -> Iterator[Shape]:
+    """Necked shapes at fixed p (C0 = 1 units) with prescribed neck radii.
+
+    Starts from two spheres of radii ``radii`` (C0 = 1 units) joined by a neck
+    of radius ``start_neck`` and follows the branch in ln a through the
+    decreasing ``neck_values``, with steps halved (in ln a) on failure and
+    grown by 1.5 on success.  Each shape is yielded when its neck value is
+    reached; stops quietly (as a finished sweep) when a step ratio would drop
+    below ``min_factor``.
+    """
+    model = _c0_units_model()
+    r1, r2 = radii
+    if sigma_guess is None:
+        sigma_guess = 1 / r1 + 1 / r2 - 0.5  # coexistence of the two spheres (3.34)
+    g = neck_guess(r1, r2, start_neck, sigma_guess + 0.5, p, -2.0)
+    shape = solve_staged(model, g, ensemble=Ensemble("neck", p=p, neck_radius=start_neck),
+                         c0_solver=1.0, tols=(1e-3, tol))
+    log_a, step = np.log(start_neck), np.log(1.3)
+    warm, sigma = shape.extras["warm"], shape.extras["warm"].sigma_hat
+    for target in neck_values:
+        log_target = np.log(target)
+        while log_a - log_target > 1e-12:
+            nxt = max(log_a - step, log_target)
+            try:
+                neck = float(np.exp(nxt))
+                shape = solve(model, prepared(warm, neck), junction="neck",
+                              ensemble=Ensemble("neck", p=p, neck_radius=neck),
+                              c0_solver=1.0, tol=tol, max_nodes=20000)
+                # σ − σ_kiss ∝ −a ln a (C.14): a jump to another sheet shows as a
+                # change of σ larger than the whole distance to the kissing value.
+                new_sigma = shape.extras["warm"].sigma_hat
+                if abs(new_sigma - sigma) > abs(sigma - 1.0) + 1e-3:
+                    raise ConvergenceError("jumped to another branch")
+            except ConvergenceError:
+                step /= 2
+                if step < np.log(min_factor):
+                    return
+                continue
+            warm, sigma = shape.extras["warm"], new_sigma
+            log_a, step = nxt, min(step * 1.3, np.log(3.0))
+        yield shape
