@@ -42,7 +42,8 @@ class Guess:
     """Initial (or warm-start) data for a solve.
 
     ``x`` is the shared mesh on t ∈ [0, 1]; ``y`` stacks the segment states
-    (9 rows for a symmetric half contour, 18 for north + reflected south);
+    (NSTATE = 10 rows for a symmetric half contour, 20 for north + reflected
+    south, in the order of equations.py);
     ``lengths`` the segment arclengths; multipliers in solver length units.
     """
 
@@ -52,42 +53,10 @@ class Guess:
     sigma_hat: float
     p: float
     q: float
-    stretch: float = 0.0
 
     @property
     def symmetric(self) -> bool:
         return self.y.shape[0] == NSTATE
-
-    def with_stretch(self, stretch: float) -> "Guess":
-        """The same samples in the coordinate of another ``stretch`` (same points)."""
-        x = t_of_fraction(fraction(self.x, self.stretch), stretch)
-        x[0], x[-1] = 0.0, 1.0
-        return replace(self, x=x, stretch=stretch)
-
-
-def fraction(t, stretch: float):
-    """s/ℓ at segment coordinate t: φ(t) = 1 − (e^{κ(1−t)} − 1)/(e^κ − 1).
-
-    κ > 0 grades a uniform t-mesh geometrically toward the junction at t = 1
-    (a neck), κ = 0 is the identity; dφ/dt is largest at the pole.
-    """
-    if stretch == 0.0:
-        return np.asarray(t, float)
-    return 1.0 - np.expm1(stretch * (1.0 - np.asarray(t))) / np.expm1(stretch)
-
-
-def fraction_rate(t, stretch: float):
-    """dφ/dt."""
-    if stretch == 0.0:
-        return np.ones_like(np.asarray(t, float))
-    return stretch * np.exp(stretch * (1.0 - np.asarray(t))) / np.expm1(stretch)
-
-
-def t_of_fraction(phi, stretch: float):
-    """Inverse of :func:`fraction`."""
-    if stretch == 0.0:
-        return np.asarray(phi, float).copy()
-    return 1.0 - np.log1p((1.0 - np.asarray(phi)) * np.expm1(stretch)) / stretch
 
 
 @dataclass(frozen=True)
@@ -118,9 +87,8 @@ class _Problem:
     """
 
     def __init__(self, model: Model, ensemble: Ensemble, symmetric: bool,
-                 junction: float | str, c0_solver: float, stretch: float = 0.0):
+                 junction: float | str, c0_solver: float):
         self.model, self.ensemble, self.symmetric = model, ensemble, symmetric
-        self.stretch = stretch
         self.junction = junction
         self.av = ensemble.kind == "AV"
         self.neck = ensemble.kind == "neck"
@@ -164,16 +132,15 @@ class _Problem:
         lengths, sigma_hat, p, q = self.unpack(params)
         out = np.empty_like(y)
         nr = self.nrow
-        rate = fraction_rate(x, self.stretch)
         for k in range(self.nseg):
-            psi, u, gamma, r, d = y[k * nr:k * nr + 5]
-            rates = eq.core_rates(x, psi, u, gamma, r, d, sigma_hat, p, q)
+            psi, j, gamma, r, d = y[k * nr:k * nr + 5]
+            rates = eq.core_rates(x, psi, j, gamma, r, d, sigma_hat, p, q)
             if nr > 5:
-                z, area, volume, mint, bending = eq.integral_rates(psi, u, r, d)
+                z, area, volume, mint, bending = eq.integral_rates(psi, j, r, d)
                 rates += (area, volume) if self.av else ()
                 rates += (mint,) if self.q_free else ()
             out[k * nr:(k + 1) * nr] = rates
-            out[k * nr:(k + 1) * nr] *= lengths[k] * rate
+            out[k * nr:(k + 1) * nr] *= lengths[k]
         return out
 
     def bc(self, ya, yb, params):
@@ -216,7 +183,6 @@ class _Problem:
         xm = x[:-1] + 0.5 * h
         ym = 0.5 * (y[:, 1:] + y[:, :-1]) - 0.125 * h * (f[:, 1:] - f[:, :-1])
         lengths, _, _, _ = self.unpack(sol.p)
-        rate, rate_mid = fraction_rate(x, self.stretch), fraction_rate(xm, self.stretch)
         out = np.zeros((NSTATE * self.nseg, x.size))
         for k in range(self.nseg):
             seg, segm = y[k * self.nrow:(k + 1) * self.nrow], ym[k * self.nrow:(k + 1) * self.nrow]
@@ -230,7 +196,6 @@ class _Problem:
                 if row in self._at:
                     full[row] = seg[self._at[row]]
                     continue
-                fe, fm = fe * rate, fm * rate_mid
                 step = lengths[k] * h / 6.0 * (fe[:-1] + 4.0 * fm + fe[1:])
                 full[row] = np.concatenate([[0.0], np.cumsum(step)])
         return out
@@ -249,7 +214,7 @@ def solve(model: Model, guess: Guess, *, branch: str = "", ensemble: Ensemble = 
     """
     if c0_solver is None:
         c0_solver = model.c0
-    prob = _Problem(model, ensemble, guess.symmetric, junction, c0_solver, guess.stretch)
+    prob = _Problem(model, ensemble, guess.symmetric, junction, c0_solver)
     sol = solve_bvp(prob.fun, prob.bc, guess.x, prob.active(guess.y), p=prob.pack(guess),
                     tol=tol, max_nodes=max_nodes)
     if sol.status != 0:
@@ -259,7 +224,7 @@ def solve(model: Model, guess: Guess, *, branch: str = "", ensemble: Ensemble = 
     if np.any(lengths <= 0) or np.any(y[R] < -1e-12) or (
             not guess.symmetric and np.any(y[NSTATE + R] < -1e-12)):
         raise ConvergenceError("solve_bvp converged to a non-physical contour (r < 0)")
-    warm = Guess(sol.x, y, tuple(lengths), sigma_hat, p, q, guess.stretch)
+    warm = Guess(sol.x, y, tuple(lengths), sigma_hat, p, q)
     shape = _to_shape(model, prob, sol, warm, branch)
     htol = 10.0 * tol if hamiltonian_tol is None else hamiltonian_tol
     if shape.hamiltonian_max > htol * max(1.0, abs(shape.sigma), abs(shape.pressure)):
@@ -269,8 +234,7 @@ def solve(model: Model, guess: Guess, *, branch: str = "", ensemble: Ensemble = 
 
 
 def _to_shape(model: Model, prob: _Problem, sol, warm: Guess, branch: str) -> Shape:
-    y = warm.y
-    x = fraction(warm.x, warm.stretch)
+    x, y = warm.x, warm.y
     lengths, sigma_hat, p, q = warm.lengths, warm.sigma_hat, warm.p, warm.q
     north = y[:NSTATE]
     south = north if prob.symmetric else y[NSTATE:]

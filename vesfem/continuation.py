@@ -23,12 +23,11 @@ def _on_mesh(g: Guess, x: np.ndarray) -> np.ndarray:
 
 def secant_guess(prev: Guess, last: Guess, ratio: float) -> Guess:
     """Extrapolate ``last + ratio (last − prev)`` on the mesh of ``last``."""
-    prev = prev.with_stretch(last.stretch)
     y = last.y + ratio * (last.y - _on_mesh(prev, last.x))
     lerp = lambda a, b: b + ratio * (b - a)  # noqa: E731
     return Guess(last.x, y, tuple(lerp(a, b) for a, b in zip(prev.lengths, last.lengths)),
                  lerp(prev.sigma_hat, last.sigma_hat), lerp(prev.p, last.p),
-                 lerp(prev.q, last.q), last.stretch)
+                 lerp(prev.q, last.q))
 
 
 def follow(start: Shape, model: Model, parameter: str, values: Iterable[float], *,

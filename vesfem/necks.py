@@ -17,7 +17,6 @@ from typing import Iterator
 import numpy as np
 
 from .collocation import ConvergenceError, Ensemble, Guess, guess_from_contour, solve
-from .equations import R
 from .geometry import Contour, contour_from_pieces
 from .models import Model
 from .refinement import adapted
@@ -41,15 +40,9 @@ def two_sphere_neck_contour(r1: float, r2: float, neck: float, n: int = 20001):
     return c, lengths[0] + lengths[1]
 
 
-def neck_stretch(g: Guess, neck: float) -> float:
-    """Stretch κ of the segment coordinate that resolves a neck of radius ``neck``:
-    e^κ − 1 = ℓ/a puts the first interval at the neck on the scale of a."""
-    return float(np.log1p(min(g.lengths) / neck))
-
-
-def prepared(g: Guess, neck: float) -> Guess:
-    """``g`` in the coordinate stretched for ``neck``, on a curvature-adapted mesh."""
-    return adapted(g.with_stretch(neck_stretch(g, neck)), NODES_PER_RADIAN)
+def prepared(g: Guess) -> Guess:
+    """``g`` on a curvature-adapted mesh."""
+    return adapted(g, NODES_PER_RADIAN)
 
 
 def neck_guess(r1: float, r2: float, neck: float, sigma_hat: float, p: float, q: float) -> Guess:
@@ -57,7 +50,7 @@ def neck_guess(r1: float, r2: float, neck: float, sigma_hat: float, p: float, q:
     c, waist = two_sphere_neck_contour(r1, r2, neck)
     g = guess_from_contour(c, symmetric=False, q=q, junction_s=waist, n=4000,
                            sigma_hat=sigma_hat, p=p)
-    return prepared(g, neck)
+    return prepared(g)
 
 
 def solve_staged(model: Model, guess: Guess, *, tols=(1e-3, 1e-6), **kw) -> Shape:
@@ -67,7 +60,7 @@ def solve_staged(model: Model, guess: Guess, *, tols=(1e-3, 1e-6), **kw) -> Shap
         last = i == len(tols) - 1
         shape = solve(model, guess, tol=tol, junction="neck",
                       hamiltonian_tol=None if last else 1.0, **kw)
-        guess = prepared(shape.extras["warm"], shape.extras["warm"].y[R, -1])
+        guess = prepared(shape.extras["warm"])
     return shape
 
 
@@ -103,7 +96,7 @@ def kissing_family(p: float, radii: tuple[float, float], neck_values, *, start_n
             nxt = max(log_a - step, log_target)
             try:
                 neck = float(np.exp(nxt))
-                shape = solve(model, prepared(warm, neck), junction="neck",
+                shape = solve(model, prepared(warm), junction="neck",
                               ensemble=Ensemble("neck", p=p, neck_radius=neck),
                               c0_solver=1.0, tol=tol, max_nodes=20000)
                 # σ − σ_kiss ∝ −a ln a (C.14): a jump to another sheet shows as a

@@ -15,7 +15,7 @@ from scipy.interpolate import interp1d
 
 from dataclasses import replace
 
-from .collocation import Guess, fraction_rate
+from .collocation import Guess
 from .equations import NSTATE, meridional_curvature, parallel_curvature
 
 
@@ -23,11 +23,10 @@ def curvature_density(g: Guess) -> np.ndarray:
     """Nodes needed per unit t at each node of ``g.x`` (per radian of turning)."""
     total = sum(g.lengths)
     density = np.zeros_like(g.x)
-    rate = fraction_rate(g.x, g.stretch)
     for k, length in enumerate(g.lengths):
         y = g.y[k * NSTATE:(k + 1) * NSTATE]
         scale = np.hypot(meridional_curvature(y), parallel_curvature(y)) + 2 * np.pi / total
-        density = np.maximum(density, length * rate * scale)
+        density = np.maximum(density, length * scale)
     return density
 
 
