@@ -58,6 +58,17 @@ class Guess:
     def symmetric(self) -> bool:
         return self.y.shape[0] == NSTATE
 
+    def scaled(self, factor: float) -> "Guess":
+        """The same shape with all lengths multiplied by ``factor`` (units change)."""
+        powers = {PSI: 0, J: -1, GAMMA: -1, R: 1, Z: 1, AREA: 2, VOLUME: 3, MEANCURV: 1,
+                  BENDING: 0, DIFF: -1}
+        y = self.y.copy()
+        for k in range(y.shape[0] // NSTATE):
+            for row, power in powers.items():
+                y[k * NSTATE + row] *= factor**power
+        return Guess(self.x, y, tuple(factor * length for length in self.lengths),
+                     self.sigma_hat / factor**2, self.p / factor**3, self.q / factor)
+
 
 @dataclass(frozen=True)
 class Ensemble:

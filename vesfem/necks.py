@@ -69,17 +69,19 @@ def _c0_units_model() -> Model:
     return Model("sc", v=0.5, c0=1.0)
 
 
-def kissing_family(p: float, radii: tuple[float, float], neck_values, *, start_neck: float = 0.03,
-                   sigma_guess: float | None = None, tol: float = 1e-6,
-                   min_factor: float = 1.02) -> Iterator[Shape]:
+def kissing_family(p: float, radii: tuple[float, float], neck_values, *, sigma_kiss: float = 0.5,
+                   start_neck: float = 0.03, sigma_guess: float | None = None,
+                   tol: float = 1e-6, min_factor: float = 1.02) -> Iterator[Shape]:
     """Necked shapes at fixed p (C0 = 1 units) with prescribed neck radii.
 
     Starts from two spheres of radii ``radii`` (C0 = 1 units) joined by a neck
     of radius ``start_neck`` and follows the branch in ln a through the
     decreasing ``neck_values``, with steps halved (in ln a) on failure and
-    grown by 1.5 on success.  Each shape is yielded when its neck value is
-    reached; stops quietly (as a finished sweep) when a step ratio would drop
-    below ``min_factor``.
+    grown by 1.3 on success.  ``sigma_kiss`` is the σ of the kissing line the
+    family approaches (1/2 or p); a step whose σ moves by more than its
+    distance to that line has jumped to another sheet and is retried smaller.
+    Each shape is yielded when its neck value is reached; the sweep ends
+    early when a step ratio would drop below ``min_factor``.
     """
     model = _c0_units_model()
     r1, r2 = radii
@@ -102,7 +104,7 @@ def kissing_family(p: float, radii: tuple[float, float], neck_values, *, start_n
                 # σ − σ_kiss ∝ −a ln a (C.14): a jump to another sheet shows as a
                 # change of σ larger than the whole distance to the kissing value.
                 new_sigma = shape.extras["warm"].sigma_hat
-                if abs(new_sigma - sigma) > abs(sigma - 1.0) + 1e-3:
+                if abs(new_sigma - sigma) > abs(sigma - 0.5 - sigma_kiss) + 1e-3:
                     raise ConvergenceError("jumped to another branch")
             except ConvergenceError:
                 step /= 2
