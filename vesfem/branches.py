@@ -5,8 +5,10 @@ Guesses (all scaled to R_A = 1):
 * ``sphere``: exact (v = 1 only).
 * ``prolate`` / ``oblate``: spheroids of the requested reduced volume; near
   v = 1 the l = 2 ellipse of (3.39) is a spheroid to first order in Δ^½.
-* ``pear``: a sphere deformed by the l = 2 and l = 3 harmonics (3.35),
-  up/down asymmetric, solved on the full contour.
+* ``pear``: two spheres joined by a fat neck (up/down asymmetric), solved
+  on the full contour with the junction at the neck; it converges directly
+  at (v, c0) = (0.85, 3) and other states are reached by continuation in c0,
+  then v.
 * ``stomatocyte``: an outer sphere with an inner sphere joined by a narrow
   neck, built from its curvature profile, on the full contour.
 
@@ -23,8 +25,9 @@ from scipy.optimize import brentq
 from .collocation import Ensemble, Guess, guess_from_contour, solve
 from .equations import NSTATE
 from .continuation import follow
-from .geometry import (Contour, contour_from_pieces, contour_from_curve, reduced_volume,
-                       spheroid_with_volume, unit_area)
+from .geometry import Contour, contour_from_pieces, integrals, spheroid_with_volume, unit_area
+from .necks import two_sphere_neck_contour
+from .refinement import adapted
 from .models import Model, ParameterError
 from .shape import Shape
 
@@ -32,7 +35,8 @@ BRANCHES = ("prolate", "oblate", "pear", "stomatocyte", "sphere")
 SYMMETRIC = {"prolate": True, "oblate": True, "sphere": True, "pear": False, "stomatocyte": False}
 # Reduced volume from which each guess is known to converge for moderate c0;
 # lower v are reached by continuation in v.
-DIRECT_V = {"prolate": 0.7, "oblate": 0.7, "pear": 0.8, "stomatocyte": 0.5, "sphere": 1.0}
+DIRECT_V = {"prolate": 0.7, "oblate": 0.7, "stomatocyte": 0.5, "sphere": 1.0}
+PEAR_START = (0.85, 3.0)   # (v, c0) where the budded guess converges to a pear
 
 
 def sphere_guess(c0: float, n: int = 40) -> Guess:
@@ -51,18 +55,17 @@ def sphere_guess(c0: float, n: int = 40) -> Guess:
     return Guess(t, y, (np.pi / 2,), sigma_hat, p, q)
 
 
-def pear_contour(v: float, n: int = 401) -> Contour:
-    """A sphere deformed by l = 2 and l = 3 harmonics, R(θ) ∝ 1 + a2 P2 + a3 P3."""
-    th = np.linspace(0.0, np.pi, 2 * n)
-    x = np.cos(th)
-    p2, p3 = 0.5 * (3 * x**2 - 1), 0.5 * (5 * x**3 - 3 * x)
+def budded_contour(v: float, neck_fraction: float = 0.6, n: int = 4001):
+    """Two spheres, R1² + R2² = 1 and R1³ + R2³ ≈ v, joined by a fat toroidal neck.
 
-    def shape(a):
-        rad = 1 + a * p2 + 0.6 * a * p3
-        return contour_from_curve(rad * np.sin(th), rad * np.cos(th), n)
-
-    a = brentq(lambda a: reduced_volume(shape(a)) - v, 1e-4, 0.9)
-    return unit_area(shape(a))
+    The up/down-asymmetric ("pear") guess: the neck of radius
+    ``neck_fraction`` · R2 is the junction of the two segments.  Returns the
+    contour (unit area) and the arclength of the neck.
+    """
+    r2 = brentq(lambda x: (1 - x * x) ** 1.5 + x**3 - v, 1e-4, np.sqrt(0.5))
+    c, waist = two_sphere_neck_contour(np.sqrt(1 - r2 * r2), r2, neck_fraction * r2, n)
+    f = np.sqrt(4 * np.pi / integrals(c)["area"])
+    return c.scaled(f), waist * f
 
 
 def stomatocyte_contour(v: float, opening: float = 0.5, n: int = 2001) -> Contour:
@@ -89,7 +92,8 @@ def initial_guess(branch: str, v: float, c0: float) -> Guess:
         c = spheroid_with_volume(v, prolate=branch == "prolate")
         return guess_from_contour(c, symmetric=True, q=q, n=40)
     if branch == "pear":
-        return guess_from_contour(pear_contour(v), symmetric=False, q=q, n=60)
+        c, waist = budded_contour(v)
+        return adapted(guess_from_contour(c, symmetric=False, q=q, junction_s=waist, n=2000), 40)
     if branch == "stomatocyte":
         return guess_from_contour(stomatocyte_contour(v), symmetric=False, q=q, n=120)
     raise ParameterError(f"branch must be one of {', '.join(BRANCHES)}, got {branch!r}")
@@ -125,6 +129,12 @@ def solve_shape(model: Model, branch: str, **solve_kwargs) -> Shape:
 
 
 def _solve_sc(model: Model, branch: str, solve_kwargs) -> Shape:
+    if branch == "pear":
+        start = Model("sc", v=PEAR_START[0], c0=PEAR_START[1])
+        shape = solve(start, initial_guess("pear", *PEAR_START), branch="pear", junction="neck",
+                      **solve_kwargs)
+        shape = _continue(shape, start, "c0", model.c0, solve_kwargs)
+        return _continue(shape, replace(start, c0=model.c0), "v", model.v, solve_kwargs)
     direct = DIRECT_V[branch]
     v0 = min(model.v, direct) if branch == "stomatocyte" else max(model.v, direct)
     start = replace(model, v=v0)

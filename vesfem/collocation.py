@@ -25,6 +25,7 @@ from scipy.integrate import solve_bvp
 
 from . import equations as eq
 from .equations import NSTATE, PSI, J, GAMMA, R, Z, AREA, VOLUME, MEANCURV, BENDING, DIFF
+from . import geometry
 from .geometry import Contour
 from .models import Model
 from .shape import Shape
@@ -237,11 +238,29 @@ def solve(model: Model, guess: Guess, *, branch: str = "", ensemble: Ensemble = 
         raise ConvergenceError("solve_bvp converged to a non-physical contour (r < 0)")
     warm = Guess(sol.x, y, tuple(lengths), sigma_hat, p, q)
     shape = _to_shape(model, prob, sol, warm, branch)
+    _check_neck(shape)
     htol = 10.0 * tol if hamiltonian_tol is None else hamiltonian_tol
     if shape.hamiltonian_max > htol * max(1.0, abs(shape.sigma), abs(shape.pressure)):
         raise ConvergenceError(
             f"Hamiltonian check failed: max|H| = {shape.hamiltonian_max:.2e} > {htol:.1e}")
     return shape
+
+
+def _check_neck(shape: Shape) -> None:
+    """Refuse shapes whose neck the mesh does not resolve or whose contour crosses itself."""
+    neck = shape.neck_radius
+    if neck is None:
+        return
+    r = shape.r
+    minima = 1 + np.nonzero((r[1:-1] <= r[:-2]) & (r[1:-1] <= r[2:]))[0]
+    i = minima[np.argmin(r[minima])]
+    spacing = max(shape.s[i + 1] - shape.s[i], shape.s[i] - shape.s[i - 1])
+    if spacing > neck:
+        raise ConvergenceError(f"neck radius {neck:.2e} is below what the mesh resolves "
+                               f"(node spacing {spacing:.2e} there)")
+    if geometry.self_intersects(shape.r, shape.z):
+        raise ConvergenceError("the contour intersects itself (an unphysical neck beyond "
+                               "the kissing boundary)")
 
 
 def _to_shape(model: Model, prob: _Problem, sol, warm: Guess, branch: str) -> Shape:
@@ -260,6 +279,7 @@ def _to_shape(model: Model, prob: _Problem, sol, warm: Guess, branch: str) -> Sh
     zc = north[Z, -1] + south[Z, -1]
     s = np.concatenate([ln * x, ln + ls - ls * x[::-1][1:]]) * scale
     r = np.concatenate([north[R], south[R, ::-1][1:]]) * scale
+    r[0] = r[-1] = 0.0   # the poles (the collocated values are round-off away from 0)
     z = np.concatenate([north[Z], (zc - south[Z])[::-1][1:]]) * scale
     psi = np.concatenate([north[PSI], (np.pi - south[PSI])[::-1][1:]])
     cm = np.concatenate([eq.meridional_curvature(north),

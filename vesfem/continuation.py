@@ -31,13 +31,14 @@ def secant_guess(prev: Guess, last: Guess, ratio: float) -> Guess:
 
 
 def follow(start: Shape, model: Model, parameter: str, values: Iterable[float], *,
-           min_step: float = 1e-4, on_failure: str = "stop",
+           min_step: float = 1e-4, max_halvings: int = 6, on_failure: str = "stop",
            solve_kwargs: dict | None = None) -> Iterator[Shape]:
     """Yield shapes along ``values`` of ``parameter`` starting from ``start``.
 
     Intermediate steps are inserted automatically when a step fails to
-    converge; if even ``min_step`` fails, iteration stops (``on_failure="stop"``)
-    or raises ConvergenceError (``"raise"``).  Shapes already yielded are kept
+    converge; after ``max_halvings`` failures in a row, or below ``min_step``,
+    iteration stops (``on_failure="stop"``) or raises ConvergenceError
+    (``"raise"``): the end of a branch (a fold) is found quickly.  Shapes already yielded are kept
     by the caller, so an interrupted sweep loses nothing computed.
     """
     # A failing step should fail fast: cap the mesh at a few times the start's.
@@ -48,12 +49,14 @@ def follow(start: Shape, model: Model, parameter: str, values: Iterable[float], 
     current = history[0][0]
     for target in values:
         step = target - current
+        failures = 0
         while abs(target - current) > 1e-15:
             nxt = current + step if abs(step) < abs(target - current) else target
             shape = _try_step(history, model, parameter, nxt, kw)
             if shape is None:
                 step /= 2.0
-                if abs(step) < min_step:
+                failures += 1
+                if abs(step) < min_step or failures > max_halvings:
                     if on_failure == "raise":
                         raise ConvergenceError(
                             f"continuation in {parameter} stalled at {current:.6g} "
@@ -61,7 +64,7 @@ def follow(start: Shape, model: Model, parameter: str, values: Iterable[float], 
                     return
                 continue
             history = history[-1:] + [(nxt, shape.extras["warm"])]
-            current = nxt
+            current, failures = nxt, 0
             if nxt == target:
                 yield shape
             step = min(abs(step) * 1.5, abs(target - current) or abs(step)) * np.sign(step)

@@ -125,3 +125,23 @@ def _spheroid_reduced_volume(k: float) -> float:
         area = 2 * np.pi * (1 + k**2 * np.arctanh(e) / e)
     ra = np.sqrt(area / (4 * np.pi))
     return k / ra**3
+
+
+def self_intersects(r, z, chunk: int = 512) -> bool:
+    """Whether the meridian polyline (r, z) crosses itself (non-adjacent segments)."""
+    p0 = np.stack([r[:-1], z[:-1]], axis=1)
+    d = np.stack([np.diff(r), np.diff(z)], axis=1)
+    n = len(d)
+    for start in range(0, n, chunk):
+        a0, da = p0[start:start + chunk, None, :], d[start:start + chunk, None, :]
+        rel = p0[None, :, :] - a0
+        denom = da[..., 0] * d[None, :, 1] - da[..., 1] * d[None, :, 0]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = (rel[..., 0] * d[None, :, 1] - rel[..., 1] * d[None, :, 0]) / denom
+            u = (rel[..., 0] * da[..., 1] - rel[..., 1] * da[..., 0]) / denom
+        i = np.arange(start, min(start + chunk, n))[:, None]
+        j = np.arange(n)[None, :]
+        hit = (np.abs(i - j) > 1) & (t > 0) & (t < 1) & (u > 0) & (u < 1) & (denom != 0)
+        if np.any(hit):
+            return True
+    return False

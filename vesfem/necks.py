@@ -114,3 +114,4 @@ def kissing_family(p: float, radii: tuple[float, float], neck_values, *, sigma_k
             warm, sigma = shape.extras["warm"], new_sigma
             log_a, step = nxt, min(step * 1.3, np.log(3.0))
         yield shape
+
