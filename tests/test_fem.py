@@ -273,3 +273,126 @@ def test_fem_agrees_with_collocation(branch, v, c0):
     from vesfem.models import Model
 
     _agree(solve_shape(Model("sc", v=v, c0=c0), branch))
+
+
+# ---------------------------------------------------------------------------
+# fem_report / stability_report (the CLI's --check-fem / --stability), graded meshes
+# ---------------------------------------------------------------------------
+from vesfem.fem import (default_elements, fem_report, shape_points,  # noqa: E402
+                        stability_report)
+
+REPORT_KEYS = {"fem_energy", "fem_sigma", "fem_pressure", "fem_energy_difference",
+               "fem_sigma_difference", "fem_pressure_difference", "fem_elements"}
+
+
+def _check_report(col, rep):
+    assert REPORT_KEYS <= set(rep)
+    assert rep["fem_energy_difference"] == pytest.approx(
+        (rep["fem_energy"] - col.energy) / max(abs(col.energy), 1.0), abs=1e-15)
+    assert rep["fem_sigma_difference"] == pytest.approx(rep["fem_sigma"] - col.sigma, abs=1e-14)
+    assert abs(rep["fem_energy_difference"]) < 1e-6            # issue 5
+    assert abs(rep["fem_sigma_difference"]) < 1e-4
+    assert abs(rep["fem_pressure_difference"]) < 1e-4
+    assert rep["fem_residual"] < 1e-9
+
+
+@pytest.mark.parametrize("branch,v,c0", [("prolate", 0.95, 0.0), ("prolate", 0.6, 0.0),
+                                         ("prolate", 0.85, 1.0), ("oblate", 0.6, 0.0),
+                                         ("oblate", 0.7, -1.0)])
+def test_fem_report_default_mesh(branch, v, c0):
+    from vesfem.branches import solve_shape
+    from vesfem.models import Model
+
+    col = solve_shape(Model("sc", v=v, c0=c0), branch)
+    rep = fem_report(col)
+    _check_report(col, rep)
+    assert rep["fem_elements"] == default_elements(col)
+
+
+def test_fem_report_pear():
+    """An up/down-asymmetric full-contour shape (the pear branch of the SC model)."""
+    from vesfem.stability import asymmetry, pear_seed
+
+    col = pear_seed(0.9, 6.5)
+    assert not col.symmetric and abs(asymmetry(col)) > 1e-3
+    _check_report(col, fem_report(col))
+
+
+def test_graded_mesh_stomatocyte_neck():
+    """Stomatocyte: an inner sphere hanging from a narrow neck.  The graded mesh
+    concentrates elements there; the FEM energy converges with order ≈ 4 on it
+    (P2 ψ, DG-P1 γ: stationary value of the Lagrangian), uniform meshes converge
+    far more slowly at these sizes."""
+    from vesfem.branches import solve_shape
+    from vesfem.models import Model
+
+    col = solve_shape(Model("sc", v=0.5), "stomatocyte")
+    a = col.neck_radius
+    assert a is not None and a < 0.1
+    _check_report(col, fem_report(col))
+    pts = shape_points(col, 64)
+    h = np.diff(pts) * col.length
+    tn = col.s[1:-1][np.argmin(np.where(col.r[1:-1] == a, 0, 1))] / col.length
+    i = min(np.searchsorted(pts, tn), len(h)) - 1
+    assert h[i] < 0.5 * np.median(h)            # smaller elements at the neck
+    graded, uniform = [], []
+    for n in (64, 128, 256):
+        graded.append(fem_report(col, n)["fem_energy"])
+        uniform.append(fem_report(col, n, curvature_fraction=0.0)["fem_energy"])
+    orders = _order(graded + [col.energy])[:2]
+    assert np.all(orders > 3.0), orders
+    assert abs(graded[-1] - col.energy) < abs(uniform[-1] - col.energy) / 4
+
+
+def _necked_shape(neck_c0=1e-2):
+    """A necked SC shape near the σ = 1/2 kissing boundary: the fixed-p family of
+    vesfem.necks (p = 0.3 in C0 = 1 units, the family of tests/test_necks.py)
+    at neck radius ``neck_c0`` (C0 = 1 units); returned in R_A = 1 units."""
+    from vesfem.analytic import sphere_radii
+    from vesfem.necks import kissing_family
+
+    p = 0.3
+    return list(kissing_family(p, sphere_radii(0.6, p), [neck_c0]))[-1]
+
+
+def test_fem_report_necked_shape():
+    """A narrow neck (a of order 1e-3 R_A): the default mesh adds elements for
+    the neck (default_elements) and still agrees with collocation to 1e-6 in E
+    and 1e-4 in σ, p."""
+    col = _necked_shape()
+    a = col.neck_radius
+    assert a is not None and a < 3e-3
+    rep = fem_report(col)
+    assert rep["fem_elements"] == default_elements(col) > 128 + 64 * 5   # > 5 halvings below 0.1
+    _check_report(col, rep)
+
+
+def test_fem_report_raises_on_newton_failure(prolate08):
+    with pytest.raises(FEMConvergenceError):
+        fem_report(prolate08, maxiter=1, tol=1e-30)
+
+
+def test_stability_report_fields(prolate08):
+    rep = stability_report(prolate08, n_modes=4)
+    lam = rep["stability_eigenvalues"]
+    assert len(lam) == 4 and lam == sorted(lam)
+    assert rep["stable"] == (lam[0] > 0)
+    assert rep["stability_index"] == sum(l < 0 for l in lam)
+    assert set(rep["stability_parities"]) <= {-1, 1}
+    anti = [l for l, p in zip(lam, rep["stability_parities"]) if p == -1]
+    assert rep["stability_lowest_antisymmetric"] == anti[0]
+    # the same numbers on a finer mesh (the eigenvalues are converged)
+    fine = stability_report(prolate08, n_modes=4, n_elements=2 * default_elements(prolate08))
+    assert np.allclose(fine["stability_eigenvalues"], lam, rtol=1e-5)
+
+
+def test_stability_report_sphere_matches_C2():
+    """The sphere (v = 1, σ free): lowest eigenvalue C_2^(2)(σ, p; 1) of (3.37)."""
+    from vesfem.branches import solve_shape
+    from vesfem.models import Model
+
+    col = solve_shape(Model("sc", v=1.0, c0=0.0), "sphere")
+    rep = stability_report(col, n_modes=3)
+    expected = sorted(float(sphere_spectrum(l, col.sigma, col.pressure)) for l in (2, 3, 4))
+    assert np.allclose(rep["stability_eigenvalues"], expected, rtol=1e-4)
+    assert rep["stable"] == (expected[0] > 0)

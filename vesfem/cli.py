@@ -1,101 +1,760 @@
 """The ``vesfem`` command line (typer).
 
-Examples::
+Commands (``vesfem COMMAND --help`` shows each one's flags and examples)::
 
-    vesfem solve --model sc --v 0.8 --c0 0 --branch prolate --json
-    vesfem solve --model sc --volume 272 --excess-area 0.05 --branch prolate --json
-    vesfem branch --model sc --branch oblate --v-from 0.95 --v-to 0.55 --step 0.01 --output oblate.jsonl
+    vesfem solve   --model sc --v 0.8 --c0 0 --branch prolate --json
+    vesfem solve   --model sc --volume 272 --excess-area 0.05 --branch prolate --json
+    vesfem solve   --model sc --v 0.8 --c0 0 --branch prolate --check-fem --stability --json
+    vesfem solve   --model sc --v 0.8 --c0 0 --branch prolate --picture prolate.png
+    vesfem render  --model sc --v 0.8 --c0 0 --branch prolate --output shape.png --field mean_curvature
+    vesfem export  --model sc --v 0.8 --c0 0 --branch prolate --output shape.vtu   # .xdmf .ply .stl .obj
+    vesfem export  --model sc --v 0.8 --c0 0 --branch prolate --output mesh.vtu --contour
+    vesfem solve   --seed mesh.vtu --json           # a contour file seeds the solve
+    vesfem gallery --shape prolate:0.8 --shape oblate:0.8 --shape stomatocyte:0.5 --output gallery.png
+    vesfem branch  --model sc --branch oblate --v-from 0.95 --v-to 0.55 --step 0.01 --output oblate.jsonl
+
+``solve``, ``render`` and ``export`` share one set of shape options (model,
+branch, state point, tolerance, seed), defined once in :data:`SOLVE_OPTIONS`.
+Units follow ``../shared/docs/CONVENTIONS.md``: energies in κ, lengths R_A = 1
+(``--v``, ``--c0``), or C0 = 1 for ``--volume``/``--excess-area`` (chapter 3).
 
 Exit status: 0 for a converged shape that passed its residual and Hamiltonian
-checks, 1 when the solve did not converge (nothing is printed on stdout),
-2 for bad input (a one-line message naming the parameter and its range).
+checks (and whatever the command asked of it), 1 when the solve did not
+converge, a requested check (FEM, stability) failed or is not available, or
+the machine cannot render (no OpenGL) -- nothing is printed on stdout then --
+and 2 for bad input (a one-line message on stderr naming the parameter and
+its range).  Progress bars go to stderr, and only when both stdout and stderr
+are terminals: piped output carries no bars and no colour.
 """
 from __future__ import annotations
 
+import contextlib
+import functools
+import io
+import inspect
 import json
 import math
+import os
 import sys
+import warnings
+from dataclasses import dataclass
 from enum import Enum
 from pathlib import Path
-from typing import Optional
+from typing import Annotated, Any, List, Optional
 
 import numpy as np
 import typer
+from typer.core import TyperGroup
 
-from .branches import BRANCHES, solve_shape
+try:  # typer >= 0.2x vendors click; its exceptions are the ones raised
+    from typer._click import exceptions as _cx
+except ImportError:  # pragma: no cover - older typer on top of click
+    from click import exceptions as _cx
+
+from .branches import BRANCHES, SYMMETRIC, solve_shape
 from .collocation import DEFAULT_TOL, ConvergenceError
+from .mesh import DEFAULT_MAX_ANGLE
 from .models import Model, ParameterError, from_chapter3
 
-app = typer.Typer(add_completion=False, no_args_is_help=True,
-                  help="Equilibrium shapes of fluid lipid-bilayer vesicles (SC, ΔA, ADE).")
+__all__ = ["app", "main", "SolveRequest", "SOLVE_OPTIONS"]
+
+_MAX_ANGLE = DEFAULT_MAX_ANGLE
+SURFACE_FIELDS = ("mean_curvature", "c_meridional", "c_parallel", "bending_energy_density")
+IMAGE_FORMATS = (".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff")
 
 ModelName = Enum("ModelName", {m: m for m in ("sc", "da", "ade")}, type=str)
 BranchName = Enum("BranchName", {b: b for b in BRANCHES}, type=str)
+FieldName = Enum("FieldName", {f: f for f in SURFACE_FIELDS}, type=str)
+
+
+# --------------------------------------------------------------------------
+# errors, one line each; usage errors of click become one line too
+# --------------------------------------------------------------------------
+_NoArgs = getattr(_cx, "NoArgsIsHelpError", ())
+
+
+class _Group(TyperGroup):
+    """Typer's group with click's usage errors printed as a single line (exit 2)."""
+
+    def main(self, args=None, prog_name=None, complete_var=None, standalone_mode=True, **extra):
+        if not standalone_mode:
+            return super().main(args, prog_name, complete_var, standalone_mode=False, **extra)
+        try:
+            rv = super().main(args, prog_name, complete_var, standalone_mode=False, **extra)
+        except _NoArgs as e:  # the help text (rich prints it while building the error)
+            text = e.format_message()
+            if text.strip():
+                typer.echo(text)
+            sys.exit(0)
+        except _cx.UsageError as e:
+            where = e.ctx.command_path if getattr(e, "ctx", None) is not None else "vesfem"
+            msg = " ".join(e.format_message().split())
+            typer.echo(f"vesfem: {msg} (see '{where} --help')", err=True)
+            sys.exit(2)
+        except _cx.ClickException as e:
+            typer.echo(f"vesfem: {' '.join(e.format_message().split())}", err=True)
+            sys.exit(e.exit_code)
+        except typer.Abort:
+            typer.echo("vesfem: aborted", err=True)
+            sys.exit(1)
+        sys.exit(rv if isinstance(rv, int) else 0)
+
+
+app = typer.Typer(
+    cls=_Group, add_completion=False, no_args_is_help=True, pretty_exceptions_show_locals=False,
+    help="Equilibrium shapes of fluid lipid-bilayer vesicles (SC, ΔA, ADE): solve, render, "
+         "export, gallery, branch.  Energies in κ, lengths in R_A (CONVENTIONS.md).",
+    epilog="Exit status: 0 converged, 1 not converged / check failed / cannot render, "
+           "2 bad input.  See 'vesfem COMMAND --help' for examples.")
+
+
+class _Failure(Exception):
+    """Raised inside a command; turned into one stderr line and an exit code."""
+
+    def __init__(self, code: int, message: str):
+        super().__init__(message)
+        self.code = code
 
 
 def _fail(code: int, message: str):
-    typer.echo(f"vesfem: {message}", err=True)
+    typer.echo(f"vesfem: {' '.join(str(message).split())}", err=True)
     raise typer.Exit(code)
 
 
-def _build_model(model, v, c0, volume, excess_area, m, delta_a, m0, alpha) -> Model:
-    if (volume is None) != (excess_area is None):
-        raise ParameterError("--volume and --excess-area go together (C0 = 1 units of chapter 3)")
-    if volume is not None:
-        if v is not None or c0 is not None:
-            raise ParameterError("give either --v/--c0 (R_A = 1 units) or --volume/--excess-area, not both")
-        v, c0 = from_chapter3(volume, excess_area)
-    if v is None:
-        raise ParameterError("--v (reduced volume, 0 < v <= 1) or --volume/--excess-area is required")
-    if delta_a is not None:
-        if m is not None:
-            raise ParameterError("give either --m or --delta-a, not both")
-        if not math.isfinite(delta_a):
-            raise ParameterError(f"delta-a must be finite, got {delta_a}")
-        m = 4 * math.pi * delta_a
-    return Model(model.value, v=v, c0=0.0 if c0 is None else c0, m=m, m0=m0, alpha=alpha)
+def _guarded(func):
+    """Map the library's exceptions to the documented exit codes."""
+    @functools.wraps(func)
+    def wrapper(*args, **kwargs):
+        try:
+            return func(*args, **kwargs)
+        except _Failure as e:
+            _fail(e.code, str(e))
+        except ParameterError as e:
+            _fail(2, str(e))
+        except ConvergenceError as e:
+            _fail(1, f"not converged, no shape returned: {e}")
+    return wrapper
 
 
-@app.command(epilog="Example: vesfem solve --model sc --v 0.8 --c0 0 --branch prolate --json")
-def solve(
-    model: ModelName = typer.Option(ModelName.sc, help="sc (spontaneous curvature), da (ΔA), ade"),
-    branch: BranchName = typer.Option(BranchName.prolate, help="shape branch"),
-    v: Optional[float] = typer.Option(None, help="reduced volume v, 0 < v <= 1 (R_A = 1 units)"),
-    c0: Optional[float] = typer.Option(None, help="reduced spontaneous curvature c0 = C0 R_A"),
-    volume: Optional[float] = typer.Option(None, help="volume V in C0 = 1 units (chapter 3)"),
-    excess_area: Optional[float] = typer.Option(None, help="excess area Δ >= 0 (chapter 3)"),
-    m: Optional[float] = typer.Option(None, help="ΔA: reduced area difference m = M/R_A"),
-    delta_a: Optional[float] = typer.Option(None, help="ΔA: Δa = m/4π"),
-    m0: Optional[float] = typer.Option(None, help="ADE: relaxed area difference m0"),
-    alpha: Optional[float] = typer.Option(None, help="ADE: α = κ̄/κ > 0"),
-    tol: float = typer.Option(DEFAULT_TOL, help="collocation tolerance (solve_bvp tol)"),
-    as_json: bool = typer.Option(False, "--json", help="print one JSON object"),
-    picture: Optional[Path] = typer.Option(None, help="write a PNG of the contour"),
-):
-    """Solve one shape and print its energy, multipliers and diagnostics."""
+# --------------------------------------------------------------------------
+# progress (tqdm on stderr, only when attached to a terminal)
+# --------------------------------------------------------------------------
+def interactive() -> bool:
+    """Progress bars only when both stdout and stderr are terminals."""
     try:
-        mod = _build_model(model, v, c0, volume, excess_area, m, delta_a, m0, alpha)
-        if not (math.isfinite(tol) and 0 < tol < 1e-2):
-            raise ParameterError(f"tol must lie in (0, 1e-2), got {tol}")
-        shape = solve_shape(mod, branch.value, tol=tol)
-    except ParameterError as e:
-        _fail(2, str(e))
-    except ConvergenceError as e:
-        _fail(1, f"not converged, no shape returned: {e}")
-    summary = shape.summary()
-    if picture is not None:
-        from .render import plot_contour
+        return sys.stdout.isatty() and sys.stderr.isatty()
+    except (AttributeError, ValueError):
+        return False
 
-        plot_contour([shape], picture)
-        summary["picture"] = str(picture)
+
+class _Steps:
+    """A stage bar: ``with _Steps("render", 3) as st: st.step("solve"); ...``."""
+
+    def __init__(self, desc: str, total: int):
+        from tqdm import tqdm
+
+        self.bar = tqdm(total=total, desc=desc, disable=not interactive(), leave=False,
+                        file=sys.stderr,
+                        bar_format="{desc}: {n_fmt}/{total_fmt}{postfix} [{elapsed}]")
+        self._open = False
+
+    def step(self, label: str):
+        if self._open:
+            self.bar.update()
+        self.bar.set_postfix_str(label)
+        self._open = True
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        if self._open:
+            self.bar.update()
+        self.bar.close()
+        return False
+
+
+# --------------------------------------------------------------------------
+# the shared shape options
+# --------------------------------------------------------------------------
+_PANEL = "Shape (shared by solve, render, export)"
+
+
+def _opt(help_: str, *decls):
+    return typer.Option(*decls, help=help_, rich_help_panel=_PANEL)
+
+
+_KW = inspect.Parameter.KEYWORD_ONLY
+SOLVE_OPTIONS = [
+    inspect.Parameter("model", _KW, default=ModelName.sc, annotation=Annotated[
+        ModelName, _opt("sc (spontaneous curvature), da (ΔA, bilayer couple), ade")]),
+    inspect.Parameter("branch", _KW, default=BranchName.prolate, annotation=Annotated[
+        BranchName, _opt("shape branch")]),
+    inspect.Parameter("v", _KW, default=None, annotation=Annotated[
+        Optional[float], _opt("reduced volume v, 0 < v <= 1 (R_A = 1 units)")]),
+    inspect.Parameter("c0", _KW, default=None, annotation=Annotated[
+        Optional[float], _opt("reduced spontaneous curvature c0 = C0 R_A (default 0)")]),
+    inspect.Parameter("volume", _KW, default=None, annotation=Annotated[
+        Optional[float], _opt("volume V > 0 in C0 = 1 units (chapter 3); with --excess-area")]),
+    inspect.Parameter("excess_area", _KW, default=None, annotation=Annotated[
+        Optional[float], _opt("excess area Δ >= 0, A = 4πR_V²(1 + Δ) (chapter 3); with --volume")]),
+    inspect.Parameter("m", _KW, default=None, annotation=Annotated[
+        Optional[float], _opt("ΔA: reduced area difference m = M/R_A")]),
+    inspect.Parameter("delta_a", _KW, default=None, annotation=Annotated[
+        Optional[float], _opt("ΔA: Δa = m/4π (1 for a sphere)")]),
+    inspect.Parameter("m0", _KW, default=None, annotation=Annotated[
+        Optional[float], _opt("ADE: relaxed area difference m0")]),
+    inspect.Parameter("alpha", _KW, default=None, annotation=Annotated[
+        Optional[float], _opt("ADE: α = κ̄/κ > 0")]),
+    inspect.Parameter("tol", _KW, default=DEFAULT_TOL, annotation=Annotated[
+        float, _opt("collocation tolerance (solve_bvp tol), in (0, 1e-2)")]),
+    inspect.Parameter("seed", _KW, default=None, annotation=Annotated[
+        Optional[Path], _opt("a contour file (vesfem export --contour) that seeds the solve; "
+                             "v and c0 default to the file's")]),
+]
+_SOLVE_NAMES = tuple(p.name for p in SOLVE_OPTIONS)
+
+
+@dataclass(frozen=True)
+class SolveRequest:
+    """The shared shape options of a command, before validation."""
+
+    model: Any = "sc"
+    branch: Any = "prolate"
+    v: float | None = None
+    c0: float | None = None
+    volume: float | None = None
+    excess_area: float | None = None
+    m: float | None = None
+    delta_a: float | None = None
+    m0: float | None = None
+    alpha: float | None = None
+    tol: float = DEFAULT_TOL
+    seed: Path | None = None
+
+    @property
+    def model_name(self) -> str:
+        return getattr(self.model, "value", self.model)
+
+    @property
+    def branch_name(self) -> str:
+        return getattr(self.branch, "value", self.branch)
+
+    def seed_contour(self):
+        if self.seed is None:
+            return None
+        from .mesh import read_contour
+
+        chatter = io.StringIO()   # meshio prints to stdout/stderr when it fails
+        try:
+            with contextlib.redirect_stdout(chatter), contextlib.redirect_stderr(chatter):
+                return read_contour(self.seed)
+        except (OSError, ValueError) as e:
+            said = " ".join(chatter.getvalue().split())
+            raise ParameterError(f"seed: {e}" + (f" ({said})" if said else "")) from None
+
+    def build_model(self, seed=None) -> Model:
+        """Validate the options into a :class:`Model`; ParameterError names the culprit."""
+        name = self.model_name
+        v, c0, m = self.v, self.c0, self.m
+        if self.branch_name not in BRANCHES:
+            raise ParameterError(f"branch must be one of {', '.join(BRANCHES)}, got {self.branch_name!r}")
+        if (self.volume is None) != (self.excess_area is None):
+            raise ParameterError("--volume and --excess-area go together (C0 = 1 units of chapter 3)")
+        if self.volume is not None:
+            if v is not None or c0 is not None:
+                raise ParameterError("give either --v/--c0 (R_A = 1 units) or --volume/--excess-area, not both")
+            v, c0 = from_chapter3(self.volume, self.excess_area)
+        if seed is not None and self.volume is None:
+            if v is None and "v" in seed.scalars:
+                v = min(float(seed.scalars["v"]), 1.0)
+            if c0 is None and "c0" in seed.scalars and name != "da":
+                c0 = float(seed.scalars["c0"])
+        if v is None:
+            raise ParameterError("--v (reduced volume, 0 < v <= 1) or --volume/--excess-area is required")
+        if name != "da" and (m is not None or self.delta_a is not None):
+            raise ParameterError("--m / --delta-a belong to the ΔA model (--model da)")
+        if name != "ade" and (self.m0 is not None or self.alpha is not None):
+            raise ParameterError("--m0 / --alpha belong to the ADE model (--model ade)")
+        if self.delta_a is not None:
+            if m is not None:
+                raise ParameterError("give either --m or --delta-a, not both")
+            if not math.isfinite(self.delta_a):
+                raise ParameterError(f"delta-a must be finite, got {self.delta_a}")
+            m = 4 * math.pi * self.delta_a
+        if not (math.isfinite(self.tol) and 0 < self.tol < 1e-2):
+            raise ParameterError(f"tol must lie in (0, 1e-2), got {self.tol}")
+        return Model(name, v=v, c0=0.0 if c0 is None else c0, m=m, m0=self.m0, alpha=self.alpha)
+
+    def solve(self):
+        """Validate and solve; returns the Shape (ParameterError / ConvergenceError on failure).
+
+        Floating-point warnings of failed intermediate attempts (continuation
+        retries) are silenced: the outcome is the converged shape or an error.
+        """
+        seed = self.seed_contour()
+        model = self.build_model(seed)
+        with warnings.catch_warnings(), np.errstate(all="ignore"):
+            warnings.simplefilter("ignore", RuntimeWarning)
+            if seed is not None:
+                return _solve_from_seed(model, self.branch_name, seed, self.tol)
+            try:
+                return solve_shape(model, self.branch_name, tol=self.tol)
+            except (ValueError, FloatingPointError, ArithmeticError) as e:
+                if isinstance(e, ParameterError):
+                    raise
+                raise ConvergenceError(f"{type(e).__name__}: {e}") from None
+
+
+def _seed_is_symmetric(c) -> bool:
+    s, psi = np.asarray(c.s, float), np.asarray(c.psi, float)
+    mirrored = np.interp(s, s[-1] - s[::-1], np.pi - psi[::-1])
+    return bool(np.max(np.abs(psi - mirrored)) < 1e-6)
+
+
+def _solve_from_seed(model: Model, branch: str, seed, tol: float):
+    """Solve from a contour read back by :func:`vesfem.mesh.read_contour`.
+
+    The contour becomes a :class:`vesfem.geometry.Contour` (rescaled to A = 4π)
+    and a :class:`vesfem.collocation.Guess` (``guess_from_contour``; half a
+    contour for up/down-symmetric branches whose seed is symmetric).
+    """
+    from .collocation import guess_from_contour, solve
+    from .geometry import Contour, unit_area
+
+    if branch == "sphere":
+        raise ParameterError("seed: the sphere branch needs no seed (it is solved exactly)")
+    r = np.array(seed.r, float)
+    r[0] = r[-1] = 0.0   # poles exactly on the axis (C_p = sin ψ / r is used off the poles)
+    c = unit_area(Contour(np.asarray(seed.s, float), r, np.asarray(seed.z, float),
+                          np.asarray(seed.psi, float), np.asarray(seed.c_meridional, float)))
+    symmetric = SYMMETRIC.get(branch, False) and _seed_is_symmetric(c)
+    n = int(np.clip(len(c.s) // (2 if symmetric else 1), 60, 400))
+    try:
+        guess = guess_from_contour(c, symmetric=symmetric, q=model.q_fixed, n=n)
+        return solve(model, guess, branch=branch, tol=tol)
+    except (ValueError, FloatingPointError, np.linalg.LinAlgError) as e:
+        raise ConvergenceError(f"seeded solve failed: {type(e).__name__}: {e}") from None
+
+
+def solve_options(func):
+    """Decorator: prepend the shared shape options and hand the command a ``req``."""
+    sig = inspect.signature(func, eval_str=True)
+    own = [p.replace(kind=_KW) for name, p in sig.parameters.items() if name != "req"]
+
+    @functools.wraps(func)
+    def wrapper(**kwargs):
+        shared = {name: kwargs.pop(name) for name in _SOLVE_NAMES}
+        return func(req=SolveRequest(**shared), **kwargs)
+
+    wrapper.__signature__ = sig.replace(parameters=[*SOLVE_OPTIONS, *own])
+    wrapper.__annotations__ = {}
+    del wrapper.__wrapped__
+    return wrapper
+
+
+# --------------------------------------------------------------------------
+# helpers
+# --------------------------------------------------------------------------
+def _plain(x):
+    """JSON-safe plain values (numpy scalars/arrays, dataclasses, nan → None)."""
+    from dataclasses import asdict, is_dataclass
+
+    if is_dataclass(x) and not isinstance(x, type):
+        x = asdict(x)
+    if isinstance(x, dict):
+        return {str(k): _plain(v) for k, v in x.items() if not str(k).startswith("_")}
+    if isinstance(x, (list, tuple)):
+        return [_plain(v) for v in x]
+    if isinstance(x, np.ndarray):
+        return [_plain(v) for v in x.tolist()]
+    if isinstance(x, (bool, np.bool_)):
+        return bool(x)
+    if isinstance(x, (int, np.integer)):
+        return int(x)
+    if isinstance(x, (float, np.floating)):
+        return float(x) if math.isfinite(x) else None
+    if x is None or isinstance(x, str):
+        return x
+    return str(x)
+
+
+def _emit(summary: dict, as_json: bool):
     if as_json:
-        typer.echo(json.dumps(summary))
+        typer.echo(json.dumps(_plain(summary)))
     else:
         for key, value in summary.items():
-            typer.echo(f"{key:>24}: {value}")
+            if isinstance(value, float):
+                value = f"{value:.10g}"
+            typer.echo(f"{key:>26}: {value}")
 
 
-@app.command(epilog="Example: vesfem branch --branch prolate --v-from 0.99 --v-to 0.6 --step 0.01")
+def _check_output(path: Path, allowed, what: str, option: str = "--output") -> Path:
+    ext = path.suffix.lower()
+    if ext not in allowed:
+        raise ParameterError(f"{option} {what} must end in one of {', '.join(allowed)}, got {str(path)!r}")
+    if path.exists() and path.is_dir():
+        raise ParameterError(f"{option} {str(path)!r} is a directory")
+    return path
+
+
+def _prepare(path: Path) -> Path:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    return path
+
+
+def _gl_or_fail():
+    from .render import check_gl
+
+    try:
+        check_gl()
+    except RuntimeError as e:
+        raise _Failure(1, f"cannot render: {str(e).splitlines()[0]}") from None
+
+
+def _fem_function(name: str, flag: str):
+    """``vesfem.fem.<name>`` (fem_report / stability_report), or exit 1 saying it is missing."""
+    try:
+        from . import fem
+    except ImportError as e:
+        raise _Failure(1, f"{flag} needs vesfem.fem, which does not import: {e}") from None
+    fn = getattr(fem, name, None)
+    if fn is None:
+        raise _Failure(1, f"{flag} needs vesfem.fem.{name}, which this vesfem lacks")
+    return fn
+
+
+def _run_report(fn, shape, what: str) -> dict:
+    """Call a fem report on the shape and return plain JSON fields (fem_energy, …)."""
+    try:
+        with warnings.catch_warnings(), np.errstate(all="ignore"):
+            warnings.simplefilter("ignore", RuntimeWarning)
+            rep = fn(shape)
+    except Exception as e:  # noqa: BLE001 - any failure of the check is reported, exit 1
+        raise _Failure(1, f"{what} failed: {type(e).__name__}: {e}") from None
+    rep = _plain(rep)
+    if not isinstance(rep, dict):
+        raise _Failure(1, f"{what} returned {type(rep).__name__}, not a mapping of JSON fields")
+    return rep
+
+
+def _picture(shape, path: Path) -> str:
+    """PNG of the revolved surface when OpenGL works, else the matplotlib r–z contour."""
+    from .render import check_gl, plot_contour, render_shape
+
+    try:
+        check_gl()
+    except RuntimeError as e:
+        first = str(e).splitlines()[0]
+        typer.echo(f"vesfem: no OpenGL rendering ({first}); drawing the contour with matplotlib",
+                   err=True)
+        plot_contour([shape], path)
+        return "contour"
+    try:
+        render_shape(shape, path)
+    except ValueError as e:   # a contour that cannot be revolved into one closed surface
+        typer.echo(f"vesfem: cannot revolve the contour ({e}); drawing it with matplotlib", err=True)
+        plot_contour([shape], path)
+        return "contour"
+    return "surface"
+
+
+# --------------------------------------------------------------------------
+# commands
+# --------------------------------------------------------------------------
+def _epilog(text: str) -> str:
+    """Help epilog: paragraphs split by blank lines, each rewrapped by the help formatter."""
+    paras = [" ".join(p.split()) for p in text.strip().split("\n\n")]
+    return "\n\n".join(p for p in paras if p)
+
+
+_SOLVE_EPILOG = """Examples:
+
+vesfem solve --model sc --v 0.8 --c0 0 --branch prolate --json
+
+vesfem solve --model sc --volume 272 --excess-area 0.05 --branch prolate --json   (C0 = 1 units)
+
+vesfem solve --model da --v 0.85 --delta-a 1.0848 --branch prolate --json
+
+vesfem solve --model ade --v 0.9 --c0 0 --m0 13.5 --alpha 1.4 --branch prolate --json
+
+vesfem solve --model sc --v 0.8 --c0 0 --branch prolate --check-fem --stability --json
+
+vesfem solve --model sc --v 0.8 --c0 0 --branch prolate --picture prolate.png
+
+vesfem solve --seed mesh.vtu --branch prolate --json   (mesh.vtu from 'vesfem export --contour')
+
+JSON keys: model, branch, v, c0, energy (κ), energy_over_8pi, reduced_area_difference,
+sigma, pressure (R_A = 1), sigma_c0, pressure_c0 (C0 = 1, null for c0 = 0), area, volume,
+neck_radius, nodes, residual, hamiltonian_max, converged; --check-fem adds fem_energy,
+fem_sigma, fem_pressure and their differences; --stability adds stability_eigenvalues,
+stable; --picture adds picture, picture_kind.  Exit 0 converged, 1 not converged or a
+check failed, 2 bad input."""
+
+
+@app.command(epilog=_epilog(_SOLVE_EPILOG))
+@_guarded
+@solve_options
+def solve(
+    req: SolveRequest,
+    as_json: bool = typer.Option(False, "--json", help="print one JSON object"),
+    picture: Optional[Path] = typer.Option(
+        None, help="write a PNG: the revolved surface (pyvista) when OpenGL works, else the r–z contour"),
+    check_fem: bool = typer.Option(
+        False, "--check-fem", help="cross-check with the scikit-fem weak form (fem.fem_report)"),
+    stability: bool = typer.Option(
+        False, "--stability", help="lowest constrained second-variation eigenvalues (fem.stability_report)"),
+):
+    """Solve one shape and print its energy, multipliers and diagnostics."""
+    if picture is not None:
+        _check_output(picture, (".png",), "picture", "--picture")
+    fem_check = _fem_function("fem_report", "--check-fem") if check_fem else None
+    fem_stab = _fem_function("stability_report", "--stability") if stability else None
+    with _Steps("solve", 1 + check_fem + stability + (picture is not None)) as st:
+        st.step("collocation")
+        shape = req.solve()
+        summary = shape.summary()
+        if fem_check is not None:
+            st.step("fem cross-check")
+            summary.update(_run_report(fem_check, shape, "FEM cross-check"))
+        if fem_stab is not None:
+            st.step("stability")
+            summary.update(_run_report(fem_stab, shape, "stability analysis"))
+        if picture is not None:
+            st.step("picture")
+            summary["picture_kind"] = _picture(shape, _prepare(picture))
+            summary["picture"] = str(picture)
+    _emit(summary, as_json)
+
+
+_RENDER_EPILOG = """Examples:
+
+vesfem render --model sc --v 0.8 --c0 0 --branch prolate --output shape.png
+
+vesfem render --model sc --v 0.5 --branch stomatocyte --field c_parallel --output stomatocyte.png
+
+vesfem render --model sc --v 0.8 --branch oblate --field bending_energy_density --output oblate.png --json
+
+vesfem render --model sc --v 0.8 --branch prolate --output shape.png --html shape.html   (needs trame-pyvista)
+
+Renders off screen (pyvista/vtk through EGL or OSMesa).  Without an OpenGL stack this
+exits with status 1 and says what to install (apt-get install libgl1 libegl1)."""
+
+
+@app.command(epilog=_epilog(_RENDER_EPILOG))
+@_guarded
+@solve_options
+def render(
+    req: SolveRequest,
+    output: Path = typer.Option(..., "--output", "-o", help="image file (.png, .jpg, .tif, .bmp)"),
+    field: FieldName = typer.Option(FieldName.mean_curvature,
+                                    help="surface colouring (H = (C_m + C_p)/2, principal curvatures, "
+                                         "½(C_m + C_p − c0)²)"),
+    size: int = typer.Option(900, help="image width and height in pixels (64–4096)"),
+    refine: int = typer.Option(1, help="surface resolution factor (meridional nodes × refine)"),
+    max_angle: float = typer.Option(_MAX_ANGLE, help="largest turn of the surface normal across an "
+                                                     "edge, radians (smaller is finer)"),
+    html: Optional[Path] = typer.Option(None, help="also write an interactive self-contained HTML view "
+                                                   "(needs trame-pyvista)"),
+    show: bool = typer.Option(False, "--show", help="also open an interactive window (needs a display)"),
+    as_json: bool = typer.Option(False, "--json", help="print the shape summary and the output as JSON"),
+):
+    """Render the revolved surface of a shape to an image, coloured by a curvature field."""
+    _check_output(output, IMAGE_FORMATS, "image")
+    if html is not None:
+        _check_output(html, (".html",), "HTML file", "--html")
+    if not 64 <= size <= 4096:
+        raise ParameterError(f"size must lie in [64, 4096] pixels, got {size}")
+    _mesh_options(refine, max_angle)
+    from . import render as rd
+
+    req.build_model(req.seed_contour())   # bad input fails before the OpenGL probe
+    with _Steps("render", 3 + (html is not None)) as st:
+        st.step("OpenGL check")
+        _gl_or_fail()
+        st.step("collocation")
+        shape = req.solve()
+        st.step("render")
+        surf = _revolve(shape, refine, max_angle)
+        rd.render_shape(surf, _prepare(output), field.value, title=rd._default_title(shape),
+                        window_size=(size, size))
+        summary = shape.summary()
+        summary.update(output=str(output), field=field.value, surface_points=surf.n_points,
+                       surface_triangles=surf.n_triangles)
+        if html is not None:
+            st.step("html")
+            try:
+                rd.export_html(surf, _prepare(html), field.value)
+            except ImportError as e:
+                raise _Failure(1, f"--html: {e}") from None
+            summary["html"] = str(html)
+    if show:
+        try:
+            rd.show(surf, field.value)
+        except RuntimeError as e:
+            raise _Failure(1, f"--show: {e}") from None
+    if as_json:
+        _emit(summary, True)
+    else:
+        typer.echo(f"wrote {output} ({field.value}; E/8π = {shape.energy / (8 * np.pi):.8f})")
+
+
+def _mesh_options(refine: int, max_angle: float):
+    if refine < 1:
+        raise ParameterError(f"refine must be a positive integer, got {refine}")
+    if not (math.isfinite(max_angle) and 1e-3 <= max_angle <= 0.5):
+        raise ParameterError(f"max-angle must lie in [0.001, 0.5] radians, got {max_angle}")
+
+
+def _revolve(shape, refine: int, max_angle: float):
+    from .mesh import revolve
+
+    try:
+        return revolve(shape, refine=refine, max_angle=max_angle)
+    except ValueError as e:
+        raise _Failure(1, f"cannot revolve the contour: {e}") from None
+
+
+_EXPORT_EPILOG = """Examples:
+
+vesfem export --model sc --v 0.8 --c0 0 --branch prolate --output shape.vtu
+
+vesfem export --model sc --v 0.8 --c0 0 --branch prolate --output shape.ply   (.xdmf .stl .obj too)
+
+vesfem export --model sc --v 0.8 --c0 0 --branch prolate --output mesh.vtu --contour
+
+vesfem solve --seed mesh.vtu --json   (the contour seeds a new solve)
+
+Surfaces are closed, outward-oriented triangle meshes in R_A = 1 units with point data
+mean_curvature, c_meridional, c_parallel, bending_energy_density, s (.vtu .xdmf .ply; .stl
+and .obj carry geometry only).  --contour writes the 1D arclength mesh (.vtu .xdmf .vtk)
+with point data s, r, z, psi, C_m, C_p and the shape's scalars."""
+
+
+@app.command(epilog=_epilog(_EXPORT_EPILOG))
+@_guarded
+@solve_options
+def export(
+    req: SolveRequest,
+    output: Path = typer.Option(..., "--output", "-o",
+                                help="mesh file; the extension picks the format"),
+    contour: bool = typer.Option(False, "--contour", help="write the 1D arclength mesh instead of the surface"),
+    refine: int = typer.Option(1, help="surface resolution factor (meridional nodes × refine)"),
+    max_angle: float = typer.Option(_MAX_ANGLE, help="largest turn of the surface normal across an "
+                                                     "edge, radians (smaller is finer)"),
+    as_json: bool = typer.Option(False, "--json", help="print the shape summary and mesh facts as JSON"),
+):
+    """Write the revolved surface (or, with --contour, the 1D contour mesh) with meshio."""
+    from .mesh import CONTOUR_FORMATS, SURFACE_FORMATS, write_contour, write_surface
+
+    _check_output(output, CONTOUR_FORMATS if contour else SURFACE_FORMATS,
+                  "contour mesh" if contour else "surface mesh")
+    _mesh_options(refine, max_angle)
+    with _Steps("export", 2) as st:
+        st.step("collocation")
+        shape = req.solve()
+        st.step("write")
+        summary = shape.summary()
+        summary.update(output=str(output), format=output.suffix.lower().lstrip("."),
+                       kind="contour" if contour else "surface")
+        _prepare(output)
+        if contour:
+            write_contour(shape, output)
+            summary["points"] = len(shape.s)
+            summary["cells"] = len(shape.s) - 1
+        else:
+            surf = _revolve(shape, refine, max_angle)
+            write_surface(surf, output)
+            summary.update(points=surf.n_points, cells=surf.n_triangles,
+                           surface_area=surf.area(), surface_volume=surf.volume(),
+                           surface_area_error=surf.area() / shape.area - 1.0,
+                           surface_volume_error=surf.volume() / shape.volume - 1.0)
+    if as_json:
+        _emit(summary, True)
+    else:
+        typer.echo(f"wrote {output} ({summary['kind']}, {summary['points']} points, "
+                   f"{summary['cells']} cells)")
+
+
+_GALLERY_EPILOG = """Examples:
+
+vesfem gallery --output gallery.png   (prolate, oblate and stomatocyte, c0 = 0)
+
+vesfem gallery --shape prolate:0.95 --shape prolate:0.8 --shape prolate:0.6 --output prolates.png
+
+vesfem gallery --shape sphere:1:4.0194 --shape prolate:0.92943:4.11865 --output fig38.png   (V = 272: S at Δ = 0, E at Δ = 0.05)
+
+Each --shape is BRANCH:V or BRANCH:V:C0 (SC model, R_A = 1 units).  Panels share one scale and
+one colour range (like the shape sequence of the thesis's Fig. 3.8)."""
+
+_DEFAULT_GALLERY = ("prolate:0.8", "oblate:0.8", "stomatocyte:0.5")
+
+
+def _parse_shape_spec(spec: str):
+    parts = spec.split(":")
+    if len(parts) not in (2, 3) or parts[0] not in BRANCHES:
+        raise ParameterError(f"--shape must be BRANCH:V[:C0] with BRANCH one of {', '.join(BRANCHES)}, "
+                             f"got {spec!r}")
+    try:
+        nums = [float(x) for x in parts[1:]]
+    except ValueError:
+        raise ParameterError(f"--shape {spec!r}: V and C0 must be numbers") from None
+    return parts[0], nums[0], (nums[1] if len(nums) == 2 else 0.0)
+
+
+@app.command(epilog=_epilog(_GALLERY_EPILOG))
+@_guarded
+def gallery(
+    shape: Optional[List[str]] = typer.Option(None, "--shape", help="BRANCH:V[:C0], repeatable "
+                                              f"(default: {' '.join(_DEFAULT_GALLERY)})"),
+    output: Path = typer.Option(..., "--output", "-o", help="image file (.png, .jpg, .tif, .bmp)"),
+    field: FieldName = typer.Option(FieldName.mean_curvature, help="surface colouring"),
+    height: int = typer.Option(480, help="panel height in pixels (panels are 2:3)"),
+    tol: float = typer.Option(DEFAULT_TOL, help="collocation tolerance"),
+    as_json: bool = typer.Option(False, "--json", help="print the summaries as a JSON list"),
+):
+    """Several shapes side by side at one scale: a phase sequence or a branch at several v."""
+    from tqdm import tqdm
+
+    from .render import render_gallery
+
+    _check_output(output, IMAGE_FORMATS, "image")
+    if not 96 <= height <= 4096:
+        raise ParameterError(f"height must lie in [96, 4096] pixels, got {height}")
+    specs = [_parse_shape_spec(s) for s in (shape or _DEFAULT_GALLERY)]
+    models = [(b, SolveRequest(branch=b, v=v, c0=c0, tol=tol)) for b, v, c0 in specs]
+    for _, r in models:
+        r.build_model()
+    _gl_or_fail()
+    shapes = []
+    for b, r in tqdm(models, desc="gallery", disable=not interactive(), leave=False, file=sys.stderr):
+        shapes.append(r.solve())
+    labels = [f"{s.branch} v={s.v:.3g}" + (f" c0={s.c0:.3g}" if s.c0 else "") for s in shapes]
+    try:
+        render_gallery(shapes, labels, _prepare(output), field.value,
+                       panel_size=(int(round(height * 2 / 3)), height))
+    except ValueError as e:
+        raise _Failure(1, f"cannot revolve a contour: {e}") from None
+    rows = [s.summary() for s in shapes]
+    if as_json:
+        typer.echo(json.dumps(_plain({"output": str(output), "field": field.value, "shapes": rows})))
+    else:
+        typer.echo(f"wrote {output}: " + ", ".join(labels))
+
+
+_BRANCH_EPILOG = """Examples:
+
+vesfem branch --branch prolate --v-from 0.99 --v-to 0.6 --step 0.01
+
+vesfem branch --branch oblate --v-from 0.99 --v-to 0.55 --step 0.01 --output oblate.jsonl
+
+vesfem branch --branch prolate --c0 1.0 --v-from 0.95 --v-to 0.7 --step 0.05 --json
+
+Each shape is appended to --output as one JSON line as soon as it is solved (resumable);
+the exit status is 1 when the continuation stops before --v-to."""
+
+
+@app.command(epilog=_epilog(_BRANCH_EPILOG))
 def branch(
     branch: BranchName = typer.Option(BranchName.prolate, help="shape branch"),
     c0: float = typer.Option(0.0, help="reduced spontaneous curvature (SC model)"),
@@ -111,7 +770,7 @@ def branch(
     from .continuation import follow
 
     try:
-        if not step > 0:
+        if not (math.isfinite(step) and step > 0):
             raise ParameterError(f"step must be > 0, got {step}")
         model = Model("sc", v=v_from, c0=c0)
         Model("sc", v=v_to, c0=c0)
@@ -124,7 +783,7 @@ def branch(
     values = list(np.linspace(v_from, v_to, n + 1)[1:])
     rows = [start.summary()]
     sink = output.open("a") if output is not None else None
-    bar = tqdm(total=n, disable=not sys.stderr.isatty(), desc=f"{branch.value} branch")
+    bar = tqdm(total=n, disable=not interactive(), desc=f"{branch.value} branch", file=sys.stderr)
     try:
         if sink:
             sink.write(json.dumps(rows[0]) + "\n")
@@ -150,3 +809,7 @@ def branch(
 
 def main():  # pragma: no cover - entry point
     app()
+
+
+if __name__ == "__main__":  # pragma: no cover
+    main()

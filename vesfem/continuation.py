@@ -14,6 +14,7 @@ from scipy.interpolate import interp1d
 
 from .collocation import ConvergenceError, Guess, solve
 from .models import Model
+from .refinement import adapted
 from .shape import Shape
 
 
@@ -77,6 +78,8 @@ def _try_step(history, model, parameter, value, kw) -> Shape | None:
         guess = secant_guess(g_prev, g_last, (value - v_last) / (v_last - v_prev))
     else:
         guess = g_last
+    # Re-mesh every step: solve_bvp only ever adds nodes, and warm starts would pile them up.
+    guess = adapted(guess, nodes_per_radian=40.0)
     try:
         return solve(replace(model, **{parameter: value}), guess, **kw)
     except (ConvergenceError, ValueError, FloatingPointError):

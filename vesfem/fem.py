@@ -59,7 +59,8 @@ from .shape import Shape
 __all__ = [
     "FEMConvergenceError", "FEMResult", "SecondVariation", "fem_solve",
     "second_variation", "is_stable", "sphere_spectrum", "sphere_shape",
-    "spheroid_shape", "make_points",
+    "spheroid_shape", "make_points", "shape_points", "fem_report", "stability_report",
+    "shape_second_variation", "mode_parities", "fem_asymmetry", "default_elements", "DEFAULT_REPORT_ELEMENTS",
 ]
 
 TWO_PI = 2.0 * np.pi
@@ -416,6 +417,22 @@ class FEMResult:
 # ---------------------------------------------------------------------------
 # initial guess and Newton
 # ---------------------------------------------------------------------------
+def _interpolate_contour(guess: Shape, tg, psi, r, L, td):
+    """ψ and r of the guess at the dofs t = ``td``: cubic Hermite interpolation with
+    the slopes dψ/dt = L C_m and dr/dt = L cos ψ where the guess carries C_m (a
+    collocation shape samples a narrow neck with only a few nodes per neck radius,
+    where linear interpolation of ψ would be far off), else linear."""
+    from scipy.interpolate import CubicHermiteSpline
+
+    cm = np.asarray(getattr(guess, "c_meridional", np.full_like(psi, np.nan)), float)
+    keep = np.concatenate([[True], np.diff(tg) > 0])
+    if cm.shape == psi.shape and np.all(np.isfinite(cm)) and keep.sum() >= 4:
+        t, ps, rr, c = tg[keep], psi[keep], r[keep], cm[keep]
+        return (CubicHermiteSpline(t, ps, L * c)(td),
+                CubicHermiteSpline(t, rr, L * np.cos(ps))(td))
+    return np.interp(td, tg, psi), np.interp(td, tg, r)
+
+
 def _initial_state(prob: _Problem, guess: Shape, mult: dict):
     s = np.asarray(guess.s, float)
     r = np.asarray(guess.r, float)
@@ -427,8 +444,8 @@ def _initial_state(prob: _Problem, guess: Shape, mult: dict):
     lam = np.sqrt(4.0 * np.pi / area) if area > 0 else 1.0
     x = np.zeros(prob.N)
     td = prob.t_dofs
-    x[prob.sl_psi] = np.interp(td, tg, psi)
-    x[prob.sl_r] = lam * np.interp(td, tg, r)
+    x[prob.sl_psi], rr = _interpolate_contour(guess, tg, psi, r, L, td)
+    x[prob.sl_r] = lam * rr
     x[prob.ig["L"]] = lam * L
     for g, val in mult.items():
         if g in prob.ig:
@@ -761,6 +778,65 @@ class SecondVariation:
         return bool(self.eigenvalues[0] > tol)
 
 
+# ---------------------------------------------------------------------------
+# dense linear algebra on one BLAS thread
+# ---------------------------------------------------------------------------
+_BLAS_NAMES = (("scipy_openblas_set_num_threads64_", "scipy_openblas_get_num_threads64_"),
+               ("scipy_openblas_set_num_threads", "scipy_openblas_get_num_threads"),
+               ("openblas_set_num_threads64_", "openblas_get_num_threads64_"),
+               ("openblas_set_num_threads", "openblas_get_num_threads"))
+_blas_handles = None
+
+
+def _openblas_handles():
+    """(set, get) thread-count functions of the OpenBLAS copies loaded (Linux)."""
+    global _blas_handles
+    if _blas_handles is None:
+        import ctypes
+
+        found = []
+        try:
+            with open("/proc/self/maps") as maps:
+                paths = {ln.split()[-1] for ln in maps if "openblas" in ln.lower()}
+            for path in sorted(paths):
+                lib = ctypes.CDLL(path)
+                for set_name, get_name in _BLAS_NAMES:
+                    if hasattr(lib, set_name) and hasattr(lib, get_name):
+                        found.append((getattr(lib, set_name), getattr(lib, get_name)))
+                        break
+        except (OSError, ValueError):
+            found = []
+        _blas_handles = found
+    return _blas_handles
+
+
+class _single_blas_thread:
+    """Run the dense eigen-solves of the second variation on one BLAS thread.
+
+    The matrices are small (a few thousand rows at most), where threading gains
+    little, and a multi-threaded OpenBLAS that has to share the cores with other
+    processes spins and runs an order of magnitude slower.  A no-op where no
+    OpenBLAS can be found."""
+
+    def __enter__(self):
+        self._saved = []
+        for set_fn, get_fn in _openblas_handles():
+            try:
+                self._saved.append((set_fn, int(get_fn())))
+                set_fn(1)
+            except Exception:  # pragma: no cover - foreign BLAS build
+                pass
+        return self
+
+    def __exit__(self, *exc):
+        for set_fn, n in self._saved:
+            try:
+                set_fn(n)
+            except Exception:  # pragma: no cover
+                pass
+        return False
+
+
 def _second_variation_matrices(res: FEMResult, constraints=None, constraint_rtol=1e-8):
     prob, x = res._problem, res._x
     if prob is None:
@@ -864,13 +940,14 @@ def second_variation(result: FEMResult, n_modes: int = 6, constraints=None,
     Returns the ``n_modes`` lowest eigenpairs, normalised as in
     :class:`SecondVariation` (sphere: λ_l = C_l^(2) of (3.37)).
     """
-    mats = _second_variation_matrices(result, constraints, constraint_rtol)
-    prob, x, Z = mats["prob"], mats["x"], mats["Z"]
-    Hr = np.pi * (Z.T @ mats["Hyy"] @ Z)           # δ²Φ = 2π · ½ yᵀ H_ℓ y
-    Mr = Z.T @ mats["Mmet"] @ Z
-    Hr, Mr = 0.5 * (Hr + Hr.T), 0.5 * (Mr + Mr.T)
-    k = min(n_modes, Hr.shape[0])
-    lam, U = _lowest_pencil(Hr, Mr, k)
+    with _single_blas_thread():
+        mats = _second_variation_matrices(result, constraints, constraint_rtol)
+        prob, x, Z = mats["prob"], mats["x"], mats["Z"]
+        Hr = np.pi * (Z.T @ mats["Hyy"] @ Z)           # δ²Φ = 2π · ½ yᵀ H_ℓ y
+        Mr = Z.T @ mats["Mmet"] @ Z
+        Hr, Mr = 0.5 * (Hr + Hr.T), 0.5 * (Mr + Mr.T)
+        k = min(n_modes, Hr.shape[0])
+        lam, U = _lowest_pencil(Hr, Mr, k)
     Y = Z @ U                                      # columns: y-perturbations (metric-normalised)
     yidx = mats["yidx"]
     # δψ (full) and δr, δz at the dofs
@@ -917,3 +994,303 @@ def second_variation(result: FEMResult, n_modes: int = 6, constraints=None,
 def is_stable(result: FEMResult, tol: float = 0.0, **kwargs) -> bool:
     """Local stability at fixed constraints: lowest constrained eigenvalue > tol."""
     return second_variation(result, n_modes=1, **kwargs).is_stable(tol)
+
+
+# ---------------------------------------------------------------------------
+# meshes adapted to a solved shape, and the reports the CLI prints
+# ---------------------------------------------------------------------------
+#: Elements of :func:`fem_report` / :func:`stability_report` for shapes without a
+#: narrow neck; see :func:`default_elements`.
+DEFAULT_REPORT_ELEMENTS = 128
+#: Extra elements per halving of the neck radius below ``NECK_REFERENCE``.
+ELEMENTS_PER_NECK_HALVING = 64
+NECK_REFERENCE = 0.1
+#: Samples of the intermediate grid on which :func:`shape_points` differentiates C_m.
+MONITOR_SAMPLES = 4001
+#: Fraction of the mesh vertices :func:`shape_points` places by the monitor.
+DEFAULT_CURVATURE_FRACTION = 0.7
+
+
+def default_elements(shape: Shape) -> int:
+    """Number of P2 elements for a cross-check of ``shape`` (R_A = 1 units).
+
+    128 without a neck narrower than 0.1 R_A, plus 64 for every halving of the
+    neck radius a below that: n = 128 + 64 log2(0.1/a).  On the graded mesh of
+    :func:`shape_points` this keeps energies within 1e-6 (relative) and σ, p
+    within 1e-4 of converged collocation shapes (tests/test_fem.py: prolates,
+    oblates, a pear, the stomatocyte with a ≈ 0.08, a bud with a ≈ 5e-3).
+    """
+    a = shape.neck_radius
+    n = DEFAULT_REPORT_ELEMENTS
+    if a is not None and 0.0 < a < NECK_REFERENCE:
+        n += int(np.ceil(ELEMENTS_PER_NECK_HALVING * np.log2(NECK_REFERENCE / a)))
+    return int(n)
+
+
+def _smooth(f: np.ndarray, width: int = 2) -> np.ndarray:
+    if width <= 0 or f.size < 2 * width + 1:
+        return f
+    k = np.ones(2 * width + 1) / (2 * width + 1)
+    return np.convolve(np.pad(f, width, mode="edge"), k, mode="valid")
+
+
+def shape_points(shape: Shape, n_elements: int | None = None,
+                 curvature_fraction: float = DEFAULT_CURVATURE_FRACTION,
+                 symmetric: bool | None = None) -> np.ndarray:
+    """Mesh vertices on t = s/L in [0, 1] graded where the contour is strongly curved.
+
+    The vertices equidistribute the monitor
+    ω(s) = (1 − θ)/L + θ μ(s)/∫μ ds,   μ = |d²C_m/ds²|^(1/3),
+    θ = ``curvature_fraction``: a fraction 1 − θ of the elements is spread
+    uniformly in arclength, a fraction θ by μ.  μ is the local indicator of the
+    P2 interpolation error of ψ (error ∝ h³ |d³ψ/ds³|, dψ/ds = C_m), so elements
+    shrink in a neck of radius a (h ∝ a there) and, unlike a plain curvature
+    monitor, also along its catenoid-like flanks where C_m ~ a/r² decays.
+    A sphere, or any shape with slowly varying curvature, gets a near-uniform mesh.
+    For up/down-symmetric shapes (``symmetric``, default ``shape.symmetric``)
+    the mesh is made exactly symmetric about t = ½, so mode parities are exact.
+    ``n_elements`` defaults to :func:`default_elements`.
+    """
+    if not 0.0 <= curvature_fraction < 1.0:
+        raise ValueError("curvature_fraction must lie in [0, 1)")
+    n = default_elements(shape) if n_elements is None else int(n_elements)
+    if n < 2:
+        raise ValueError("n_elements must be at least 2")
+    s = np.asarray(shape.s, float)
+    L = float(s[-1] - s[0])
+    t0 = (s - s[0]) / L
+    keep = np.concatenate([[True], np.diff(t0) > 0])
+    t0 = t0[keep]
+    cm0 = np.asarray(shape.c_meridional, float)[keep]
+    kap0 = np.abs(cm0) + np.abs(np.asarray(shape.c_parallel, float)[keep])
+    kap0 = np.where(np.isfinite(kap0), kap0, 0.0)
+    if symmetric is None:
+        symmetric = bool(shape.symmetric)
+    # differentiate C_m on an intermediate grid graded by the curvature: the
+    # solver's own nodes can be far denser in a neck than the derivative needs,
+    # and second differences there would amplify round-off
+    w0 = 0.3 + 0.7 * kap0 / max(np.trapezoid(kap0, t0), 1e-300)
+    c0_ = np.concatenate([[0.0], np.cumsum(0.5 * (w0[1:] + w0[:-1]) * np.diff(t0))])
+    t = np.interp(np.linspace(0.0, c0_[-1], MONITOR_SAMPLES), c0_, t0)
+    t = np.unique(t)
+    cm = np.interp(t, t0, cm0)
+    d2 = np.gradient(np.gradient(cm, t * L), t * L)
+    mu = _smooth(np.abs(np.where(np.isfinite(d2), d2, 0.0)) ** (1.0 / 3.0))
+    if symmetric:       # symmetrise the monitor on the mirrored samples
+        mu = 0.5 * (mu + np.interp(1.0 - t, t, mu))
+    M = np.trapezoid(mu, t)
+    omega = (1.0 - curvature_fraction) + (curvature_fraction * mu / M if M > 0 else 0.0)
+    cum = np.concatenate([[0.0], np.cumsum(0.5 * (omega[1:] + omega[:-1]) * np.diff(t))])
+    cum /= cum[-1]
+    pts = np.interp(np.linspace(0.0, 1.0, n + 1), cum, t)
+    if symmetric:
+        pts = 0.5 * (pts + (1.0 - pts[::-1]))
+    pts[0], pts[-1] = 0.0, 1.0
+    if np.any(np.diff(pts) <= 0):
+        raise ValueError("degenerate graded mesh (repeated vertices)")
+    return pts
+
+
+def _mirror_symmetrised(shape: Shape) -> Shape:
+    """The shape with ψ(s) + ψ(L − s) = π and r(s) = r(L − s) imposed exactly.
+
+    Near a symmetry-breaking bifurcation the Hessian is nearly singular in the
+    antisymmetric direction, so a guess that is symmetric only to the collocation
+    tolerance would give a visibly asymmetric Newton solution; a symmetric guess
+    on a symmetric mesh keeps the FEM solution symmetric to round-off."""
+    from dataclasses import replace
+
+    s = np.asarray(shape.s, float)
+    L = s[-1]
+    mirror = lambda f: np.interp(L - s, s, np.asarray(f, float))  # noqa: E731
+    psi = 0.5 * (np.asarray(shape.psi, float) + np.pi - mirror(shape.psi))
+    r = 0.5 * (np.asarray(shape.r, float) + mirror(shape.r))
+    return replace(shape, psi=psi, r=r)
+
+
+def _mirror_maps(prob: _Problem):
+    """Dof permutations of the mirror t → 1 − t on a symmetric mesh (P2 and DG-P1),
+    or None when the mesh is not symmetric."""
+    tp = prob.t_dofs
+    op = np.argsort(tp, kind="stable")
+    if not np.allclose(tp[op] + tp[op][::-1], 1.0, rtol=0, atol=1e-13):
+        return None
+    mp = np.empty_like(op)
+    mp[op] = op[::-1]
+    # DG-P1: the dof of element e at vertex x ↔ the dof of the mirrored element at 1 − x
+    ed = prob.bg.element_dofs                      # (2, n_el)
+    xv = prob.mesh.p[0][prob.mesh.t]               # vertex coordinates (2, n_el)
+    mid = xv.mean(axis=0)
+    oe = np.argsort(mid, kind="stable")
+    if not np.allclose(mid[oe] + mid[oe][::-1], 1.0, rtol=0, atol=1e-13):
+        return None
+    me = np.empty_like(oe)
+    me[oe] = oe[::-1]
+    mg = np.empty(prob.ng, dtype=int)
+    for e in range(prob.n_el):
+        f = me[e]
+        for loc in range(2):
+            other = int(np.argmin(np.abs(xv[:, f] - (1.0 - xv[loc, e]))))
+            mg[ed[loc, e]] = ed[other, f]
+    return mp, mg
+
+
+def _symmetrise_state(prob: _Problem, x):
+    """½(x + Mx) with the mirror M: ψ(t) → π − ψ(1 − t), r(t) → r(1 − t),
+    γ(t) → −γ(1 − t) (the kinematic multiplier is odd), globals unchanged."""
+    maps = _mirror_maps(prob)
+    if maps is None:
+        return x
+    mp, mg = maps
+    y = x.copy()
+    psi, r, gam = x[prob.sl_psi], x[prob.sl_r], x[prob.sl_gam]
+    y[prob.sl_psi] = 0.5 * (psi + np.pi - psi[mp])
+    y[prob.sl_r] = 0.5 * (r + r[mp])
+    y[prob.sl_gam] = 0.5 * (gam - gam[mg])
+    return prob.apply_bc(y)
+
+
+def _symmetric_solution(res: FEMResult) -> FEMResult:
+    """Project a solution of a symmetric problem onto the mirror-symmetric states.
+
+    On the symmetric branch next to a symmetry-breaking bifurcation the Hessian
+    is nearly singular in the antisymmetric direction, so Newton's round-off
+    leaves an asymmetric component of size ε/λ; projecting removes it (the
+    residual changes by O(λ · ε/λ) = O(ε)) and is followed by one Newton polish."""
+    prob, x = res._problem, res._x
+    y = _symmetrise_state(prob, x)
+    if y is x:
+        return res
+    R = prob.residual(y)
+    r = float(np.linalg.norm(R[prob.free]))
+    y, iters, r, _ = _polish(prob, y, R, r, res.iterations, [r])
+    y = _symmetrise_state(prob, y)
+    r = float(np.linalg.norm(prob.residual(y)[prob.free]))
+    return _make_result(prob, y, iters, r)
+
+
+def _solve_like(shape: Shape, n_elements: int | None, points=None, **kw) -> FEMResult:
+    """FEM solve of the collocation shape's own problem (model, v, c0, m / m0, α)."""
+    if points is None:
+        points = shape_points(shape, n_elements)
+    model = getattr(shape, "model", "sc") or "sc"
+    pts = np.asarray(points, float)
+    if shape.symmetric and np.allclose(pts + pts[::-1], 1.0, rtol=0, atol=1e-14):
+        res = fem_solve(_mirror_symmetrised(shape), model=model, points=points, **kw)
+        return _symmetric_solution(res)
+    return fem_solve(shape, model=model, points=points, **kw)
+
+
+def _relative(a: float, b: float) -> float:
+    """(a − b)/max(|b|, 1): relative for energies of order one and above, absolute
+    near E = 0 (e.g. the Helfrich sphere, E = 0 at c0 = 2, (3.32))."""
+    return float((a - b) / max(abs(b), 1.0))
+
+
+def fem_report(shape: Shape, n_elements: int | None = None, *,
+               curvature_fraction: float = DEFAULT_CURVATURE_FRACTION,
+               points=None, tol: float = 1e-10, maxiter: int = 60) -> dict:
+    """Cross-check a collocation shape with the independent FEM discretisation.
+
+    The FEM problem is the shape's own (model, v, c0, and m for ΔA / m0, α for
+    ADE), solved by Newton from the shape on the curvature-graded mesh of
+    :func:`shape_points` (or on ``points``).  Returns plain numbers:
+
+    * ``fem_energy``, ``fem_sigma``, ``fem_pressure`` (κ units; Σ R_A²/κ, P R_A³/κ),
+      ``fem_bending_energy``, ``fem_mean_curvature_integral``;
+    * ``fem_energy_difference`` = (E_fem − E)/max(|E|, 1) (relative),
+      ``fem_sigma_difference``, ``fem_pressure_difference`` (absolute, fem − collocation),
+      ``fem_mean_curvature_difference`` (relative);
+    * ``fem_elements``, ``fem_iterations``, ``fem_residual`` (KKT norm),
+      ``fem_hamiltonian_max`` (3.13), ``fem_ensemble``, ``fem_mesh``.
+
+    Raises :class:`FEMConvergenceError` when Newton does not converge.
+    """
+    points_given = points is not None
+    if points is None:
+        points = shape_points(shape, n_elements, curvature_fraction)
+    res = _solve_like(shape, n_elements, points=points, tol=tol, maxiter=maxiter)
+    return {
+        "fem_energy": float(res.energy),
+        "fem_sigma": float(res.sigma),
+        "fem_pressure": float(res.pressure),
+        "fem_bending_energy": float(res.bending_energy),
+        "fem_mean_curvature_integral": float(res.mean_curvature_integral),
+        "fem_energy_difference": _relative(res.energy, shape.energy),
+        "fem_sigma_difference": float(res.sigma - shape.sigma),
+        "fem_pressure_difference": float(res.pressure - shape.pressure),
+        "fem_mean_curvature_difference": float(
+            (res.mean_curvature_integral - shape.mean_curvature_integral)
+            / max(abs(shape.mean_curvature_integral), 1.0)),
+        "fem_elements": int(res.n_elements),
+        "fem_iterations": int(res.iterations),
+        "fem_residual": float(res.residual),
+        "fem_hamiltonian_max": float(res.hamiltonian_max),
+        "fem_ensemble": res.ensemble,
+        "fem_mesh": ("P2, given vertices" if points_given else "P2, uniform in arclength" if curvature_fraction == 0
+                     else f"P2, graded by |C_m''|^(1/3) (fraction {curvature_fraction:g})"),
+    }
+
+
+def mode_parities(sv: SecondVariation, tol: float = 1e-6, assume_symmetric: bool = False) -> list:
+    """Parities ±1 of the modes (up/down symmetric / antisymmetric perturbation)
+    when the base shape is up/down symmetric, else ``None`` for each mode.
+
+    ``assume_symmetric`` accepts a base whose FEM solution is symmetric only to
+    round-off amplified by a nearly singular Hessian (right at a symmetry-breaking
+    bifurcation); a mode then gets a parity when |parity| is within ``tol`` of 1."""
+    if not (sv.base_symmetric or assume_symmetric):
+        return [None] * len(sv.eigenvalues)
+    return [int(np.sign(p)) if abs(abs(p) - 1.0) < tol else None for p in sv.parity]
+
+
+def fem_asymmetry(res: FEMResult) -> float:
+    """max |ψ(t) + ψ(1 − t) − π| over the nodes (zero for an up/down-symmetric
+    solution on a symmetric mesh)."""
+    return float(np.max(np.abs(res.psi + res.psi[::-1] - np.pi)))
+
+
+def shape_second_variation(shape: Shape, n_modes: int = 4,
+                           n_elements: int | None = None, *, points=None,
+                           tol: float = 1e-10) -> tuple[FEMResult, SecondVariation]:
+    """FEM solve of ``shape`` (graded mesh) and its constrained second variation."""
+    if points is None:
+        points = shape_points(shape, n_elements)
+    res = _solve_like(shape, n_elements, points=points, tol=tol)
+    return res, second_variation(res, n_modes=n_modes)
+
+
+def stability_report(shape: Shape, n_modes: int = 4,
+                     n_elements: int | None = None, *, points=None) -> dict:
+    """Local stability of a collocation shape at fixed constraints (A, V; and M for ΔA).
+
+    Eigenvalues λ of the constrained second variation of Φ = E + σA − pV for
+    axisymmetric perturbations, normalised by ∫ δn² dA / R_A⁴ (so a sphere
+    gives C_l^(2) of (3.37)); see :func:`second_variation`.  Returns:
+
+    * ``stability_eigenvalues``: the ``n_modes`` lowest λ, ascending;
+    * ``stability_parities``: +1 (up/down symmetric mode) / −1 (antisymmetric,
+      e.g. the pear mode) per eigenvalue for up/down-symmetric shapes, ``None``
+      entries for asymmetric ones;
+    * ``stable``: lowest λ > 0; ``stability_index``: number of negative λ among
+      those computed (0 stable, ≥ 1 a saddle);
+    * ``stability_lowest_antisymmetric``: lowest λ of parity −1 (``None`` when
+      no such mode is among the computed ones or the shape is asymmetric);
+    * ``stability_elements``, ``stability_constraints``.
+
+    Raises :class:`FEMConvergenceError` when the FEM solve of the shape fails.
+    """
+    res, sv = shape_second_variation(shape, n_modes=n_modes, n_elements=n_elements,
+                                     points=points)
+    lam = [float(x) for x in sv.eigenvalues]
+    par = mode_parities(sv)
+    anti = [l for l, p in zip(lam, par) if p == -1]
+    return {
+        "stability_eigenvalues": lam,
+        "stability_parities": par,
+        "stable": bool(lam[0] > 0.0),
+        "stability_index": int(sum(l < 0.0 for l in lam)),
+        "stability_lowest_antisymmetric": anti[0] if anti else None,
+        "stability_elements": int(res.n_elements),
+        "stability_constraints": list(sv.constraints),
+    }

@@ -1,0 +1,72 @@
+"""Every figure script in examples/ runs with --quick and writes a non-blank PNG.
+
+The scripts run in subprocesses, all started at once (they are independent),
+writing into a temporary directory (``--out``, ``--meshes``) so the committed
+full-resolution figures in examples/figures and the meshes in meshes/ are not
+touched.  Meshes the scripts write are read back with vesfem.mesh.
+"""
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from matplotlib.image import imread
+
+from vesfem import mesh
+
+EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
+SCRIPTS = sorted(p.name for p in EXAMPLES.glob("fig_*.py"))
+TIMEOUT = 300
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    procs = {}
+    # one BLAS thread each: the scripts run side by side
+    env = dict(os.environ, OMP_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1", MKL_NUM_THREADS="1")
+    for name in SCRIPTS:
+        d = tmp_path_factory.mktemp(name[:-3])
+        cmd = [sys.executable, str(EXAMPLES / name), "--quick", "--out", str(d / "figures"),
+               "--meshes", str(d / "meshes")]
+        procs[name] = (d, subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                           text=True, cwd=d, env=env))
+    out = {}
+    for name, (d, p) in procs.items():
+        try:
+            stdout, stderr = p.communicate(timeout=TIMEOUT)
+        except subprocess.TimeoutExpired:
+            p.kill()
+            stdout, stderr = p.communicate()
+        out[name] = (d, p.returncode, stdout, stderr)
+    return out
+
+
+def test_there_are_examples():
+    assert {"fig_3_3_sigma_p.py", "fig_3_4_multiplet_energies.py", "fig_sc_branches_c0_0.py",
+            "fig_gallery.py"} <= set(SCRIPTS)
+
+
+@pytest.mark.parametrize("name", SCRIPTS)
+def test_example_runs_quick_and_writes_its_png(runs, name):
+    d, code, stdout, stderr = runs[name]
+    assert code == 0, f"{name} failed:\n{stderr[-3000:]}"
+    png = d / "figures" / name.replace(".py", ".png")
+    assert str(png) in stdout.splitlines(), stdout
+    img = imread(os.fspath(png))
+    if img.dtype != np.uint8:
+        img = np.round(img * 255).astype(np.uint8)
+    flat = img[..., :3].reshape(-1, 3)
+    colours, counts = np.unique(flat, axis=0, return_counts=True)
+    assert counts.max() / counts.sum() < 0.97 and len(colours) > 20, f"{png} looks blank"
+    for line in stdout.splitlines():   # meshes it wrote read back
+        if line.endswith(".vtu") and "/meshes/" in line:
+            c = mesh.read_contour(line)
+            assert c.r.min() >= -1e-12 and c.s[-1] > 0 and "v" in c.scalars
+        elif line.endswith(".ply"):
+            s = mesh.read_surface(line)
+            assert s.n_triangles > 0 and s.volume() > 0
+
