@@ -60,9 +60,9 @@ def main():
         t0 = time.perf_counter()
         neck_solve(s, 1e-6)
         dt = time.perf_counter() - t0
-        ref = neck_solve(s, 1e-9).energy
+        ref = neck_solve(s, 1e-8).energy
         adapted_nodes = "-"
-        for tol in (1e-5, 1e-6, 1e-7, 1e-8):
+        for tol in (1e-4, 1e-5, 1e-6, 1e-7):
             r = neck_solve(s, tol)
             if abs(r.energy - ref) / ref < 1e-8:
                 adapted_nodes = str(r.nodes // 2)

@@ -53,7 +53,7 @@ def follow(start: Shape, model: Model, parameter: str, values: Iterable[float], 
         failures = 0
         while abs(target - current) > 1e-15:
             nxt = current + step if abs(step) < abs(target - current) else target
-            shape = _try_step(history, model, parameter, nxt, kw)
+            shape = _try_step(history, model, parameter, nxt, kw, start.extras["warm"].x.size)
             if shape is None:
                 step /= 2.0
                 failures += 1
@@ -71,15 +71,16 @@ def follow(start: Shape, model: Model, parameter: str, values: Iterable[float], 
             step = min(abs(step) * 1.5, abs(target - current) or abs(step)) * np.sign(step)
 
 
-def _try_step(history, model, parameter, value, kw) -> Shape | None:
+def _try_step(history, model, parameter, value, kw, start_nodes: int) -> Shape | None:
     (v_last, g_last) = history[-1]
     if len(history) > 1:
         v_prev, g_prev = history[-2]
         guess = secant_guess(g_prev, g_last, (value - v_last) / (v_last - v_prev))
     else:
         guess = g_last
-    # Re-mesh every step: solve_bvp only ever adds nodes, and warm starts would pile them up.
-    guess = adapted(guess, nodes_per_radian=40.0)
+    # solve_bvp only ever adds nodes: re-mesh once warm starts have piled them up.
+    if guess.x.size > 2 * start_nodes:
+        guess = adapted(guess, nodes_per_radian=40.0)
     try:
         return solve(replace(model, **{parameter: value}), guess, **kw)
     except (ConvergenceError, ValueError, FloatingPointError):
