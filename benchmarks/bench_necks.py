@@ -30,7 +30,7 @@ def neck_solve(shape, tol):
                  max_nodes=100000)
 
 
-def uniform_nodes(shape, reference, limit=2**15):
+def uniform_nodes(shape, reference, limit=2**13):
     """Smallest uniform mesh (doubling) whose energy is within 1e-8 of the reference."""
     w = shape.extras["warm"]
     n = 256
