@@ -6,7 +6,6 @@ depends on the solver.  R_A = 1 units throughout.
 """
 from __future__ import annotations
 
-import os
 
 import numpy as np
 import pytest

@@ -34,7 +34,6 @@ import io
 import inspect
 import json
 import math
-import os
 import sys
 import warnings
 from dataclasses import dataclass

@@ -192,7 +192,6 @@ class _Problem:
         """
         x, y, h = sol.x, sol.y, np.diff(sol.x)
         f = self.fun(x, y, sol.p)
-        xm = x[:-1] + 0.5 * h
         ym = 0.5 * (y[:, 1:] + y[:, :-1]) - 0.125 * h * (f[:, 1:] - f[:, :-1])
         lengths, _, _, _ = self.unpack(sol.p)
         out = np.zeros((NSTATE * self.nseg, x.size))

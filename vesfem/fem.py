@@ -210,7 +210,7 @@ class _Problem:
         """Per-2π integrals g = G/2π, mm = M/2π, a = A/2π, vol = V/2π."""
         psi, a, r, b, gam = self.fields(x)
         L = self.gval(x, "L")
-        s, c = np.sin(psi), np.cos(psi)
+        s = np.sin(psi)
         dx = self.bp.dx
         g = np.sum((r * a * a / (2 * L) + a * s + L * s * s / (2 * r)) * dx)
         mm = np.sum(0.5 * (r * a + L * s) * dx)

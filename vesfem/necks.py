@@ -11,7 +11,6 @@ the kissing boundary, (C.14)–(C.18).
 """
 from __future__ import annotations
 
-from dataclasses import replace
 from typing import Iterator
 
 import numpy as np
