@@ -39,6 +39,17 @@ def wrote(path) -> None:
     sys.stdout.flush()
 
 
+def save_figure(fig, path, tight: bool = True) -> None:
+    """Draw a matplotlib figure on an Agg canvas, write it to ``path`` and report it."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    if tight:
+        fig.tight_layout()
+    FigureCanvasAgg(fig)
+    fig.savefig(path)
+    wrote(path)
+
+
 def progress(iterable, **kw):
     """tqdm on stderr, only on a terminal (quiet in CI and when piped)."""
     from tqdm import tqdm

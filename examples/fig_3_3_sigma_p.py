@@ -21,10 +21,9 @@ small excess areas Δ, starting next to the l = 2 point of the sphere R0 = R_V.
 from __future__ import annotations
 
 import numpy as np
-from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from _common import parse_args, progress, wrote
+from _common import parse_args, progress, save_figure
 from vesfem import analytic
 from vesfem.branches import solve_shape
 from vesfem.models import Model, from_chapter3
@@ -86,10 +85,7 @@ def main(argv=None):
     ins.tick_params(labelsize=7)
     ins.set_title("near (−1/2, 0)", fontsize=8, pad=2)
     ax.indicate_inset_zoom(ins, edgecolor="0.4")
-    FigureCanvasAgg(fig)
-    out = args.out / "fig_3_3_sigma_p.png"
-    fig.savefig(out)
-    wrote(out)
+    save_figure(fig, args.out / "fig_3_3_sigma_p.png", tight=False)
     # the check stated in the caption, printed for the record
     s2 = np.array([analytic.bifurcation_line(2, analytic.volume_radius(VOLUME))[0]])
     print(f"prolate σ at V = 272 for Δ = {deltas[0]} … {deltas[-1]}: "

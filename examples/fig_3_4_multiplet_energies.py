@@ -18,10 +18,9 @@ intersect; for the larger volume they do.  The script prints the crossings it fi
 from __future__ import annotations
 
 import numpy as np
-from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from _common import parse_args, wrote
+from _common import parse_args, save_figure
 from vesfem import analytic
 
 VOLUMES = (272.0, 2723.0)
@@ -76,11 +75,7 @@ def main(argv=None):
         print(f"V = {volume:g}: successive curves cross: {text or 'none'}")
     fig.suptitle("Fig. 3.4: sphere-multiplet energies E(Δ) at fixed volume (SC, C0 = 1 units)",
                  fontsize=11)
-    fig.tight_layout()
-    FigureCanvasAgg(fig)
-    out = args.out / "fig_3_4_multiplet_energies.png"
-    fig.savefig(out)
-    wrote(out)
+    save_figure(fig, args.out / "fig_3_4_multiplet_energies.png")
 
 
 if __name__ == "__main__":

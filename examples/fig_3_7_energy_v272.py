@@ -20,11 +20,10 @@ approximates the first-order (E) → (N) budding boundary by exactly this crossi
 from __future__ import annotations
 
 import numpy as np
-from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from scipy.optimize import brentq
 
-from _common import parse_args, progress, wrote
+from _common import parse_args, progress, save_figure
 from vesfem import analytic
 from vesfem.branches import solve_shape
 from vesfem.models import Model, from_chapter3
@@ -77,11 +76,7 @@ def main(argv=None):
                  fontsize=10)
     ax.legend(fontsize=8, loc="upper right")
     ax.grid(alpha=0.25)
-    fig.tight_layout()
-    FigureCanvasAgg(fig)
-    out = args.out / "fig_3_7_energy_v272.png"
-    fig.savefig(out)
-    wrote(out)
+    save_figure(fig, args.out / "fig_3_7_energy_v272.png")
 
 
 if __name__ == "__main__":

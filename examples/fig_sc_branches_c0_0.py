@@ -23,10 +23,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from _common import parse_args, progress, wrote
+from _common import parse_args, progress, save_figure, wrote
 from vesfem.branches import solve_shape
 from vesfem.collocation import solve
 from vesfem.continuation import follow
@@ -114,11 +113,7 @@ def main(argv=None):
     ax2.set_ylim(-3.3, 2.6)
     ax2.axis("off")
     ax2.set_title("shapes at the crossings (R_A = 1)", fontsize=10)
-    fig.tight_layout()
-    FigureCanvasAgg(fig)
-    out = args.out / "fig_sc_branches_c0_0.png"
-    fig.savefig(out)
-    wrote(out)
+    save_figure(fig, args.out / "fig_sc_branches_c0_0.png")
 
 
 if __name__ == "__main__":

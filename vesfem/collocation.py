@@ -336,18 +336,21 @@ def fit_multipliers(c: Contour, q: float | None):
     coef = np.linalg.lstsq(a, base * w, rcond=None)[0]
     sigma_hat, p = coef[0], coef[1]
     q = coef[2] if q is None else q
-    gamma = g0 + q * gu + sigma_hat * s - p * grs
-    return float(sigma_hat), float(p), float(q), gamma
+    return float(sigma_hat), float(p), float(q), fit_multipliers_gamma(c, q, sigma_hat, p)
 
 
 def guess_from_contour(c: Contour, *, symmetric: bool, q: float | None,
                        junction_s: float | None = None, n: int = 60,
                        sigma_hat: float | None = None, p: float | None = None) -> Guess:
     """Cut a full trial contour into solver segments and estimate the multipliers."""
-    sh, pp, qq, gamma = fit_multipliers(c, q)
-    if sigma_hat is not None:
-        sh, pp = sigma_hat, p
-        gamma = fit_multipliers_gamma(c, qq, sh, pp)
+    if sigma_hat is not None and q is not None:
+        sh, pp, qq = sigma_hat, p, q
+        gamma = fit_multipliers_gamma(c, q, sigma_hat, p)
+    else:
+        sh, pp, qq, gamma = fit_multipliers(c, q)
+        if sigma_hat is not None:
+            sh, pp = sigma_hat, p
+            gamma = fit_multipliers_gamma(c, qq, sh, pp)
     length = c.s[-1]
     if junction_s is None:
         junction_s = 0.5 * length
