@@ -75,19 +75,47 @@ class Guess:
 class Ensemble:
     """What is held fixed.
 
-    ``"AV"``: area 4π and volume 4πv/3 (R_A = 1 units), σ and p unknown.
+    ``"AV"``: area and volume, σ and p unknown; the targets are ``area`` and
+    ``volume`` in solver units, by default 4π and 4πv/3 (R_A = 1 units).
     ``"sigma_p"``: the multipliers ``sigma_hat``, ``p`` (solver length units,
     C0 = 1 units when c0 = 1); A and V follow.
     ``"neck"``: ``p`` and the radius ``neck_radius`` of the junction (a neck
-    when the junction is ``"neck"``); σ̂ is unknown.  This parametrises a
-    family of necked shapes by its neck radius a, as needed near a kissing
-    boundary where σ(a) is flat.
+    when the junction is ``"neck"``; the waist of a symmetric half contour);
+    σ̂ is unknown.  This parametrises a family of necked shapes by its neck
+    radius a, as needed near a kissing boundary where σ(a) is flat.
+    ``"neck_V"``: ``neck_radius`` and ``volume``, σ̂ and p unknown: a family
+    at fixed volume parametrised by its neck radius (A follows).
+
+    ``companions`` spheres of radius R(σ̂, p), the root ``companion_root``
+    (+1 the larger, −1 the smaller) of the sphere line p R² = 2σ̂R + q
+    (3.28), share the multipliers and take their part of the area and volume
+    targets: the Euler body of a multiplet such as E+s or S+d₂ (section 3.4).
     """
 
     kind: str = "AV"
     sigma_hat: float | None = None
     p: float | None = None
     neck_radius: float | None = None
+    area: float | None = None
+    volume: float | None = None
+    companions: int = 0
+    companion_root: int = 1
+
+    def __post_init__(self):
+        needs = {"AV": (), "sigma_p": ("sigma_hat", "p"), "neck": ("p", "neck_radius"),
+                 "neck_V": ("neck_radius", "volume")}
+        if self.kind not in needs:
+            raise ValueError(f"ensemble kind must be one of {', '.join(needs)}, got {self.kind!r}")
+        missing = [name for name in needs[self.kind] if getattr(self, name) is None]
+        if missing:
+            raise ValueError(f"the {self.kind!r} ensemble needs {', '.join(missing)}")
+        if self.companions and self.kind not in ("AV", "neck_V"):
+            raise ValueError("companion spheres need a volume target (kind 'AV' or 'neck_V')")
+
+    def companion_radius(self, sigma_hat: float, p: float, q: float) -> float:
+        """R of the companion spheres: the chosen root of p R² − 2σ̂R − q = 0 (3.28)."""
+        disc = sigma_hat * sigma_hat + p * q
+        return (sigma_hat + self.companion_root * np.sqrt(max(disc, 0.0))) / p
 
 
 class _Problem:
@@ -104,11 +132,14 @@ class _Problem:
         self.junction = junction
         self.av = ensemble.kind == "AV"
         self.neck = ensemble.kind == "neck"
+        self.neck_v = ensemble.kind == "neck_V"
+        self.area_target = ensemble.area if ensemble.area is not None else model.area
+        self.volume_target = ensemble.volume if ensemble.volume is not None else model.volume
         self.q_free = model.q_fixed is None
         self.q_fixed = None if self.q_free else -2.0 * c0_solver
         self.nseg = 1 if symmetric else 2
         self.rows = [PSI, J, GAMMA, R, DIFF] + ([AREA, VOLUME] if self.av else []) + (
-            [MEANCURV] if self.q_free else [])
+            [VOLUME] if self.neck_v else []) + ([MEANCURV] if self.q_free else [])
         self.nrow = len(self.rows)
         self._at = {row: i for i, row in enumerate(self.rows)}
 
@@ -118,7 +149,7 @@ class _Problem:
 
     def pack(self, g: Guess) -> np.ndarray:
         p = list(g.lengths)
-        if self.av:
+        if self.av or self.neck_v:
             p += [g.sigma_hat, g.p]
         elif self.neck:
             p += [g.sigma_hat]
@@ -129,7 +160,7 @@ class _Problem:
     def unpack(self, params):
         lengths = params[: self.nseg]
         i = self.nseg
-        if self.av:
+        if self.av or self.neck_v:
             sigma_hat, p = params[i], params[i + 1]
             i += 2
         elif self.neck:
@@ -149,7 +180,7 @@ class _Problem:
             rates = eq.core_rates(x, psi, j, gamma, r, d, sigma_hat, p, q)
             if nr > 5:
                 z, area, volume, mint, bending = eq.integral_rates(psi, j, r, d)
-                rates += (area, volume) if self.av else ()
+                rates += (area, volume) if self.av else (volume,) if self.neck_v else ()
                 rates += (mint,) if self.q_free else ()
             out[k * nr:(k + 1) * nr] = rates
             out[k * nr:(k + 1) * nr] *= lengths[k]
@@ -174,13 +205,26 @@ class _Problem:
             else:
                 res += [lengths[0] - self.junction * (lengths[0] + lengths[1])]
             total = nb + sb
+        spheres = self.companion_spheres(sigma_hat, p, q)
         if self.av:
-            res += [total[at[AREA]] - self.model.area, total[at[VOLUME]] - self.model.volume]
-        elif self.neck:
+            res += [total[at[AREA]] + spheres["area"] - self.area_target,
+                    total[at[VOLUME]] + spheres["volume"] - self.volume_target]
+        elif self.neck_v:
+            res += [total[at[VOLUME]] + spheres["volume"] - self.volume_target]
+        if self.neck or self.neck_v:
             res += [nb[at[R]] - self.ensemble.neck_radius]
         if self.q_free:
             res += [self.model.q_condition(q, total[at[MEANCURV]])]
         return np.array(res)
+
+    def companion_spheres(self, sigma_hat, p, q) -> dict:
+        """Radius, total area and volume of the companion spheres (solver units)."""
+        n = self.ensemble.companions
+        if n == 0:
+            return {"count": 0, "radius": None, "area": 0.0, "volume": 0.0}
+        radius = self.ensemble.companion_radius(sigma_hat, p, q)
+        return {"count": n, "radius": radius, "area": n * 4.0 * np.pi * radius**2,
+                "volume": n * 4.0 * np.pi * radius**3 / 3.0}
 
     def full_state(self, sol) -> np.ndarray:
         """All rows per segment on ``sol.x``.
@@ -235,6 +279,12 @@ def solve(model: Model, guess: Guess, *, branch: str = "", ensemble: Ensemble = 
     if np.any(lengths <= 0) or np.any(y[R] < -1e-12) or (
             not guess.symmetric and np.any(y[NSTATE + R] < -1e-12)):
         raise ConvergenceError("solve_bvp converged to a non-physical contour (r < 0)")
+    if ensemble.companions:
+        disc = sigma_hat**2 + p * q
+        radius = ensemble.companion_radius(sigma_hat, p, q)
+        if disc < 0 or not radius > 0:
+            raise ConvergenceError("the multipliers left the region where companion spheres "
+                                   "exist (3.30)")
     warm = Guess(sol.x, y, tuple(lengths), sigma_hat, p, q)
     shape = _to_shape(model, prob, sol, warm, branch)
     _check_neck(shape)
@@ -288,7 +338,8 @@ def _to_shape(model: Model, prob: _Problem, sol, warm: Guess, branch: str) -> Sh
                          eq.parallel_curvature(south)[::-1][1:]]) / scale
     c0 = prob.q_fixed / -2.0 / scale if prob.q_fixed is not None else model.c0
     v = volume * scale**3 / (4 * np.pi / 3)
-    reduced = replace(model, v=min(float(v), 1.0), c0=float(c0)) if prob.ensemble.kind != "AV" else model
+    in_ra_units = prob.ensemble.kind == "AV" and prob.ensemble.area is None
+    reduced = model if in_ra_units else replace(model, v=min(float(v), 1.0), c0=float(c0))
     mint_r = mint * scale
     energy = reduced.energy(bending, mint_r, 4 * np.pi)
     sigma = reduced.sigma_from_hat(sigma_hat / scale**2)
@@ -302,7 +353,8 @@ def _to_shape(model: Model, prob: _Problem, sol, warm: Guess, branch: str) -> Sh
         nodes=int(x.size * prob.nseg), residual=float(np.max(sol.rms_residuals)),
         hamiltonian_max=float(ham / scale), m0=model.m0, alpha=model.alpha,
         symmetric=prob.symmetric,
-        extras={"warm": warm, "scale": float(scale), "junction": prob.junction},
+        extras={"warm": warm, "scale": float(scale), "junction": prob.junction,
+                "companions": prob.companion_spheres(sigma_hat, p, q)},
     )
 
 

@@ -34,7 +34,7 @@ def secant_guess(prev: Guess, last: Guess, ratio: float) -> Guess:
 def follow(start: Shape, model: Model, parameter: str, values: Iterable[float], *,
            min_step: float = 1e-4, max_halvings: int = 6, on_failure: str = "stop",
            solve_kwargs: dict | None = None) -> Iterator[Shape]:
-    """Yield shapes along ``values`` of ``parameter`` starting from ``start``.
+    """Yield shapes along ``values`` of the model ``parameter`` starting from ``start``.
 
     Intermediate steps are inserted automatically when a step fails to
     converge; after ``max_halvings`` failures in a row, or below ``min_step``,
@@ -46,21 +46,36 @@ def follow(start: Shape, model: Model, parameter: str, values: Iterable[float], 
     kw = dict(branch=start.branch, junction=start.extras["junction"],
               max_nodes=max(5000, 4 * start.nodes))
     kw.update(solve_kwargs or {})
-    history = [(getattr(model, parameter), start.extras["warm"])]
-    current = history[0][0]
+    return follow_path(start, lambda value, guess: solve(replace(model, **{parameter: value}),
+                                                         guess, **kw),
+                       getattr(model, parameter), values, min_step=min_step,
+                       max_halvings=max_halvings, on_failure=on_failure, name=parameter)
+
+
+def follow_path(start: Shape, solve_at: Callable[[float, Guess], Shape], start_value: float,
+                values: Iterable[float], *, min_step: float = 1e-4, max_halvings: int = 6,
+                on_failure: str = "stop", name: str = "the parameter") -> Iterator[Shape]:
+    """:func:`follow` for any one-parameter family: ``solve_at(value, guess)`` solves it.
+
+    This is how branches are followed in quantities that are not model
+    parameters, such as the excess area Δ at fixed volume in C0 = 1 units.
+    """
+    history = [(start_value, start.extras["warm"])]
+    current = start_value
+    start_nodes = start.extras["warm"].x.size
     for target in values:
         step = target - current
         failures = 0
         while abs(target - current) > 1e-15:
             nxt = current + step if abs(step) < abs(target - current) else target
-            shape = _try_step(history, model, parameter, nxt, kw, start.extras["warm"].x.size)
+            shape = _try_step(history, solve_at, nxt, start_nodes)
             if shape is None:
                 step /= 2.0
                 failures += 1
                 if abs(step) < min_step or failures > max_halvings:
                     if on_failure == "raise":
                         raise ConvergenceError(
-                            f"continuation in {parameter} stalled at {current:.6g} "
+                            f"continuation in {name} stalled at {current:.6g} "
                             f"(step below {min_step:g})")
                     return
                 continue
@@ -71,7 +86,7 @@ def follow(start: Shape, model: Model, parameter: str, values: Iterable[float], 
             step = min(abs(step) * 1.5, abs(target - current) or abs(step)) * np.sign(step)
 
 
-def _try_step(history, model, parameter, value, kw, start_nodes: int) -> Shape | None:
+def _try_step(history, solve_at, value, start_nodes: int) -> Shape | None:
     (v_last, g_last) = history[-1]
     if len(history) > 1:
         v_prev, g_prev = history[-2]
@@ -82,7 +97,7 @@ def _try_step(history, model, parameter, value, kw, start_nodes: int) -> Shape |
     if guess.x.size > 2 * start_nodes:
         guess = adapted(guess, nodes_per_radian=40.0)
     try:
-        return solve(replace(model, **{parameter: value}), guess, **kw)
+        return solve_at(value, guess)
     except (ConvergenceError, ValueError, FloatingPointError):
         return None
 

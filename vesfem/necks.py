@@ -11,10 +11,11 @@ the kissing boundary, (C.14)–(C.18).
 """
 from __future__ import annotations
 
-from typing import Iterator
+from typing import Callable, Iterator
 
 import numpy as np
 
+from .equations import R
 from .collocation import ConvergenceError, Ensemble, Guess, guess_from_contour, solve
 from .geometry import Contour, contour_from_pieces
 from .models import Model
@@ -75,12 +76,10 @@ def kissing_family(p: float, radii: tuple[float, float], neck_values, *, sigma_k
 
     Starts from two spheres of radii ``radii`` (C0 = 1 units) joined by a neck
     of radius ``start_neck`` and follows the branch in ln a through the
-    decreasing ``neck_values``, with steps halved (in ln a) on failure and
-    grown by 1.3 on success.  ``sigma_kiss`` is the σ of the kissing line the
-    family approaches (1/2 or p); a step whose σ moves by more than its
-    distance to that line has jumped to another sheet and is retried smaller.
-    Each shape is yielded when its neck value is reached; the sweep ends
-    early when a step ratio would drop below ``min_factor``.
+    decreasing ``neck_values`` (:func:`follow_necks`).  ``sigma_kiss`` is the
+    σ of the kissing line the family approaches (1/2 or p); a step whose σ
+    moves by more than its distance to that line has jumped to another sheet
+    and is retried smaller.
     """
     model = _c0_units_model()
     r1, r2 = radii
@@ -89,28 +88,56 @@ def kissing_family(p: float, radii: tuple[float, float], neck_values, *, sigma_k
     g = neck_guess(r1, r2, start_neck, sigma_guess + 0.5, p, -2.0)
     shape = solve_staged(model, g, ensemble=Ensemble("neck", p=p, neck_radius=start_neck),
                          c0_solver=1.0, tols=(1e-3, tol))
-    log_a, step = np.log(start_neck), np.log(1.3)
-    warm, sigma = shape.extras["warm"], shape.extras["warm"].sigma_hat
+
+    def jumped(old: Shape, new: Shape) -> bool:
+        # σ − σ_kiss ∝ −a ln a (C.14): a jump to another sheet shows as a
+        # change of σ larger than the whole distance to the kissing value.
+        sigma, new_sigma = old.extras["warm"].sigma_hat, new.extras["warm"].sigma_hat
+        return abs(new_sigma - sigma) > abs(sigma - 0.5 - sigma_kiss) + 1e-3
+
+    yield from follow_necks(shape, lambda a: Ensemble("neck", p=p, neck_radius=a), neck_values,
+                            tol=tol, min_factor=min_factor, jumped=jumped)
+
+
+def follow_necks(start: Shape, ensemble_at: Callable[[float], Ensemble], neck_values, *,
+                 tol: float = 1e-6, min_factor: float = 1.02, max_nodes: int = 20000,
+                 jumped: Callable[[Shape, Shape], bool] | None = None) -> Iterator[Shape]:
+    """Follow a necked family in ln a (C0 = 1 units) through ``neck_values``.
+
+    ``start`` is a solved necked shape (solver in C0 = 1 units, junction at
+    the neck or a symmetric waist), re-solved first in ``ensemble_at(a)``,
+    the ensemble of the family that pins the neck radius to a.  Steps in ln a start at ln 1.3, are halved on failure and grown by
+    1.3 on success (capped at ln 3); the values may increase or decrease.
+    ``jumped(old, new)`` rejects a converged step that left the branch.
+    Each shape is yielded when its neck value is reached; the sweep ends
+    early when a step ratio would drop below ``min_factor``.
+    """
+    model = _c0_units_model()
+    junction = start.extras["junction"]
+
+    def solve_at(a: float, guess: Guess) -> Shape:
+        return solve(model, prepared(guess), junction=junction, ensemble=ensemble_at(a),
+                     c0_solver=1.0, tol=tol, max_nodes=max_nodes, branch=start.branch)
+
+    # The north segment ends at the neck: its last r is the neck radius.  The
+    # start is re-solved in the family's own ensemble first.
+    a0 = float(start.extras["warm"].y[R, -1])
+    last = solve_at(a0, start.extras["warm"])
+    warm, log_a, step = last.extras["warm"], np.log(a0), np.log(1.3)
     for target in neck_values:
         log_target = np.log(target)
-        while log_a - log_target > 1e-12:
-            nxt = max(log_a - step, log_target)
+        direction = np.sign(log_target - log_a)
+        while abs(log_target - log_a) > 1e-12:
+            nxt = log_a + direction * min(step, abs(log_target - log_a))
             try:
-                neck = float(np.exp(nxt))
-                shape = solve(model, prepared(warm), junction="neck",
-                              ensemble=Ensemble("neck", p=p, neck_radius=neck),
-                              c0_solver=1.0, tol=tol, max_nodes=20000)
-                # σ − σ_kiss ∝ −a ln a (C.14): a jump to another sheet shows as a
-                # change of σ larger than the whole distance to the kissing value.
-                new_sigma = shape.extras["warm"].sigma_hat
-                if abs(new_sigma - sigma) > abs(sigma - 0.5 - sigma_kiss) + 1e-3:
+                shape = solve_at(float(np.exp(nxt)), warm)
+                if jumped is not None and jumped(last, shape):
                     raise ConvergenceError("jumped to another branch")
             except ConvergenceError:
                 step /= 2
                 if step < np.log(min_factor):
                     return
                 continue
-            warm, sigma = shape.extras["warm"], new_sigma
+            warm, last = shape.extras["warm"], shape
             log_a, step = nxt, min(step * 1.3, np.log(3.0))
-        yield shape
-
+        yield last

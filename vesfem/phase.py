@@ -1,12 +1,19 @@
-"""Phase selection among computed branches: lowest energy and energy crossings (3.23)."""
+"""Phase selection among computed branches: lowest energy and energy crossings (3.23).
+
+:func:`lowest_sequence` turns the candidate phases of :mod:`vesfem.landscape`
+at one volume into the lowest-energy curve E(Δ) and its transitions
+(Figs. 3.7–3.9).
+"""
 from __future__ import annotations
 
-from dataclasses import replace
+from dataclasses import dataclass, replace
 
 import numpy as np
+from scipy.interpolate import PchipInterpolator
 from scipy.optimize import brentq
 
 from .collocation import solve
+from .landscape import PhasePoint
 from .models import Model
 from .shape import Shape
 
@@ -46,3 +53,252 @@ def energy_crossing(a: list[Shape], b: list[Shape], model: Model, parameter: str
         return energies[0] - energies[1]
 
     return float(brentq(delta, lo, hi, xtol=xtol))
+
+
+# --- the fixed-volume sequence of chapter 3 (section 3.4) ----------------------
+
+@dataclass(frozen=True)
+class Transition:
+    """A phase boundary crossed as Δ increases at fixed V (C0 = 1 units).
+
+    ``order`` is 1 when σ (the slope −∂E/∂A, (3.22)) jumps by more than
+    ``SIGMA_JUMP`` across it, else 2 (Fig. 3.7: open and solid circles).
+    The neck radii (C0 = 1 units) are those of the phases on either side,
+    None for phases without a neck.
+    """
+
+    delta: float
+    before: str
+    after: str
+    order: int
+    energy: float
+    sigma_before: float
+    sigma_after: float
+    neck_before: float | None = None
+    neck_after: float | None = None
+
+    def summary(self) -> dict:
+        return {"delta": self.delta, "from": self.before, "to": self.after,
+                "order": self.order, "energy": self.energy,
+                "sigma_from": self.sigma_before, "sigma_to": self.sigma_after,
+                "neck_radius_from": self.neck_before, "neck_radius_to": self.neck_after}
+
+
+SIGMA_JUMP = 0.02
+
+
+class _Piece:
+    """One Δ-monotone run of a candidate's samples, interpolated (PCHIP) in Δ.
+
+    With a ``reference`` energy curve (the analytic multiplet a necked family
+    closes onto) the small difference E − E_ref is interpolated instead of E,
+    so its sign, which decides the phase, survives the interpolation.
+    """
+
+    def __init__(self, points: list[PhasePoint], reference=None):
+        points = sorted(points, key=lambda q: q.excess_area)
+        self.points, self.phase = points, points[0].phase
+        self.reference = reference if reference is not None else (lambda d: 0.0)
+        d = self._d = np.array([q.excess_area for q in points])
+        self.lo, self.hi = d[0], d[-1]
+        fields = np.array([[q.energy - self.reference(q.excess_area), q.sigma, q.pressure]
+                           for q in points])
+        self._f = PchipInterpolator(d, fields, axis=0) if d.size > 1 else None
+        necks = [q.neck_radius for q in points]
+        self._necks = None if None in necks else np.array(necks)
+
+    def covers(self, d: float) -> bool:
+        return self._f is not None and self.lo - 1e-12 <= d <= self.hi + 1e-12
+
+    def __call__(self, d: float) -> np.ndarray:
+        d = float(np.clip(d, self.lo, self.hi))
+        energy, sigma, p = self._f(d)
+        neck = np.nan if self._necks is None else np.interp(d, self._d, self._necks)
+        return np.array([energy + self.reference(d), sigma, p, neck])
+
+
+def _pieces(points: list[PhasePoint], reference=None) -> list[_Piece]:
+    """Split a branch (ordered along itself) where Δ turns back (folds)."""
+    out, run = [], points[:1]
+    for prev, q in zip(points, points[1:]):
+        if len(run) > 1 and np.sign(q.excess_area - prev.excess_area) != np.sign(
+                run[-1].excess_area - run[-2].excess_area):
+            out.append(run)
+            run = [prev]
+        run.append(q)
+    out.append(run)
+    return [_Piece(r, reference) for r in out if len(r) > 1]
+
+
+def lowest_sequence(candidates: dict[str, list[PhasePoint]], delta_max: float,
+                    references: dict | None = None, grid: int = 4001
+                    ) -> tuple[list[PhasePoint], list[Transition]]:
+    """The lowest-energy phase at each Δ (3.23) and the transitions between them.
+
+    ``candidates`` maps a phase label to its samples in branch order and
+    ``references`` a label to the energy curve its difference is interpolated
+    against (:class:`_Piece`).  Each branch is interpolated in Δ on its
+    fold-free pieces; the lowest piece is
+    found on a fine grid, and a change of phase between two grid nodes is
+    located by Brent's method on the energy difference, or at the end of the
+    phase that stops existing.  Returns the computed samples of each phase
+    inside its interval (the "points") and the transitions.
+    """
+    references = references or {}
+    pieces = [piece for label, pts in candidates.items()
+              for piece in _pieces(pts, references.get(label))]
+    sphere = candidates.get("S", [])
+    xs = np.linspace(0.0, delta_max, grid)
+    winner = []
+    for x in xs:
+        live = [pc for pc in pieces if pc.covers(x)]
+        winner.append(min(live, key=lambda pc: pc(x)[0]) if live else None)
+    transitions, intervals = [], []
+    start = 0.0
+    first = next((w for w in winner if w is not None), None)
+    if sphere and first is not None:
+        transitions.append(_join(sphere[0], first, 0.0))
+    for i in range(1, grid):
+        a, b = winner[i - 1], winner[i]
+        if a is None or b is None or a.phase == b.phase:
+            continue
+        d = _locate(a, b, xs[i - 1], xs[i])
+        ea, eb = a(d), b(d)
+        order = 1 if abs(ea[1] - eb[1]) > SIGMA_JUMP else 2
+        transitions.append(Transition(float(d), a.phase, b.phase, order, float(ea[0]),
+                                      float(ea[1]), float(eb[1]), _neck(ea), _neck(eb)))
+        intervals.append((a, start, d))
+        start = d
+    if winner[-1] is not None:
+        intervals.append((winner[-1], start, delta_max))
+    points = list(sphere[:1])
+    for piece, lo, hi in intervals:
+        points += [q for q in piece.points if lo <= q.excess_area <= hi]
+    return points, transitions
+
+
+def _neck(values) -> float | None:
+    return None if np.isnan(values[3]) else float(values[3])
+
+
+def _join(sphere: PhasePoint, first: "_Piece", delta: float) -> Transition:
+    """S → the first phase at Δ = 0: second order when σ joins the l = 2 line."""
+    sigma = _sigma_at_zero(first)
+    order = 1 if abs(sigma - sphere.sigma) > SIGMA_JUMP else 2
+    return Transition(delta, "S", first.phase, order, sphere.energy, sphere.sigma, float(sigma))
+
+
+def _sigma_at_zero(piece: "_Piece") -> float:
+    """σ(Δ → 0) of a branch, extrapolated as a + b Δ^½ + c Δ from its first samples
+    (the quasi-spherical expansion, (3.40))."""
+    d = np.array([q.excess_area for q in piece.points[:4]])
+    s = np.array([q.sigma for q in piece.points[:4]])
+    coef = np.linalg.lstsq(np.stack([np.ones_like(d), np.sqrt(d), d], axis=1), s, rcond=None)[0]
+    return float(coef[0])
+
+
+def _locate(a: "_Piece", b: "_Piece", lo: float, hi: float) -> float:
+    """Where the phase changes from ``a`` to ``b`` between grid nodes lo < hi."""
+    if a.covers(lo) and a.covers(hi) and b.covers(lo) and b.covers(hi):
+        diff = lambda x: a(x)[0] - b(x)[0]  # noqa: E731
+        if diff(lo) * diff(hi) <= 0:
+            return float(brentq(diff, lo, hi, xtol=1e-12))
+    if not a.covers(hi):
+        return float(a.hi)  # a stops existing (a neck closes, a sphere boundary)
+    return float(b.lo)      # b starts to exist
+
+
+def kissing_limit(phase: str, multiplet) -> PhasePoint:
+    """The a → 0 end of a necked family: the multiplet at its kissing point (C.14)–(C.18)."""
+    return PhasePoint(phase, multiplet.volume, multiplet.excess_area, multiplet.energy,
+                      multiplet.sigma, multiplet.p,
+                      (multiplet.R1,) + (multiplet.R2,) * multiplet.n, 0.0)
+
+
+def fixed_volume_candidates(volume: float, delta_max: float, *, step: float = 0.005,
+                            necks=None, progress=None) -> dict[str, list[PhasePoint]]:
+    """All candidate phases at volume V up to Δ = ``delta_max`` (section 3.4).
+
+    S, E, N, S+ns, E+ns and S+d₂ (:mod:`vesfem.landscape`); the necked
+    families N and S+d₂ end at their kissing limits, the S+s point on σ = 1/2
+    and the S+2s point on σ = p.  ``progress(label, points)`` is called as
+    each candidate is done.
+    """
+    from . import analytic, landscape
+
+    necks = np.geomspace(0.3, 1e-3, 15) if necks is None else necks
+    grid = np.arange(step, delta_max + 1e-12, step)
+    out: dict[str, list[PhasePoint]] = {}
+
+    def done(label, points):
+        out[label] = points
+        if progress is not None:
+            progress(label, points)
+
+    done("S", [landscape.sphere_point(volume)])
+    n_max = 1
+    while analytic.max_multiplet_excess_area(n_max) < delta_max:
+        n_max += 1
+    multiplets = {n: landscape.multiplet_points(volume, grid, n) for n in range(1, n_max + 1)}
+    for n, pts in multiplets.items():
+        done(pts[0].phase, pts)
+    floor = lambda d: min(analytic.multiplet(volume, d, n).energy  # noqa: E731
+                          for n in multiplets if d <= analytic.max_multiplet_excess_area(n))
+    ellipse = []
+    near_sphere = [d for d in (0.0005, 0.001, 0.002, 0.0035) if d < step]
+    for q in landscape.ellipse_branch(volume, near_sphere + list(grid)):
+        ellipse.append(q)
+        if q.energy > floor(q.excess_area) + ELLIPSE_MARGIN:
+            break
+    done("E", ellipse)
+    half = analytic.multiplet_special_points(volume, 1)["sigma_half"]
+    necked = list(landscape.necked_branch(volume, necks,
+                                          start=float(analytic.necking_boundary(
+                                              analytic.volume_radius(volume)))))
+    done("N", necked + [kissing_limit("N", half[0])] if half else necked)
+    for n in range(1, n_max):
+        if analytic.max_multiplet_excess_area(n) < delta_max:
+            pts = landscape.ellipse_plus_spheres(volume, grid, n)
+            done(pts[0].phase, pts)
+    eqp = analytic.multiplet_special_points(volume, 2)["sigma_eq_p"]
+    if eqp and eqp[0].excess_area < delta_max + 0.1:
+        done("S+d2", landscape.dumbbell_plus_sphere(volume, necks)
+             + [kissing_limit("S+d2", eqp[0])])
+    return out
+
+
+# The ellipse branch is followed until it lies this far above the lowest multiplet.
+ELLIPSE_MARGIN = 2.0
+
+
+def energy_references(volume: float, n_max: int = 4) -> dict:
+    """Analytic energy curves that candidates are interpolated against.
+
+    The multiplets S+ns are their own references (so they are evaluated
+    exactly between samples); the necked families N and S+d₂ use the
+    multiplets they close onto, S+s and S+2s.
+    """
+    from . import analytic
+
+    def curve(n):
+        top = analytic.max_multiplet_excess_area(n)
+        return lambda d: analytic.multiplet(volume, min(max(d, 0.0), top), n).energy
+
+    out = {("S+s" if n == 1 else f"S+{n}s"): curve(n) for n in range(1, n_max + 1)}
+    out.update({"N": out["S+s"], "S+d2": out["S+2s"]})
+    return out
+
+
+def fixed_volume_sequence(volume: float, delta_max: float, *, progress=None, **kw) -> dict:
+    """The lowest-energy sequence of phases at fixed V for 0 ≤ Δ ≤ ``delta_max``.
+
+    Returns ``{"volume", "radius_v", "transitions", "points", "candidates"}``
+    with the transitions and points of :func:`lowest_sequence` and the
+    samples of every candidate (Figs. 3.7–3.9).
+    """
+    from . import analytic
+
+    candidates = fixed_volume_candidates(volume, delta_max, progress=progress, **kw)
+    points, transitions = lowest_sequence(candidates, delta_max, energy_references(volume))
+    return {"volume": float(volume), "radius_v": float(analytic.volume_radius(volume)),
+            "transitions": transitions, "points": points, "candidates": candidates}

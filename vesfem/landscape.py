@@ -1,0 +1,250 @@
+"""Candidate phases at fixed volume V in C0 = 1 units (thesis section 3.4).
+
+Each function returns the samples of one phase's energy curve E(Δ) at fixed V
+as :class:`PhasePoint` records: the Euler shapes are solved numerically, the
+sphere multiplets are analytic (3.25)–(3.34).
+
+* ``S``: the sphere, Δ = 0.
+* ``E``: the up/down-symmetric prolate "ellipse", continued in Δ.
+* ``N``: the necked (budded) branch, a family at fixed V followed in its neck
+  radius a; a → 0 is the vesiculation into S+s on the σ = 1/2 line.
+* ``S+ns``: one large and n equal small spheres (analytic).
+* ``E+ns``: an ellipse and n spheres that share its (σ, p), the spheres
+  carried as companions of the Euler body (collocation ``Ensemble``).
+* ``S+d2``: a sphere and a symmetric two-part dumbbell, followed in the
+  dumbbell's neck radius; a → 0 is S+2s on the σ = p line.
+
+Shapes are solved in C0 = 1 units (c0 = 1 in the solver); the ``Shape``
+records of the Euler bodies are in their own R_A = 1 units as everywhere.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Iterable, Iterator
+
+import numpy as np
+
+from . import analytic
+from .branches import solve_shape
+from .collocation import Ensemble, Guess, solve
+from .continuation import follow_path
+from .models import Model, ParameterError, from_chapter3
+from .necks import _c0_units_model, follow_necks, kissing_family
+from .shape import Shape
+
+
+@dataclass(frozen=True)
+class PhasePoint:
+    """One state (V, Δ) of one phase, C0 = 1 units.
+
+    ``energy`` is the total bending energy of all components (κ units);
+    ``sigma``, ``pressure`` the shared multipliers σ = Σ/(κC0²), p = P/(κC0³);
+    ``radii`` the radii of the spherical components; ``neck_radius`` the
+    smallest neck of the Euler body (None without one); ``shape`` the Euler
+    body (R_A = 1 units), None for a pure multiplet.
+    """
+
+    phase: str
+    volume: float
+    excess_area: float
+    energy: float
+    sigma: float
+    pressure: float
+    radii: tuple[float, ...] = ()
+    neck_radius: float | None = None
+    shape: Shape | None = None
+
+    def summary(self) -> dict:
+        return {"phase": self.phase, "delta": self.excess_area, "energy": self.energy,
+                "sigma": self.sigma, "p": self.pressure, "radii": list(self.radii),
+                "neck_radius": self.neck_radius}
+
+
+def _radius_v(volume: float) -> float:
+    return float(analytic.volume_radius(volume))
+
+
+def _check_volume(volume: float) -> float:
+    volume = float(volume)
+    if not np.isfinite(volume) or volume <= 0:
+        raise ParameterError(f"volume must be > 0 (C0 = 1 units), got {volume}")
+    return volume
+
+
+def area_of(volume: float, excess_area: float) -> float:
+    """A = 4π R_V² (1 + Δ) (C0 = 1 units)."""
+    return 4.0 * np.pi * _radius_v(volume) ** 2 * (1.0 + excess_area)
+
+
+def excess_area_of(volume: float, area: float) -> float:
+    return area / (4.0 * np.pi * _radius_v(volume) ** 2) - 1.0
+
+
+def from_shape(phase: str, volume: float, shape: Shape) -> PhasePoint:
+    """The phase point of a solved Euler body and its companion spheres."""
+    companions = shape.extras["companions"]
+    n, radius = companions["count"], companions["radius"]
+    c0 = shape.c0  # R_A of the body in C0 = 1 units
+    area = 4.0 * np.pi * c0**2 + companions["area"]
+    radii = (float(radius),) * n if n else ()
+    energy = shape.energy + sum(float(analytic.sphere_energy(r)) for r in radii)
+    return PhasePoint(phase, volume, excess_area_of(volume, area), float(energy),
+                      float(shape.sigma_c0), float(shape.pressure_c0), radii,
+                      shape.neck_radius_c0, shape)
+
+
+def sphere_point(volume: float) -> PhasePoint:
+    """S: the sphere of volume V, Δ = 0, E = 2π(2 − R_V)² (3.32).
+
+    Its multipliers lie anywhere on the sphere line (3.28); the point
+    reported is where the l = 2 sheet leaves it (3.38), where E starts.
+    """
+    volume = _check_volume(volume)
+    radius = _radius_v(volume)
+    sigma, p = analytic.bifurcation_line(2, radius)
+    return PhasePoint("S", volume, 0.0, float(analytic.sphere_energy(radius)), float(sigma),
+                      float(p), (radius,))
+
+
+def multiplet_points(volume: float, deltas: Iterable[float], n: int = 1) -> list[PhasePoint]:
+    """S+ns: one large and n small spheres (analytic, (3.25)–(3.34))."""
+    volume = _check_volume(volume)
+    label = "S+s" if n == 1 else f"S+{n}s"
+    d_equal = analytic.max_multiplet_excess_area(n)
+    deltas = [float(d) for d in deltas]
+    if deltas and max(deltas) > d_equal:  # include the end, where all radii are equal
+        deltas = sorted([d for d in deltas if d < d_equal] + [d_equal])
+    out = []
+    for d in deltas:
+        if 0 < d <= d_equal:
+            m = analytic.multiplet(volume, d, n)
+            out.append(PhasePoint(label, volume, float(d), m.energy, m.sigma, m.p,
+                                  (m.R1,) + (m.R2,) * n))
+    return out
+
+
+def _c0_units_guess(model: Model, branch: str) -> Guess:
+    """A solved R_A = 1 shape of ``branch`` as a guess in C0 = 1 units."""
+    shape = solve_shape(model, branch)
+    return shape.extras["warm"].scaled(model.c0)
+
+
+def _av(volume: float, excess_area: float, **kw) -> Ensemble:
+    return Ensemble("AV", area=area_of(volume, excess_area), volume=volume, **kw)
+
+
+def ellipse_branch(volume: float, deltas: Iterable[float], *, start: float | None = None
+                   ) -> Iterator[PhasePoint]:
+    """E: the symmetric prolate at fixed V through increasing ``deltas`` (> 0).
+
+    Starts from the R_A = 1 prolate at the first Δ and continues in Δ.
+    """
+    volume = _check_volume(volume)
+    deltas = [float(d) for d in deltas]
+    first = deltas[0] if start is None else start
+    model = _c0_units_model()
+    guess = _c0_units_guess(Model("sc", *from_chapter3(volume, first)), "prolate")
+    shape = solve(model, guess, branch="prolate", ensemble=_av(volume, first), c0_solver=1.0)
+    yield from _follow_delta(shape, "E", volume, first, deltas, {})
+
+
+def _follow_delta(shape: Shape, phase: str, volume: float, first: float, deltas, ensemble_kw
+                  ) -> Iterator[PhasePoint]:
+    model = _c0_units_model()
+
+    def solve_at(d: float, guess: Guess) -> Shape:
+        return solve(model, guess, branch=shape.branch, junction=shape.extras["junction"],
+                     ensemble=_av(volume, d, **ensemble_kw), c0_solver=1.0,
+                     max_nodes=max(5000, 4 * shape.nodes))
+
+    if deltas and abs(deltas[0] - first) < 1e-15:
+        yield from_shape(phase, volume, shape)
+        deltas = deltas[1:]
+    for s in follow_path(shape, solve_at, first, deltas, name="excess area"):
+        yield from_shape(phase, volume, s)
+
+
+def necked_branch(volume: float, necks: Iterable[float], *, start: float = 0.07
+                  ) -> Iterator[PhasePoint]:
+    """N: the budded branch at fixed V, one point per neck radius in ``necks``.
+
+    The pear of the state (V, Δ = ``start``) (:mod:`vesfem.branches`) is
+    followed in its neck radius at fixed V (the ``neck_V`` ensemble), so the
+    fold in Δ between pear and budded shapes is passed without trouble.
+    """
+    volume = _check_volume(volume)
+    model = _c0_units_model()
+    guess = _c0_units_guess(Model("sc", *from_chapter3(volume, start)), "pear")
+    shape = solve(model, guess, branch="pear", junction="neck", ensemble=_av(volume, start),
+                  c0_solver=1.0)
+    for s in follow_necks(shape, lambda a: Ensemble("neck_V", neck_radius=a, volume=volume),
+                          necks):
+        yield from_shape("N", volume, s)
+
+
+def ellipse_plus_spheres(volume: float, deltas: Iterable[float], n: int = 1, *,
+                         start_offset: float = 0.02) -> list[PhasePoint]:
+    """E+ns: an ellipse and n equal spheres that share its (σ, p).
+
+    The phase starts where the S+ns multiplet has all radii equal,
+    Δ = (n+1)^(1/3) − 1 (section 3.5), with the ellipse growing out of one of
+    the spheres on the l = 2 threshold.  The branch is started ``start_offset``
+    above that point from a prolate body that takes the area left over by n
+    spheres of 0.95 times the equal radius, and followed in Δ both ways.
+    The companions are the smaller root of (3.28).
+    """
+    volume = _check_volume(volume)
+    deltas = sorted(float(d) for d in deltas)
+    d_equal = analytic.max_multiplet_excess_area(n)
+    first = d_equal + start_offset
+    radius = 0.95 * _radius_v(volume) * (n + 1) ** (-1.0 / 3.0)
+    area = area_of(volume, first) - n * 4.0 * np.pi * radius**2
+    body_volume = volume - n * 4.0 * np.pi * radius**3 / 3.0
+    body_ra = np.sqrt(area / (4.0 * np.pi))
+    body = Model("sc", v=min(body_volume / (4.0 * np.pi * body_ra**3 / 3.0), 0.999), c0=body_ra)
+    kw = {"companions": n, "companion_root": -1}
+    shape = solve(_c0_units_model(), _c0_units_guess(body, "prolate"), branch="prolate",
+                  ensemble=_av(volume, first, **kw), c0_solver=1.0)
+    label = "E+s" if n == 1 else f"E+{n}s"
+    below = [d for d in deltas if d_equal < d < first][::-1]
+    above = [d for d in deltas if d >= first]
+    points = list(_follow_delta(shape, label, volume, first, below, kw))[::-1]
+    points += list(_follow_delta(shape, label, volume, first, above, kw))
+    return [_ellipse_onset(volume, n, label)] + points
+
+
+def _ellipse_onset(volume: float, n: int, label: str) -> PhasePoint:
+    """The Δ = (n+1)^(1/3) − 1 end of E+ns: n + 1 equal spheres, one of them on
+    its l = 2 threshold (3.38), where the ellipse grows out of it."""
+    d_equal = analytic.max_multiplet_excess_area(n)
+    m = analytic.multiplet(volume, d_equal, n)
+    sigma, p = analytic.bifurcation_line(2, m.R1)
+    return PhasePoint(label, volume, d_equal, m.energy, float(sigma), float(p), (m.R2,) * n)
+
+
+def dumbbell_plus_sphere(volume: float, necks: Iterable[float], *, start_neck: float = 0.05
+                         ) -> list[PhasePoint]:
+    """S+d₂: a large sphere and a two-part dumbbell sharing (σ, p), per neck radius.
+
+    The dumbbell of two Helfrich-size spheres is first solved alone at the p
+    of the S+2s point on σ = p (where its neck closes, section 3.4), then the
+    large sphere is attached as a companion (larger root of (3.28)) and the
+    family is followed in the neck radius at fixed V.  Returns the points in
+    order of decreasing neck radius.
+    """
+    volume = _check_volume(volume)
+    points = analytic.multiplet_special_points(volume, 2)["sigma_eq_p"]
+    if not points:
+        raise ParameterError(f"volume {volume} has no S+2s point on the line sigma = p")
+    p = points[0].p
+    dumbbell = next(kissing_family(p, (2.0, 2.0), [start_neck], sigma_kiss=p,
+                                   sigma_guess=p + 0.02))
+    ensemble = lambda a: Ensemble("neck_V", neck_radius=a, volume=volume,  # noqa: E731
+                                  companions=1, companion_root=1)
+    necks = sorted(necks, reverse=True)
+    wider = [a for a in necks if a > start_neck][::-1]
+    narrower = [a for a in necks if a <= start_neck]
+    out = [from_shape("S+d2", volume, s) for s in follow_necks(dumbbell, ensemble, wider)]
+    out = out[::-1] + [from_shape("S+d2", volume, s)
+                       for s in follow_necks(dumbbell, ensemble, narrower)]
+    return out
