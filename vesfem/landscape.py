@@ -41,7 +41,8 @@ class PhasePoint:
     ``sigma``, ``pressure`` the shared multipliers σ = Σ/(κC0²), p = P/(κC0³);
     ``radii`` the radii of the spherical components; ``neck_radius`` the
     smallest neck of the Euler body (None without one); ``shape`` the Euler
-    body (R_A = 1 units), None for a pure multiplet.
+    body (R_A = 1 units), None for a pure multiplet; ``outline`` its contour
+    (r, z) in C0 = 1 units, thinned (:func:`outline_of`).
     """
 
     phase: str
@@ -53,11 +54,37 @@ class PhasePoint:
     radii: tuple[float, ...] = ()
     neck_radius: float | None = None
     shape: Shape | None = None
+    outline: tuple[np.ndarray, np.ndarray] | None = None
 
-    def summary(self) -> dict:
-        return {"phase": self.phase, "delta": self.excess_area, "energy": self.energy,
-                "sigma": self.sigma, "p": self.pressure, "radii": list(self.radii),
-                "neck_radius": self.neck_radius}
+    def summary(self, contour: bool = False) -> dict:
+        """Plain numbers for JSON; with ``contour`` also the body's outline."""
+        out = {"phase": self.phase, "volume": self.volume, "delta": self.excess_area,
+               "energy": self.energy, "sigma": self.sigma, "p": self.pressure,
+               "radii": list(self.radii), "neck_radius": self.neck_radius}
+        if contour and self.outline is not None:
+            out["r"], out["z"] = (x.tolist() for x in self.outline)
+        return out
+
+    @classmethod
+    def from_summary(cls, d: dict) -> "PhasePoint":
+        """The inverse of :meth:`summary` (the outline if stored, no shape)."""
+        outline = (np.array(d["r"]), np.array(d["z"])) if "r" in d else None
+        return cls(d["phase"], d["volume"], d["delta"], d["energy"], d["sigma"], d["p"],
+                   tuple(d["radii"]), d["neck_radius"], outline=outline)
+
+
+def outline_of(shape: Shape) -> tuple[np.ndarray, np.ndarray]:
+    """The contour r, z of ``shape`` in C0 = 1 units, thinned to at most
+    ``CONTOUR_POINTS`` nodes plus those around the neck."""
+    r, z = shape.r * shape.c0, shape.z * shape.c0
+    keep = np.linspace(0, r.size - 1, min(r.size, CONTOUR_POINTS)).astype(int)
+    if shape.neck_index is not None:
+        keep = np.concatenate([keep, shape.neck_index + np.arange(-20, 21)])
+    keep = np.unique(keep.clip(0, r.size - 1))
+    return r[keep], z[keep]
+
+
+CONTOUR_POINTS = 400
 
 
 def _radius_v(volume: float) -> float:
@@ -90,7 +117,7 @@ def from_shape(phase: str, volume: float, shape: Shape) -> PhasePoint:
     energy = shape.energy + sum(float(analytic.sphere_energy(r)) for r in radii)
     return PhasePoint(phase, volume, excess_area_of(volume, area), float(energy),
                       float(shape.sigma_c0), float(shape.pressure_c0), radii,
-                      shape.neck_radius_c0, shape)
+                      shape.neck_radius_c0, shape, outline_of(shape))
 
 
 def sphere_point(volume: float) -> PhasePoint:

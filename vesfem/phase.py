@@ -6,7 +6,10 @@ at one volume into the lowest-energy curve E(Δ) and its transitions
 """
 from __future__ import annotations
 
+import json
+import os
 from dataclasses import dataclass, replace
+from pathlib import Path
 
 import numpy as np
 from scipy.interpolate import PchipInterpolator
@@ -216,13 +219,15 @@ def kissing_limit(phase: str, multiplet) -> PhasePoint:
 
 
 def fixed_volume_candidates(volume: float, delta_max: float, *, step: float = 0.005,
-                            necks=None, progress=None) -> dict[str, list[PhasePoint]]:
+                            necks=None, progress=None, known: dict | None = None
+                            ) -> dict[str, list[PhasePoint]]:
     """All candidate phases at volume V up to Δ = ``delta_max`` (section 3.4).
 
     S, E, N, S+ns, E+ns and S+d₂ (:mod:`vesfem.landscape`); the necked
     families N and S+d₂ end at their kissing limits, the S+s point on σ = 1/2
     and the S+2s point on σ = p.  ``progress(label, points)`` is called as
-    each candidate is done.
+    each candidate is done; candidates already in ``known`` (a checkpoint,
+    :func:`load_candidates`) are taken from there instead of recomputed.
     """
     from . import analytic, landscape
 
@@ -230,41 +235,74 @@ def fixed_volume_candidates(volume: float, delta_max: float, *, step: float = 0.
     grid = np.arange(step, delta_max + 1e-12, step)
     out: dict[str, list[PhasePoint]] = {}
 
-    def done(label, points):
-        out[label] = points
-        if progress is not None:
-            progress(label, points)
+    known = known or {}
 
-    done("S", [landscape.sphere_point(volume)])
+    def done(label, compute):
+        out[label] = known[label] if label in known else compute()
+        if progress is not None:
+            progress(label, out[label])
+
+    done("S", lambda: [landscape.sphere_point(volume)])
     n_max = 1
     while analytic.max_multiplet_excess_area(n_max) < delta_max:
         n_max += 1
-    multiplets = {n: landscape.multiplet_points(volume, grid, n) for n in range(1, n_max + 1)}
-    for n, pts in multiplets.items():
-        done(pts[0].phase, pts)
+    for n in range(1, n_max + 1):
+        done("S+s" if n == 1 else f"S+{n}s", lambda: landscape.multiplet_points(volume, grid, n))
     floor = lambda d: min(analytic.multiplet(volume, d, n).energy  # noqa: E731
-                          for n in multiplets if d <= analytic.max_multiplet_excess_area(n))
-    ellipse = []
-    near_sphere = [d for d in (0.0005, 0.001, 0.002, 0.0035) if d < step]
-    for q in landscape.ellipse_branch(volume, near_sphere + list(grid)):
-        ellipse.append(q)
-        if q.energy > floor(q.excess_area) + ELLIPSE_MARGIN:
-            break
+                          for n in range(1, n_max + 1)
+                          if d <= analytic.max_multiplet_excess_area(n))
+
+    def ellipse():
+        out = []
+        near_sphere = [d for d in (0.0005, 0.001, 0.002, 0.0035) if d < step]
+        for q in landscape.ellipse_branch(volume, near_sphere + list(grid)):
+            out.append(q)
+            if q.energy > floor(q.excess_area) + ELLIPSE_MARGIN:
+                break
+        return out
+
     done("E", ellipse)
-    half = analytic.multiplet_special_points(volume, 1)["sigma_half"]
-    necked = list(landscape.necked_branch(volume, necks,
-                                          start=float(analytic.necking_boundary(
-                                              analytic.volume_radius(volume)))))
-    done("N", necked + [kissing_limit("N", half[0])] if half else necked)
+
+    def necked():
+        start = float(analytic.necking_boundary(analytic.volume_radius(volume)))
+        points = list(landscape.necked_branch(volume, necks, start=start))
+        half = analytic.multiplet_special_points(volume, 1)["sigma_half"]
+        return points + [kissing_limit("N", half[0])] if half else points
+
+    done("N", necked)
     for n in range(1, n_max):
         if analytic.max_multiplet_excess_area(n) < delta_max:
-            pts = landscape.ellipse_plus_spheres(volume, grid, n)
-            done(pts[0].phase, pts)
+            done("E+s" if n == 1 else f"E+{n}s",
+                 lambda: landscape.ellipse_plus_spheres(volume, grid, n))
     eqp = analytic.multiplet_special_points(volume, 2)["sigma_eq_p"]
     if eqp and eqp[0].excess_area < delta_max + 0.1:
-        done("S+d2", landscape.dumbbell_plus_sphere(volume, necks)
+        done("S+d2", lambda: landscape.dumbbell_plus_sphere(volume, necks)
              + [kissing_limit("S+d2", eqp[0])])
     return out
+
+
+def save_candidates(path, volume: float, candidates: dict[str, list[PhasePoint]]) -> None:
+    """Write candidates (with outlines) to a JSON checkpoint, atomically."""
+    path = Path(path)
+    data = {"volume": float(volume),
+            "candidates": {label: [q.summary(contour=True) for q in points]
+                           for label, points in candidates.items()}}
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(json.dumps(data))
+    os.replace(tmp, path)
+
+
+def load_candidates(path, volume: float | None = None) -> dict[str, list[PhasePoint]]:
+    """Candidates from a checkpoint of :func:`save_candidates`; empty when
+    the file is missing or belongs to another volume."""
+    path = Path(path)
+    if not path.exists():
+        return {}
+    data = json.loads(path.read_text())
+    if volume is not None and abs(data["volume"] - volume) > 1e-12 * volume:
+        return {}
+    return {label: [PhasePoint.from_summary(d) for d in points]
+            for label, points in data["candidates"].items()}
 
 
 # The ellipse branch is followed until it lies this far above the lowest multiplet.
@@ -289,16 +327,29 @@ def energy_references(volume: float, n_max: int = 4) -> dict:
     return out
 
 
-def fixed_volume_sequence(volume: float, delta_max: float, *, progress=None, **kw) -> dict:
+def fixed_volume_sequence(volume: float, delta_max: float, *, progress=None,
+                          checkpoint=None, **kw) -> dict:
     """The lowest-energy sequence of phases at fixed V for 0 ≤ Δ ≤ ``delta_max``.
 
     Returns ``{"volume", "radius_v", "transitions", "points", "candidates"}``
     with the transitions and points of :func:`lowest_sequence` and the
-    samples of every candidate (Figs. 3.7–3.9).
+    samples of every candidate (Figs. 3.7–3.9).  With ``checkpoint`` (a JSON
+    path) every finished candidate is saved at once and a rerun resumes from
+    it, so an interrupted sweep loses nothing computed.
     """
     from . import analytic
 
-    candidates = fixed_volume_candidates(volume, delta_max, progress=progress, **kw)
+    known = load_candidates(checkpoint, volume) if checkpoint is not None else {}
+    saved: dict[str, list[PhasePoint]] = {}
+
+    def done(label, points):
+        saved[label] = points
+        if checkpoint is not None:
+            save_candidates(checkpoint, volume, saved)
+        if progress is not None:
+            progress(label, points)
+
+    candidates = fixed_volume_candidates(volume, delta_max, progress=done, known=known, **kw)
     points, transitions = lowest_sequence(candidates, delta_max, energy_references(volume))
     return {"volume": float(volume), "radius_v": float(analytic.volume_radius(volume)),
             "transitions": transitions, "points": points, "candidates": candidates}

@@ -95,9 +95,19 @@ class Shape:
 
     # --- neck ----------------------------------------------------------------
     @property
+    def neck_index(self) -> int | None:
+        """Index of the smallest interior local minimum of r, None without a neck."""
+        inner = self.r[1:-1]
+        is_min = (inner < self.r[:-2]) & (inner <= self.r[2:])
+        if not np.any(is_min):
+            return None
+        return int(1 + np.flatnonzero(is_min)[np.argmin(inner[is_min])])
+
+    @property
     def neck_radius(self) -> float | None:
         """Smallest interior local minimum of r (R_A units), None without a neck."""
-        return _neck_radius(self.r)
+        i = self.neck_index
+        return None if i is None else float(self.r[i])
 
     @property
     def neck_radius_c0(self) -> float | None:
@@ -138,11 +148,3 @@ class Shape:
             "hamiltonian_max": f(self.hamiltonian_max),
             "converged": True,
         }
-
-
-def _neck_radius(r: np.ndarray) -> float | None:
-    inner = r[1:-1]
-    is_min = (inner < r[:-2]) & (inner <= r[2:])
-    if not np.any(is_min):
-        return None
-    return float(inner[is_min].min())
