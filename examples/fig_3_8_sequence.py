@@ -1,91 +1,141 @@
-"""Thesis Fig. 3.8 (the part current code supports): shapes along the Δ sequence at V = 272.
+"""Thesis Fig. 3.8: the shape in each phase of the sequence at V = 272 (R_V = 4.02).
 
-SC model at R_V = 4.02 (V = 272, C0 = 1 units), rendered with pyvista at one common
-scale, lengths in units of the vesicle's R_A: the sphere S (Δ = 0), the prolate
-ellipse E (solved by collocation; the thesis's (E) lasts until Δ = 0.07), then
-the two-sphere multiplet S+s of the thesis's (S+s) phase (Δ = 0.086 … 0.260 in
-Sec. 3.4), drawn as its two kissing spheres R1, R2 of (3.27) (vesfem.analytic.
-two_sphere_partition) -- one panel just after vesiculation, one near the end
-point Δ = 2^(1/3) − 1 where the spheres become equal.  The necked phase (N) between
-E and S+s and the later (E+s), (S+d2), (S+2s) phases are not drawn.
-Colour: mean curvature H = (C_m + C_p)/2 in units of 1/R_A; the Helfrich sphere
-R = 2/C0 has H = C0 (in 1/R_A units, c0 = C0 R_A).
+SC model, C0 = 1 units.  From the computed sweep of fig_3_7_energy_v272.py
+(``vesfem.phase.fixed_volume_sequence``, shared through its checkpoint in MESHES):
+for each phase of the lowest-energy sequence, S, E, N, S+s, E+s, S+d2, S+2s, the
+state in the middle of the phase's Δ-interval is drawn as a meridian cross-section,
+all to one scale (lengths in units of 1/C0; the bar is the Helfrich radius 2/C0):
+
+* the Euler body (E, N, E+s, S+d2) from its computed outline ``PhasePoint.outline``,
+  r mirrored to −r, with the symmetry axis vertical (dash-dotted);
+* the spherical components ``PhasePoint.radii`` as circles beside it, largest first.
+
+An Euler phase shows its computed sample nearest the middle of its interval (the
+Δ in the title); a multiplet (S+s, S+2s) is evaluated analytically at the middle.
+S is the sphere of radius R_V at Δ = 0.  The last interval is cut at the end of the
+sweep, Δ = 0.35.
 
     python examples/fig_3_8_sequence.py
     python examples/fig_3_8_sequence.py --quick
 """
 from __future__ import annotations
 
-import math
-
 import numpy as np
+from matplotlib.figure import Figure
+from matplotlib.patches import Circle, Polygon
 
-from _common import parse_args, wrote
+from _common import parse_args, save_figure
+from fig_3_7_energy_v272 import COLOURS, MULTIPLETS, VOLUME, intervals, print_table, sweep
 from vesfem import analytic
-from vesfem.branches import solve_shape
-from vesfem.mesh import Surface, revolve
-from vesfem.models import Model, from_chapter3
-from vesfem.render import check_gl, render_gallery
 
-VOLUME = 272.0
-SEQUENCE = [("S", 0.0), ("E", 0.05), ("S+s", 0.1), ("S+s", 0.25)]
+GAP = 0.8        # between components of one state (1/C0)
+SPACING = 3.0    # between states in a row
+ROWS = (("S", "E", "N", "S+s"), ("E+s", "S+d2", "S+2s"))
 
 
-def sphere_surface(unit: Surface, radius: float, z_centre: float, c0: float) -> Surface:
-    """The unit-sphere surface scaled to ``radius`` and moved to z = z_centre (fields rescaled)."""
-    pts = unit.points * radius
-    pts[:, 2] += z_centre - radius * 0.5 * (unit.points[:, 2].max() + unit.points[:, 2].min())
-    cm = np.full(len(pts), 1.0 / radius)
-    return Surface(pts, unit.triangles.copy(), {
-        "mean_curvature": cm, "c_meridional": cm, "c_parallel": cm,
-        "bending_energy_density": 0.5 * (2.0 / radius - c0) ** 2,
-        "s": unit.point_data["s"] * radius,
-    })
+def representative(res, ph, lo, hi):
+    """(Δ, outline or None, radii, point or None) of phase ``ph`` in the middle of [lo, hi]."""
+    mid = 0.5 * (lo + hi)
+    if ph in MULTIPLETS:
+        m = analytic.multiplet(VOLUME, mid, MULTIPLETS[ph])
+        return mid, None, (m.R1,) + (m.R2,) * m.n, None
+    pts = [q for q in res["candidates"][ph]
+           if (q.outline is not None or ph == "S") and lo - 1e-12 <= q.excess_area <= hi + 1e-12]
+    if not pts:   # nothing sampled inside the interval: the nearest sample at all
+        pts = [q for q in res["candidates"][ph] if q.outline is not None or ph == "S"]
+    q = min(pts, key=lambda q: abs(q.excess_area - mid))
+    return q.excess_area, q.outline, tuple(q.radii), q
 
 
-def merge(surfaces) -> Surface:
-    pts, tris, offset = [], [], 0
-    for s in surfaces:
-        pts.append(s.points)
-        tris.append(s.triangles + offset)
-        offset += s.n_points
-    data = {k: np.concatenate([np.broadcast_to(s.point_data[k], (s.n_points,)) for s in surfaces])
-            for k in surfaces[0].point_data}
-    return Surface(np.concatenate(pts), np.concatenate(tris), data)
-
-
-def multiplet_surface(unit: Surface, delta: float) -> tuple[Surface, str]:
-    """S+s at (V, Δ) in R_A = 1 units of the whole vesicle (R_A = R_V (1 + Δ)^½ = c0)."""
-    r1, r2 = analytic.two_sphere_partition(VOLUME, delta)
-    _, c0 = from_chapter3(VOLUME, delta)
-    a, b = r1 / c0, r2 / c0
-    big = sphere_surface(unit, a, 0.0, c0)
-    small = sphere_surface(unit, b, -(a + b), c0)
-    energy = analytic.multiplet(VOLUME, delta, 1).energy
-    return merge([big, small]), f"R1 = {r1:.2f}, R2 = {r2:.2f}\nE/8pi = {energy / (8 * math.pi):.3f}"
+def layout(outline, radii):
+    """Components as ('body', x, y) or ('circle', (cx, cy), R), the state's left edge at
+    x = 0, centred on y = 0; returns them and the state's width and height."""
+    parts, x, height = [], 0.0, 0.0
+    if outline is not None:
+        r, z = outline
+        xs = np.concatenate([r, -r[::-1]])
+        ys = np.concatenate([z, z[::-1]])
+        ys = ys - 0.5 * (ys.max() + ys.min())
+        w = 2.0 * r.max()
+        parts.append(("body", xs + 0.5 * w, ys))
+        x, height = w, ys.max() - ys.min()
+    for R in sorted(radii, reverse=True):
+        if x > 0:
+            x += GAP
+        parts.append(("circle", (x + R, 0.0), R))
+        x += 2.0 * R
+        height = max(height, 2.0 * R)
+    return parts, x, height
 
 
 def main(argv=None):
     args = parse_args(__doc__, argv)
-    check_gl()
-    max_angle = 0.08 if args.quick else 0.02
-    unit_sphere = solve_shape(Model("sc", v=1.0), "sphere")
-    unit = revolve(unit_sphere, max_angle=max_angle)
-    panels, labels = [], []
-    for phase, delta in SEQUENCE:
-        if phase == "S+s":
-            surf, text = multiplet_surface(unit, delta)
-        else:
-            v, c0 = from_chapter3(VOLUME, delta)
-            s = solve_shape(Model("sc", v=v, c0=c0), "sphere" if phase == "S" else "prolate")
-            surf = revolve(s, max_angle=max_angle)
-            text = f"v = {s.v:.3f}\nE/8pi = {s.energy / (8 * math.pi):.3f}"
-        panels.append(surf)
-        labels.append(f"({phase})  Δ = {delta:g}\n{text}")
-    out = args.out / "fig_3_8_sequence.png"
-    render_gallery(panels, labels, out, "mean_curvature", title=f"V = {VOLUME:g}, R_V = 4.02",
-                   panel_size=(220, 330) if args.quick else (360, 540))
-    wrote(out)
+    res = sweep(args)
+    print_table(res)
+    ivals = {ph: (lo, hi) for ph, lo, hi in intervals(res)}
+    states = {}
+    for ph, (lo, hi) in ivals.items():
+        delta, outline, radii, q = representative(res, ph, lo, hi)
+        parts, w, h = layout(outline, radii)
+        states[ph] = {"delta": delta, "lo": lo, "hi": hi, "parts": parts, "width": w,
+                      "height": h, "point": q}
+        neck = "" if q is None or q.neck_radius is None or ph in ("E", "E+s") \
+            else f", neck a = {q.neck_radius:.3f}"
+        print(f"  ({ph}) drawn at Δ = {delta:.4f} (phase interval {lo:.4f} ... {hi:.4f}); "
+              f"radii {', '.join(f'{r:.3f}' for r in radii) or '-'}{neck}")
+    missing = [ph for ph in states if not any(ph in row for row in ROWS)]
+    rows = [[ph for ph in row if ph in states] for row in ROWS] + ([missing] if missing else [])
+    widths = [sum(states[ph]["width"] for ph in row) + SPACING * (len(row) - 1) for row in rows]
+    height = max(s["height"] for s in states.values())
+    span_x = max(widths) + 1.0
+    span_y = height + 4.0                       # room for the titles
+    fig_w = 12.0
+    fig = Figure(figsize=(fig_w, fig_w * span_y / span_x * len(rows) + 0.8),
+                 dpi=100 if args.quick else 150)
+    for i, row in enumerate(rows):
+        ax = fig.add_subplot(len(rows), 1, i + 1)
+        x = 0.5 * (span_x - widths[i])
+        for ph in row:
+            s = states[ph]
+            colour = COLOURS.get(ph, "0.4")
+            for kind, a, b in s["parts"]:
+                if kind == "body":
+                    ax.add_patch(Polygon(np.column_stack([a + x, b]), closed=True, fc=colour,
+                                         alpha=0.25, ec=colour, lw=1.6))
+                    ax.add_patch(Polygon(np.column_stack([a + x, b]), closed=True, fill=False,
+                                         ec=colour, lw=1.6))
+                    cx = x + 0.5 * (a.max() + a.min())
+                    ax.plot([cx, cx], [b.min() - 0.6, b.max() + 0.6], "-.", color="0.5", lw=0.6)
+                else:
+                    ax.add_patch(Circle((a[0] + x, a[1]), b, fc=colour, alpha=0.25, ec="none"))
+                    ax.add_patch(Circle((a[0] + x, a[1]), b, fill=False, ec=colour, lw=1.6))
+            q = s["point"]
+            energy = q.energy if q is not None else (
+                analytic.multiplet(VOLUME, s["delta"], MULTIPLETS[ph]).energy)
+            extra = ""
+            if q is not None and q.neck_radius is not None and ph not in ("E", "E+s"):
+                extra = f", neck a = {q.neck_radius:.3f}"
+            radii = [b for kind, _, b in s["parts"] if kind == "circle"]
+            if radii:
+                extra += "\nsphere" + ("s" if len(radii) > 1 else "") + " R = " + ", ".join(
+                    f"{r:.2f}" for r in radii)
+            interval = ("the sphere of volume V" if ph == "S"
+                        else f"phase {s['lo']:.3f} ≤ Δ ≤ {s['hi']:.3f}")
+            ax.text(x + 0.5 * s["width"], 0.5 * height + 0.4,
+                    f"({ph})   Δ = {s['delta']:.4g}\n{interval}\nE = {energy:.3f}{extra}",
+                    ha="center", va="bottom", fontsize=9)
+            x += s["width"] + SPACING
+        ax.set_xlim(0.0, span_x)
+        ax.set_ylim(-0.5 * height - 0.6, 0.5 * height + 3.4)
+        ax.set_aspect("equal")
+        ax.axis("off")
+        # scale bar: the Helfrich radius 2/C0
+        ax.plot([0.3, 2.3], [-0.5 * height - 0.3] * 2, "k-", lw=2.5)
+        ax.text(1.3, -0.5 * height - 0.2, "2/C0", ha="center", va="bottom", fontsize=8)
+    fig.suptitle(f"Fig. 3.8: shapes along the sequence at V = {VOLUME:g} "
+                 f"(R_V = {res['radius_v']:.2f}, C0 = 1 units), one scale; "
+                 "each phase in the middle of its Δ-interval", fontsize=10)
+    save_figure(fig, args.out / "fig_3_8_sequence.png")
 
 
 if __name__ == "__main__":

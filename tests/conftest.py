@@ -13,3 +13,16 @@ def prolate08():
 @pytest.fixture(scope="session")
 def oblate08():
     return solve_shape(Model("sc", v=0.8, c0=0.0), "oblate")
+
+
+@pytest.fixture(scope="session")
+def sweep272(tmp_path_factory):
+    """The V = 272 phase sequence up to Δ = 0.35 at small resolution, with its checkpoint."""
+    import numpy as np
+
+    from vesfem.phase import fixed_volume_sequence
+
+    path = tmp_path_factory.mktemp("sweep") / "phases_V272.json"
+    result = fixed_volume_sequence(272.0, 0.35, step=0.01, necks=np.geomspace(0.3, 1e-3, 8),
+                                   checkpoint=path)
+    return result, path

@@ -421,3 +421,60 @@ def test_branch_json(tmp_path):
     rows = json.loads(r.stdout)
     assert [round(x["v"], 10) for x in rows] == [0.95, 0.9, 0.85]
     assert len(out.read_text().splitlines()) == 3
+
+
+def test_phases_json_from_checkpoint(sweep272, tmp_path):
+    """vesfem phases resumes from a checkpoint and prints the documented keys."""
+    _, path = sweep272
+    runner = CliRunner()
+    res = runner.invoke(cli.app, ["phases", "--model", "sc", "--volume", "272",
+                                  "--excess-area", "0:0.35", "--step", "0.01",
+                                  "--checkpoint", str(path), "--json"])
+    assert res.exit_code == 0, res.output
+    out = json.loads(res.stdout)
+    assert {"model", "volume", "radius_v", "excess_area", "transitions", "points",
+            "complete", "failed"} <= set(out)
+    assert out["complete"] and out["radius_v"] == pytest.approx((3 * 272 / (4 * math.pi)) ** (1 / 3))
+    pairs = [(t["from"], t["to"]) for t in out["transitions"]]
+    assert pairs == [("S", "E"), ("E", "N"), ("N", "S+s"), ("S+s", "E+s"), ("E+s", "S+d2"),
+                     ("S+d2", "S+2s")]
+    assert {"delta", "from", "to", "order"} <= set(out["transitions"][0])
+    assert {"phase", "delta", "energy", "sigma", "p"} <= set(out["points"][0])
+    deltas = [q["delta"] for q in out["points"]]
+    assert deltas == sorted(deltas)
+
+
+@pytest.mark.parametrize("args, word", [
+    (["--volume", "272", "--excess-area", "0.3:0.1"], "excess-area"),
+    (["--volume", "-5"], "volume"),
+    (["--volume", "272", "--model", "da"], "model"),
+    (["--volume", "272", "--step", "0"], "step"),
+])
+def test_phases_bad_input(args, word):
+    res = CliRunner().invoke(cli.app, ["phases", *args])
+    assert res.exit_code == 2
+    assert word in res.output
+
+
+def test_necked_branch_bad_input():
+    runner = CliRunner()
+    res = runner.invoke(cli.app, ["solve", *PROLATE, "--neck-guess", "0.1"])
+    assert res.exit_code == 2 and "neck-guess" in res.output
+    res = runner.invoke(cli.app, ["solve", "--model", "da", "--v", "0.9", "--delta-a", "1.05",
+                                  "--branch", "necked"])
+    assert res.exit_code == 2 and "sc" in res.output
+
+
+def test_solve_necked_branch_json():
+    """The issue's form: --branch necked at (V, Δ) returns the N shape with its neck."""
+    res = CliRunner().invoke(cli.app, ["solve", "--model", "sc", "--volume", "272",
+                                       "--excess-area", "0.08", "--branch", "necked", "--json"])
+    assert res.exit_code == 0, res.output
+    out = json.loads(res.stdout)
+    assert out["branch"] == "necked"
+    assert out["volume_c0"] == pytest.approx(272, rel=1e-9)
+    assert out["excess_area"] == pytest.approx(0.08, abs=1e-9)
+    # a narrow neck, in both unit systems (a_C0 = a_RA · c0 with c0 = C0 R_A)
+    assert 1e-3 < out["neck_radius_c0"] < 0.03
+    assert out["neck_radius_c0"] == pytest.approx(out["neck_radius"] * out["c0"], rel=1e-12)
+    assert out["sigma_c0"] > 0.5

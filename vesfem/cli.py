@@ -12,6 +12,7 @@ Commands (``vesfem COMMAND --help`` shows each one's flags and examples)::
     vesfem solve   --seed mesh.vtu --json           # a contour file seeds the solve
     vesfem gallery --shape prolate:0.8 --shape oblate:0.8 --shape stomatocyte:0.5 --output gallery.png
     vesfem branch  --model sc --branch oblate --v-from 0.95 --v-to 0.55 --step 0.01 --output oblate.jsonl
+    vesfem phases  --model sc --volume 272 --excess-area 0:0.35 --json
 
 ``solve``, ``render`` and ``export`` share one set of shape options (model,
 branch, state point, tolerance, seed), defined once in :data:`SOLVE_OPTIONS`.
@@ -62,7 +63,10 @@ SURFACE_FIELDS = ("mean_curvature", "c_meridional", "c_parallel", "bending_energ
 IMAGE_FORMATS = (".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff")
 
 ModelName = Enum("ModelName", {m: m for m in ("sc", "da", "ade")}, type=str)
-BranchName = Enum("BranchName", {b: b for b in BRANCHES}, type=str)
+# "necked" is solved at fixed volume in C0 = 1 units (vesfem.landscape.necked_shape)
+SOLVE_BRANCHES = BRANCHES + ("necked",)
+BranchName = Enum("BranchName", {b: b for b in SOLVE_BRANCHES}, type=str)
+ShapeBranchName = Enum("ShapeBranchName", {b: b for b in BRANCHES}, type=str)
 FieldName = Enum("FieldName", {f: f for f in SURFACE_FIELDS}, type=str)
 
 
@@ -102,7 +106,7 @@ class _Group(TyperGroup):
 app = typer.Typer(
     cls=_Group, add_completion=False, no_args_is_help=True, pretty_exceptions_show_locals=False,
     help="Equilibrium shapes of fluid lipid-bilayer vesicles (SC, ΔA, ADE): solve, render, "
-         "export, gallery, branch.  Energies in κ, lengths in R_A (CONVENTIONS.md).",
+         "export, gallery, branch, phases.  Energies in κ, lengths in R_A (CONVENTIONS.md).",
     epilog="Exit status: 0 converged, 1 not converged / check failed / cannot render, "
            "2 bad input.  See 'vesfem COMMAND --help' for examples.")
 
@@ -188,7 +192,8 @@ SOLVE_OPTIONS = [
     inspect.Parameter("model", _KW, default=ModelName.sc, annotation=Annotated[
         ModelName, _opt("sc (spontaneous curvature), da (ΔA, bilayer couple), ade")]),
     inspect.Parameter("branch", _KW, default=BranchName.prolate, annotation=Annotated[
-        BranchName, _opt("shape branch")]),
+        BranchName, _opt("shape branch; necked: the budded N shape of section 3.4 at "
+                         "--volume/--excess-area (SC)")]),
     inspect.Parameter("v", _KW, default=None, annotation=Annotated[
         Optional[float], _opt("reduced volume v, 0 < v <= 1 (R_A = 1 units)")]),
     inspect.Parameter("c0", _KW, default=None, annotation=Annotated[
@@ -207,6 +212,10 @@ SOLVE_OPTIONS = [
         Optional[float], _opt("ADE: α = κ̄/κ > 0")]),
     inspect.Parameter("tol", _KW, default=DEFAULT_TOL, annotation=Annotated[
         float, _opt("collocation tolerance (solve_bvp tol), in (0, 1e-2)")]),
+    inspect.Parameter("neck_guess", _KW, default=None, annotation=Annotated[
+        Optional[float], _opt("necked branch: a neck radius (C0 = 1 units) that picks the "
+                              "shape where two exist (wide pear-like neck or narrow bud); "
+                              "default the lower energy")]),
     inspect.Parameter("seed", _KW, default=None, annotation=Annotated[
         Optional[Path], _opt("a contour file (vesfem export --contour) that seeds the solve; "
                              "v and c0 default to the file's")]),
@@ -229,6 +238,7 @@ class SolveRequest:
     m0: float | None = None
     alpha: float | None = None
     tol: float = DEFAULT_TOL
+    neck_guess: float | None = None
     seed: Path | None = None
 
     @property
@@ -256,8 +266,16 @@ class SolveRequest:
         """Validate the options into a :class:`Model`; ParameterError names the culprit."""
         name = self.model_name
         v, c0, m = self.v, self.c0, self.m
-        if self.branch_name not in BRANCHES:
-            raise ParameterError(f"branch must be one of {', '.join(BRANCHES)}, got {self.branch_name!r}")
+        if self.branch_name not in SOLVE_BRANCHES:
+            raise ParameterError(f"branch must be one of {', '.join(SOLVE_BRANCHES)}, "
+                                 f"got {self.branch_name!r}")
+        if self.neck_guess is not None and self.branch_name != "necked":
+            raise ParameterError("--neck-guess belongs to --branch necked")
+        if self.neck_guess is not None and not (math.isfinite(self.neck_guess)
+                                                and self.neck_guess > 0):
+            raise ParameterError(f"neck-guess must be a neck radius > 0, got {self.neck_guess}")
+        if self.branch_name == "necked" and name != "sc":
+            raise ParameterError("the necked branch is an SC shape (--model sc)")
         if (self.volume is None) != (self.excess_area is None):
             raise ParameterError("--volume and --excess-area go together (C0 = 1 units of chapter 3)")
         if self.volume is not None:
@@ -298,11 +316,24 @@ class SolveRequest:
             if seed is not None:
                 return _solve_from_seed(model, self.branch_name, seed, self.tol)
             try:
+                if self.branch_name == "necked":
+                    return _necked(model, self.neck_guess)
                 return solve_shape(model, self.branch_name, tol=self.tol)
             except (ValueError, FloatingPointError, ArithmeticError) as e:
                 if isinstance(e, ParameterError):
                     raise
                 raise ConvergenceError(f"{type(e).__name__}: {e}") from None
+
+
+def _necked(model: Model, neck_guess: float | None):
+    """The N shape at the state of ``model``, converted to (V, Δ) in C0 = 1 units."""
+    from .landscape import necked_shape
+    from .models import to_chapter3
+
+    if model.v >= 1.0:
+        raise ParameterError("the necked branch needs excess area Δ > 0 (v < 1)")
+    volume, delta = to_chapter3(model.v, model.c0)
+    return necked_shape(volume, delta, neck_guess=neck_guess)
 
 
 def _seed_is_symmetric(c) -> bool:
@@ -755,7 +786,7 @@ the exit status is 1 when the continuation stops before --v-to."""
 
 @app.command(epilog=_epilog(_BRANCH_EPILOG))
 def branch(
-    branch: BranchName = typer.Option(BranchName.prolate, help="shape branch"),
+    branch: ShapeBranchName = typer.Option(ShapeBranchName.prolate, help="shape branch"),
     c0: float = typer.Option(0.0, help="reduced spontaneous curvature (SC model)"),
     v_from: float = typer.Option(0.99, help="first reduced volume"),
     v_to: float = typer.Option(0.6, help="last reduced volume"),
@@ -804,6 +835,96 @@ def branch(
                        f"p={r['pressure']:.6f}  Δa={r['reduced_area_difference']:.6f}")
     if len(rows) < n + 1:
         _fail(1, f"branch stopped at v = {rows[-1]['v']:.6g}: continuation did not converge further")
+
+
+_PHASES_EPILOG = """Examples:
+
+vesfem phases --model sc --volume 272 --excess-area 0:0.35 --json
+
+vesfem phases --volume 272 --excess-area 0:0.35 --checkpoint v272.json --picture v272.png
+
+vesfem phases --volume 2723 --excess-area 0:0.3 --step 0.005
+
+The SC model at fixed volume V in C0 = 1 units (chapter 3): the candidate phases S, E, N,
+S+ns, E+ns and S+d2 are computed, the lowest energy is taken at each Δ (3.23) and the
+transitions between phases are located (first order: σ jumps; second order: it does not).
+JSON keys: model, volume, radius_v, excess_area, transitions (a list of delta, from, to,
+order, energy, sigma_from, sigma_to, neck_radius_from, neck_radius_to), points (the
+lowest-energy curve: phase, delta, energy, sigma, p, radii, neck_radius; C0 = 1 units).
+With --checkpoint every finished candidate is saved at once and a rerun resumes from the
+file.  Exit 0 done; 1 a candidate did not converge: the sequence of the others is still
+printed, with complete = false and the messages under failed; 2 bad input."""
+
+
+def _delta_range(text: str) -> tuple[float, float]:
+    try:
+        lo, hi = (float(x) for x in text.split(":"))
+    except ValueError:
+        raise ParameterError(f"excess-area must be a range LO:HI such as 0:0.35, got {text!r}") from None
+    if not (math.isfinite(lo) and math.isfinite(hi) and 0.0 <= lo < hi <= 1.0):
+        raise ParameterError(f"excess-area range must satisfy 0 <= LO < HI <= 1, got {text!r}")
+    return lo, hi
+
+
+@app.command(epilog=_epilog(_PHASES_EPILOG))
+@_guarded
+def phases(
+    model: ModelName = typer.Option(ModelName.sc, help="only sc: the chapter-3 sequence"),
+    volume: float = typer.Option(..., help="volume V > 0 in C0 = 1 units (V = 272 is R_V = 4.02)"),
+    excess_area: str = typer.Option("0:0.35", help="range LO:HI of the excess area Δ"),
+    step: float = typer.Option(0.005, help="Δ spacing of the Euler-branch and multiplet samples"),
+    checkpoint: Optional[Path] = typer.Option(None, help="JSON file: save candidates as they "
+                                              "finish, resume from it"),
+    picture: Optional[Path] = typer.Option(None, help="PNG of E(Δ) with the transitions"),
+    as_json: bool = typer.Option(False, "--json", help="print one JSON object"),
+):
+    """The lowest-energy phase sequence at fixed volume as the area grows (Figs. 3.7-3.9)."""
+    from tqdm import tqdm
+
+    from .phase import fixed_volume_sequence
+
+    if model.value != "sc":
+        raise ParameterError(f"model must be sc for the fixed-volume phase sequence, got {model.value!r}")
+    if not (math.isfinite(volume) and volume > 0):
+        raise ParameterError(f"volume must be > 0 (C0 = 1 units), got {volume}")
+    if not (math.isfinite(step) and 0 < step <= 0.05):
+        raise ParameterError(f"step must lie in (0, 0.05], got {step}")
+    lo, hi = _delta_range(excess_area)
+    if picture is not None:
+        _check_output(picture, (".png",), "picture", "--picture")
+    bar = tqdm(desc="phases", disable=not interactive(), file=sys.stderr, leave=False,
+               bar_format="{desc}: {n_fmt} candidates{postfix} [{elapsed}]")
+    try:
+        with warnings.catch_warnings(), np.errstate(all="ignore"):
+            warnings.simplefilter("ignore", RuntimeWarning)
+            result = fixed_volume_sequence(
+                volume, hi, step=step, checkpoint=checkpoint,
+                progress=lambda label, points: (bar.set_postfix_str(label), bar.update()))
+    finally:
+        bar.close()
+    transitions = [t.summary() for t in result["transitions"] if lo <= t.delta <= hi]
+    points = [q.summary() for q in result["points"] if lo <= q.excess_area <= hi]
+    out = {"model": "sc", "volume": result["volume"], "radius_v": result["radius_v"],
+           "excess_area": [lo, hi], "transitions": transitions, "points": points,
+           "complete": not result["failed"], "failed": result["failed"]}
+    if picture is not None:
+        from .render import plot_phase_sequence
+
+        plot_phase_sequence(result, _prepare(picture), excess_area=(lo, hi))
+        out["picture"] = str(picture)
+    if as_json:
+        typer.echo(json.dumps(_plain(out)))
+    else:
+        typer.echo(f"V = {out['volume']:g} (R_V = {out['radius_v']:.4f}), Δ in [{lo:g}, {hi:g}]")
+        for t in transitions:
+            kind = "first" if t["order"] == 1 else "second"
+            neck = t["neck_radius_to"] if t["neck_radius_to"] is not None else t["neck_radius_from"]
+            extra = f"  neck {neck:.4f}" if neck else ""
+            typer.echo(f"  Δ = {t['delta']:.5f}  {t['from']:>5} -> {t['to']:<5} {kind:>6} order"
+                       f"  E = {t['energy']:.5f}{extra}")
+    if result["failed"]:
+        said = "; ".join(f"{label}: {msg}" for label, msg in result["failed"].items())
+        raise _Failure(1, f"incomplete: candidates that did not converge were left out ({said})")
 
 
 def main():  # pragma: no cover - entry point

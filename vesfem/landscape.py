@@ -19,14 +19,15 @@ records of the Euler bodies are in their own R_A = 1 units as everywhere.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Iterable, Iterator
 
 import numpy as np
+from scipy.optimize import brentq
 
 from . import analytic
 from .branches import solve_shape
-from .collocation import Ensemble, Guess, solve
+from .collocation import ConvergenceError, Ensemble, Guess, solve
 from .continuation import follow_path
 from .models import Model, ParameterError, from_chapter3
 from .necks import _c0_units_model, follow_necks, kissing_family
@@ -192,21 +193,61 @@ def _follow_delta(shape: Shape, phase: str, volume: float, first: float, deltas,
 
 
 def necked_branch(volume: float, necks: Iterable[float], *, start: float = 0.07
-                  ) -> Iterator[PhasePoint]:
-    """N: the budded branch at fixed V, one point per neck radius in ``necks``.
+                  ) -> list[PhasePoint]:
+    """N: the budded branch at fixed V (section 3.4), in order along the branch.
 
-    The pear of the state (V, Δ = ``start``) (:mod:`vesfem.branches`) is
-    followed in its neck radius at fixed V (the ``neck_V`` ensemble), so the
-    fold in Δ between pear and budded shapes is passed without trouble.
+    First route: the pear of the state (V, Δ = ``start``) (:mod:`vesfem.branches`)
+    is followed in its neck radius through ``necks`` at fixed V (the
+    ``neck_V`` ensemble), which passes the fold in Δ between pear and budded
+    shapes.  Where the pear cannot be reached (large V: the continuation of
+    the pear in c0 stalls), :func:`necked_branch_near_kissing` is used.
     """
     volume = _check_volume(volume)
     model = _c0_units_model()
-    guess = _c0_units_guess(Model("sc", *from_chapter3(volume, start)), "pear")
+    try:
+        guess = _c0_units_guess(Model("sc", *from_chapter3(volume, start)), "pear")
+    except ConvergenceError:
+        return necked_branch_near_kissing(volume, start)
     shape = solve(model, guess, branch="pear", junction="neck", ensemble=_av(volume, start),
                   c0_solver=1.0)
-    for s in follow_necks(shape, lambda a: Ensemble("neck_V", neck_radius=a, volume=volume),
-                          necks):
-        yield from_shape("N", volume, s)
+    family = follow_necks(shape, lambda a: Ensemble("neck_V", neck_radius=a, volume=volume),
+                          necks)
+    return [from_shape("N", volume, s) for s in family]
+
+
+def necked_branch_near_kissing(volume: float, start: float, samples: int = 8
+                               ) -> list[PhasePoint]:
+    """N between Δ = ``start`` and the σ = 1/2 kissing point, in order of Δ.
+
+    A neck of radius 0.01 is opened at fixed p between the two spheres of the
+    S+s kissing point (:func:`vesfem.necks.kissing_family`), carried in
+    (A, V) to the volume V, and followed in Δ at fixed V; the samples are
+    spaced evenly between ``start`` and the kissing point.  Slower than the
+    pear route, but it needs no pear.
+    """
+    kiss = analytic.multiplet_special_points(volume, 1)["sigma_half"]
+    if not kiss:
+        raise ParameterError(f"volume {volume} has no S+s point on the line sigma = 1/2")
+    k = kiss[0]
+    opened = next(kissing_family(k.p, (k.R1, k.R2), [0.01], start_neck=0.01, sigma_guess=0.52))
+    if opened.sigma_c0 <= 0.5:
+        raise ConvergenceError("the neck opened on the wrong side of the sigma = 1/2 line")
+    model = _c0_units_model()
+    a0, v0 = 4.0 * np.pi * opened.c0**2, opened.volume_c0
+    deltas = np.linspace(start, k.excess_area, samples + 1)[:-1]
+    a1 = area_of(volume, deltas[-1])
+
+    def carried(t: float, guess: Guess) -> Shape:
+        ensemble = Ensemble("AV", area=a0 + (a1 - a0) * t, volume=v0 + (volume - v0) * t)
+        return solve(model, guess, junction="neck", ensemble=ensemble, c0_solver=1.0,
+                     tol=1e-6, max_nodes=8000)
+
+    path = list(follow_path(opened, carried, 0.0, [0.25, 0.5, 0.75, 1.0], name="(A, V) path"))
+    if len(path) < 4:
+        raise ConvergenceError(f"could not carry the neck to V = {volume}")
+    shape = replace(path[-1], branch="pear")
+    points = list(_follow_delta(shape, "N", volume, deltas[-1], list(deltas[::-1]), {}))
+    return points[::-1]
 
 
 def ellipse_plus_spheres(volume: float, deltas: Iterable[float], n: int = 1, *,
@@ -275,3 +316,52 @@ def dumbbell_plus_sphere(volume: float, necks: Iterable[float], *, start_neck: f
     out = out[::-1] + [from_shape("S+d2", volume, s)
                        for s in follow_necks(dumbbell, ensemble, narrower)]
     return out
+
+
+def necked_shape(volume: float, excess_area: float, *, neck_guess: float | None = None,
+                 family: list[PhasePoint] | None = None) -> Shape:
+    """The necked (N) shape of the state (V, Δ), C0 = 1 units (section 3.4).
+
+    Along the N family at fixed V (:func:`necked_branch`, or ``family`` if
+    given), each pair of neighbours whose Δ brackets ``excess_area`` is
+    refined by Brent's method on Δ(ln a) − Δ, each evaluation a solve at fixed
+    V and neck radius a.  Where the branch folds there are two such shapes (a
+    wide pear-like neck and a narrow bud): ``neck_guess`` (a neck radius,
+    C0 = 1 units) picks the one with the closer neck, by default the lower
+    energy.  Raises ConvergenceError when no necked shape exists there.
+    """
+    volume = _check_volume(volume)
+    if family is None:
+        start = float(analytic.necking_boundary(analytic.volume_radius(volume)))
+        family = necked_branch(volume, np.geomspace(0.3, 1e-3, 15), start=start)
+    family = [q for q in family if q.shape is not None and q.neck_radius]
+    model = _c0_units_model()
+    found = []
+    for q0, q1 in zip(family, family[1:]):
+        lo, hi = sorted((q0.excess_area, q1.excess_area))
+        if not lo <= excess_area <= hi:
+            continue
+        solved = {}
+
+        def mismatch(log_a: float) -> float:
+            warm = min((q0, q1), key=lambda q: abs(np.log(q.neck_radius) - log_a))
+            shape = solve(model, warm.shape.extras["warm"], branch="necked", junction="neck",
+                          c0_solver=1.0, tol=1e-6, max_nodes=20000,
+                          ensemble=Ensemble("neck_V", neck_radius=float(np.exp(log_a)),
+                                            volume=volume))
+            solved[log_a] = shape
+            return from_shape("N", volume, shape).excess_area - excess_area
+
+        try:
+            root = brentq(mismatch, np.log(q0.neck_radius), np.log(q1.neck_radius), xtol=1e-10)
+        except (ConvergenceError, ValueError):
+            continue
+        found.append(solved[root] if root in solved else solved[min(
+            solved, key=lambda x: abs(x - root))])
+    if not found:
+        span = [q.excess_area for q in family]
+        where = f"; the necked family spans Δ in [{min(span):.5g}, {max(span):.5g}]" if span else ""
+        raise ConvergenceError(f"no necked shape at V = {volume:g}, Δ = {excess_area:g}{where}")
+    if neck_guess is None:
+        return min(found, key=lambda s: s.energy)
+    return min(found, key=lambda s: abs(np.log(s.neck_radius_c0 / neck_guess)))

@@ -12,10 +12,10 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
-from scipy.interpolate import PchipInterpolator
+from scipy.interpolate import CubicSpline, PchipInterpolator
 from scipy.optimize import brentq
 
-from .collocation import solve
+from .collocation import ConvergenceError, solve
 from .landscape import PhasePoint
 from .models import Model
 from .shape import Shape
@@ -101,22 +101,24 @@ class _Piece:
     def __init__(self, points: list[PhasePoint], reference=None):
         points = sorted(points, key=lambda q: q.excess_area)
         self.points, self.phase = points, points[0].phase
-        self.reference = reference if reference is not None else (lambda d: 0.0)
+        self.reference = reference if reference is not None else np.zeros_like
         d = self._d = np.array([q.excess_area for q in points])
         self.lo, self.hi = d[0], d[-1]
-        fields = np.array([[q.energy - self.reference(q.excess_area), q.sigma, q.pressure]
-                           for q in points])
+        fields = np.array([[q.energy, q.sigma, q.pressure] for q in points])
+        fields[:, 0] -= self.reference(d)
         self._f = PchipInterpolator(d, fields, axis=0) if d.size > 1 else None
         necks = [q.neck_radius for q in points]
         self._necks = None if None in necks else np.array(necks)
 
-    def covers(self, d: float) -> bool:
-        return self._f is not None and self.lo - 1e-12 <= d <= self.hi + 1e-12
+    def covers(self, d):
+        """Whether Δ = ``d`` (a number or an array) lies in the piece's range."""
+        return (self._f is not None) & (self.lo - 1e-12 <= d) & (d <= self.hi + 1e-12)
 
-    def __call__(self, d: float) -> np.ndarray:
-        d = float(np.clip(d, self.lo, self.hi))
-        energy, sigma, p = self._f(d)
-        neck = np.nan if self._necks is None else np.interp(d, self._d, self._necks)
+    def __call__(self, d) -> np.ndarray:
+        """Energy, σ, p and neck radius (nan without a neck) at Δ = ``d``."""
+        d = np.clip(d, self.lo, self.hi)
+        energy, sigma, p = np.moveaxis(self._f(d), -1, 0)
+        neck = np.full_like(d, np.nan) if self._necks is None else np.interp(d, self._d, self._necks)
         return np.array([energy + self.reference(d), sigma, p, neck])
 
 
@@ -152,10 +154,9 @@ def lowest_sequence(candidates: dict[str, list[PhasePoint]], delta_max: float,
               for piece in _pieces(pts, references.get(label))]
     sphere = candidates.get("S", [])
     xs = np.linspace(0.0, delta_max, grid)
-    winner = []
-    for x in xs:
-        live = [pc for pc in pieces if pc.covers(x)]
-        winner.append(min(live, key=lambda pc: pc(x)[0]) if live else None)
+    energies = np.array([np.where(pc.covers(xs), pc(xs)[0], np.inf) for pc in pieces])
+    best = np.argmin(energies, axis=0)
+    winner = [pieces[k] if np.isfinite(energies[k, i]) else None for i, k in enumerate(best)]
     transitions, intervals = [], []
     start = 0.0
     first = next((w for w in winner if w is not None), None)
@@ -219,15 +220,17 @@ def kissing_limit(phase: str, multiplet) -> PhasePoint:
 
 
 def fixed_volume_candidates(volume: float, delta_max: float, *, step: float = 0.005,
-                            necks=None, progress=None, known: dict | None = None
-                            ) -> dict[str, list[PhasePoint]]:
+                            necks=None, progress=None, known: dict | None = None,
+                            failures: dict | None = None) -> dict[str, list[PhasePoint]]:
     """All candidate phases at volume V up to Δ = ``delta_max`` (section 3.4).
 
     S, E, N, S+ns, E+ns and S+d₂ (:mod:`vesfem.landscape`); the necked
     families N and S+d₂ end at their kissing limits, the S+s point on σ = 1/2
     and the S+2s point on σ = p.  ``progress(label, points)`` is called as
     each candidate is done; candidates already in ``known`` (a checkpoint,
-    :func:`load_candidates`) are taken from there instead of recomputed.
+    :func:`load_candidates`) are taken from there instead of recomputed.  A
+    candidate that does not converge raises ConvergenceError, or, given a
+    ``failures`` dict, is left out and its message recorded there.
     """
     from . import analytic, landscape
 
@@ -238,7 +241,13 @@ def fixed_volume_candidates(volume: float, delta_max: float, *, step: float = 0.
     known = known or {}
 
     def done(label, compute):
-        out[label] = known[label] if label in known else compute()
+        try:
+            out[label] = known[label] if label in known else compute()
+        except ConvergenceError as e:
+            if failures is None:
+                raise
+            failures[label] = str(e)
+            return
         if progress is not None:
             progress(label, out[label])
 
@@ -281,10 +290,12 @@ def fixed_volume_candidates(volume: float, delta_max: float, *, step: float = 0.
     return out
 
 
-def save_candidates(path, volume: float, candidates: dict[str, list[PhasePoint]]) -> None:
-    """Write candidates (with outlines) to a JSON checkpoint, atomically."""
+def save_candidates(path, volume: float, candidates: dict[str, list[PhasePoint]],
+                    settings: dict | None = None) -> None:
+    """Write candidates (with outlines) to a JSON checkpoint, atomically;
+    ``settings`` (plain numbers) record how they were computed."""
     path = Path(path)
-    data = {"volume": float(volume),
+    data = {"volume": float(volume), "settings": settings or {},
             "candidates": {label: [q.summary(contour=True) for q in points]
                            for label, points in candidates.items()}}
     tmp = path.with_name(path.name + ".tmp")
@@ -292,14 +303,17 @@ def save_candidates(path, volume: float, candidates: dict[str, list[PhasePoint]]
     os.replace(tmp, path)
 
 
-def load_candidates(path, volume: float | None = None) -> dict[str, list[PhasePoint]]:
+def load_candidates(path, volume: float | None = None, settings: dict | None = None
+                    ) -> dict[str, list[PhasePoint]]:
     """Candidates from a checkpoint of :func:`save_candidates`; empty when
-    the file is missing or belongs to another volume."""
+    the file is missing or was computed for another volume or settings."""
     path = Path(path)
     if not path.exists():
         return {}
     data = json.loads(path.read_text())
     if volume is not None and abs(data["volume"] - volume) > 1e-12 * volume:
+        return {}
+    if settings is not None and data.get("settings") != settings:
         return {}
     return {label: [PhasePoint.from_summary(d) for d in points]
             for label, points in data["candidates"].items()}
@@ -319,37 +333,50 @@ def energy_references(volume: float, n_max: int = 4) -> dict:
     from . import analytic
 
     def curve(n):
-        top = analytic.max_multiplet_excess_area(n)
-        return lambda d: analytic.multiplet(volume, min(max(d, 0.0), top), n).energy
+        # E is smooth in √Δ (R2 ∝ √Δ near Δ = 0): a cubic spline in √Δ through
+        # 4001 exact samples is exact to round-off for this purpose.
+        c = analytic.multiplet_energy_curve(volume, n, num=4000)
+        u = np.concatenate([[0.0], np.sqrt(c["excess_area"])])
+        e = np.concatenate([[float(analytic.sphere_energy(analytic.volume_radius(volume)))],
+                            c["energy"]])
+        spline = CubicSpline(u, e)
+        return lambda d: spline(np.sqrt(np.clip(d, 0.0, u[-1] ** 2)))
 
     out = {("S+s" if n == 1 else f"S+{n}s"): curve(n) for n in range(1, n_max + 1)}
     out.update({"N": out["S+s"], "S+d2": out["S+2s"]})
     return out
 
 
-def fixed_volume_sequence(volume: float, delta_max: float, *, progress=None,
-                          checkpoint=None, **kw) -> dict:
+def fixed_volume_sequence(volume: float, delta_max: float, *, step: float = 0.005,
+                          necks=None, progress=None, checkpoint=None) -> dict:
     """The lowest-energy sequence of phases at fixed V for 0 ≤ Δ ≤ ``delta_max``.
 
-    Returns ``{"volume", "radius_v", "transitions", "points", "candidates"}``
-    with the transitions and points of :func:`lowest_sequence` and the
-    samples of every candidate (Figs. 3.7–3.9).  With ``checkpoint`` (a JSON
+    Returns ``{"volume", "radius_v", "transitions", "points", "candidates",
+    "failed"}`` with the transitions and points of :func:`lowest_sequence`,
+    the samples of every candidate (Figs. 3.7–3.9) and the messages of the
+    candidates that did not converge (the sequence is then incomplete).  With ``checkpoint`` (a JSON
     path) every finished candidate is saved at once and a rerun resumes from
-    it, so an interrupted sweep loses nothing computed.
+    it, so an interrupted sweep loses nothing computed; a checkpoint made
+    with other ``delta_max``, ``step`` or ``necks`` is not reused.
     """
     from . import analytic
 
-    known = load_candidates(checkpoint, volume) if checkpoint is not None else {}
+    settings = {"delta_max": float(delta_max), "step": float(step),
+                "necks": None if necks is None else [float(a) for a in necks]}
+    known = load_candidates(checkpoint, volume, settings) if checkpoint is not None else {}
     saved: dict[str, list[PhasePoint]] = {}
 
     def done(label, points):
         saved[label] = points
         if checkpoint is not None:
-            save_candidates(checkpoint, volume, saved)
+            save_candidates(checkpoint, volume, saved, settings)
         if progress is not None:
             progress(label, points)
 
-    candidates = fixed_volume_candidates(volume, delta_max, progress=done, known=known, **kw)
+    failures: dict[str, str] = {}
+    candidates = fixed_volume_candidates(volume, delta_max, step=step, necks=necks,
+                                         progress=done, known=known, failures=failures)
     points, transitions = lowest_sequence(candidates, delta_max, energy_references(volume))
     return {"volume": float(volume), "radius_v": float(analytic.volume_radius(volume)),
-            "transitions": transitions, "points": points, "candidates": candidates}
+            "transitions": transitions, "points": points, "candidates": candidates,
+            "failed": failures}

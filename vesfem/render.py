@@ -24,7 +24,7 @@ from .shape import Shape
 
 __all__ = [
     "check_gl", "render_shape", "render_gallery", "export_html", "show",
-    "plot_contour", "plot_curve", "FIELD_LABELS",
+    "plot_contour", "plot_curve", "plot_phase_sequence", "FIELD_LABELS",
 ]
 
 GL_PACKAGES = "libgl1 libegl1"
@@ -435,3 +435,36 @@ def plot_curve(
     ax.grid(alpha=0.3)
     fig.tight_layout()
     return _save(fig, path)
+
+
+def plot_phase_sequence(result: dict, path, *, excess_area: tuple[float, float] | None = None,
+                        figsize: tuple[float, float] = (7.0, 5.0), dpi: int = 120) -> str:
+    """E(Δ) at fixed V (Fig. 3.7): every candidate thin, the lowest curve thick,
+    first-order transitions as open circles and second-order ones filled.
+
+    ``result`` is what :func:`vesfem.phase.fixed_volume_sequence` returns.
+    """
+    fig = Figure(figsize=figsize, dpi=dpi)
+    ax = fig.add_subplot()
+    for label, points in result["candidates"].items():
+        if len(points) > 1:
+            ax.plot([q.excess_area for q in points], [q.energy for q in points], lw=0.8,
+                    alpha=0.6, label=label)
+    low = result["points"]
+    ax.plot([q.excess_area for q in low], [q.energy for q in low], "k-", lw=2.0,
+            label="lowest")
+    for t in result["transitions"]:
+        ax.plot([t.delta], [t.energy], "o", ms=7, mec="k",
+                mfc="white" if t.order == 1 else "k", zorder=5)
+        ax.annotate(f"{t.before}→{t.after}", (t.delta, t.energy), textcoords="offset points",
+                    xytext=(4, 6), fontsize=7)
+    if excess_area is not None:
+        ax.set_xlim(*excess_area)
+    ax.set_xlabel("excess area Δ")
+    ax.set_ylabel("E (κ)")
+    ax.set_title(f"V = {result['volume']:g} (R_V = {result['radius_v']:.3f}), C0 = 1 units")
+    ax.legend(fontsize=7, ncol=2)
+    fig.tight_layout()
+    FigureCanvasAgg(fig)
+    fig.savefig(path)
+    return str(path)

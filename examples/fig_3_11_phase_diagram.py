@@ -1,0 +1,145 @@
+"""Thesis Fig. 3.11: the large-volume phase diagram of the SC model, with Table 3.1.
+
+SC model, C0 = 1 units; Δ (A = 4πR_V²(1+Δ)) on the x axis, R_V (V = 4πR_V³/3)
+on the y axis, from V = 2V_H (R_V = 2^(4/3)) to R_V = 10, Δ up to 0.7, as in the
+thesis.  Everything comes from ``vesfem.diagram.phase_diagram``:
+
+* lines: the quasi-analytic boundaries of Sec. 3.5 -- dashed first order
+  ((E)→(N); (S+ns)→(E+ns) at Δ = (n+1)^(1/3) − 1; the crossings into (S+d_n)
+  or (S+ns)), solid second order ((N)→(S+s) on σ = 1/2; (S+d_n)→(S+ns) on
+  σ = p), dotted the (E+ns) kissing boundaries C_E + C_s = 1 (H_(n+1) to N_(n+1));
+  the (E+ns) curves use the perturbative ellipse energy (3.40)+(D.39);
+* grey: Δ ≳ R_V/2 − 1, where the arguments of Sec. 3.5 do not apply;
+* points: H_n (exact, filled), E_n, N_n, D_n^(u)/(l) computed here (open),
+  with the thesis's Table 3.1 values as small crosses;
+* coloured dots: transitions of the numerical fixed-volume sweeps
+  (``vesfem.phase.fixed_volume_sequence``), open = first order, filled = second
+  order, at V = 272 (R_V = 4.02) and R_V = 3.0, 3.5, 5.0 (a volume whose sweep
+  fails is listed in the printed report and left out).
+
+The special points and the numerical transitions are printed.  Sweeps are
+checkpointed under ``--meshes``/phase_diagram, so a rerun resumes (the full
+run takes several minutes; ``--quick`` uses one volume, V = 272, up to Δ = 0.1).
+
+    python examples/fig_3_11_phase_diagram.py
+    python examples/fig_3_11_phase_diagram.py --quick
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from matplotlib.figure import Figure
+
+from _common import parse_args, save_figure
+from vesfem.diagram import R_V_MIN, phase_diagram
+
+
+def _v(r):
+    return round(4.0 * math.pi * r**3 / 3.0, 3)
+
+
+# (V, Δ_max of the sweep); the sweep at R_V = 3.0 stops below the σ = p point of
+# S+2s (Δ ≈ 0.42), where the dumbbell solve fails at this volume
+FULL_VOLUMES = [(272.0, 0.35), (_v(3.5), 0.35), (_v(3.0), 0.3), (_v(5.0), 0.3)]
+QUICK_VOLUMES = [(272.0, 0.1)]
+COLOURS = ["C3", "C0", "C2", "C1", "C4"]
+
+# phase labels: (text, Δ, R_V)
+LABELS = [("E", 0.035, 3.3), ("N", 0.205, 2.62), ("S+s", 0.15, 4.6),
+          ("E+s", 0.30, 2.9), ("S+2s", 0.33, 5.6), ("E+2s", 0.49, 3.15), ("S+3s", 0.45, 7.0),
+          ("E+3s", 0.62, 3.7), ("S+4s", 0.62, 6.2)]
+
+
+def between(diagram, name, radius_v):
+    """Δ of the boundary ``name`` at ``radius_v`` (linear interpolation)."""
+    b = diagram.boundary(name)
+    order = np.argsort(b.radius_v)
+    return float(np.interp(radius_v, b.radius_v[order], b.delta[order]))
+
+
+def main(argv=None):
+    args = parse_args(__doc__, argv)
+    if args.quick:
+        radii = np.linspace(R_V_MIN, 10.0, 60)
+        volumes, sweep, n_pert = QUICK_VOLUMES, {"step": 0.01, "necks": np.geomspace(0.3, 1e-3, 8)}, 8
+    else:
+        radii = np.linspace(R_V_MIN, 10.0, 300)
+        volumes, sweep, n_pert = FULL_VOLUMES, {"step": 0.005}, 24
+    d = phase_diagram(radii, 0.7, volumes_numeric=volumes, sweep_options=sweep,
+                      n_perturbative=n_pert, checkpoint_dir=args.meshes / "phase_diagram",
+                      progress=None if args.quick else print)
+
+    print("special points (Δ, R_V): computed | thesis Table 3.1")
+    for p in d.points:
+        t = "" if p.thesis is None else (f"| ({p.thesis[0]:.3f} ± {p.thesis[2]:.3f}, "
+                                         f"{p.thesis[1]:.2f} ± {p.thesis[3]:.2f})")
+        print(f"  {p.name:8s} ({p.delta:.4f}, {p.radius_v:.3f}) {p.kind:15s} {t}")
+    print("numerical transitions (R_V, Δ, from -> to, order):")
+    for nv in d.numeric:
+        head = f"  V = {nv.volume:g} (R_V = {nv.radius_v:.3f}), Δ <= {nv.delta_max:g}:"
+        if nv.status != "ok":
+            print(head, "FAILED:", nv.message)
+            continue
+        print(head, f"{nv.seconds:.0f} s")
+        for t in nv.transitions:
+            print(f"    Δ = {t.delta:.4f}  {t.before} -> {t.after}  (order {t.order})")
+        for t in nv.dropped:
+            print(f"    (dropped: Δ = {t.delta:.4f} {t.before} -> {t.after} at the sweep's end)")
+        for w in nv.warnings:
+            print(f"    warning: {w}")
+
+    fig = Figure(figsize=(8.0, 8.6), dpi=100 if args.quick else 150)
+    ax = fig.add_subplot()
+    ax.fill(d.grey["delta"], d.grey["radius_v"], color="0.82", lw=0, zorder=0)
+    ax.text(0.58, 2.75, "Δ ≳ R_V/2 − 1", fontsize=8, color="0.35", rotation=0)
+    style = {1: dict(ls="--", lw=1.2), 2: dict(ls="-", lw=1.4), 0: dict(ls=":", lw=1.2)}
+    for b in d.boundaries:
+        ax.plot(b.delta, b.radius_v, color="k", zorder=2, **style[b.order])
+    for text, x, y in LABELS:
+        ax.text(x, y, f"({text})", fontsize=9, ha="center", va="center", zorder=3,
+                bbox=dict(boxstyle="round,pad=0.1", fc="white", ec="none", alpha=0.7))
+    # the thin dumbbell phases: arrows to the middle of their strips
+    for text, lower, upper, r, xy in (("(S+d2)", "S+s-S+d2", "S+d2-S+2s", 6.0, (0.10, 6.6)),
+                                      ("(S+d3)", "S+2s-S+d3", "S+d3-S+3s (upper)", 8.8, (0.26, 9.3))):
+        x = 0.5 * (between(d, lower, r) + between(d, upper, r))
+        ax.annotate(text, (x, r), xytext=xy, fontsize=9, zorder=3,
+                    arrowprops=dict(arrowstyle="->", lw=0.7))
+    for p in d.points:
+        filled = p.kind == "analytic"
+        ax.plot(p.delta, p.radius_v, "o", ms=5, color="k", mfc="k" if filled else "white", zorder=4)
+        ax.annotate(p.name.replace("^", ""), (p.delta, p.radius_v), xytext=(4, 3),
+                    textcoords="offset points", fontsize=7, zorder=4)
+        if p.thesis is not None and not filled:
+            ax.plot(p.thesis[0], p.thesis[1], "x", ms=5, color="0.45", mew=1.0, zorder=4)
+    for k, nv in enumerate(d.numeric):
+        if nv.status != "ok":
+            continue
+        c = COLOURS[k % len(COLOURS)]
+        for t in nv.transitions:
+            ax.plot(t.delta, t.radius_v, "o", ms=6, color=c, mfc="white" if t.order == 1 else c,
+                    mew=1.4, zorder=5)
+        suspect = sorted({w.split(":")[0] for w in nv.warnings})
+        note = f"; {', '.join(suspect)} family suspect" if suspect else ""
+        ax.plot([], [], "o", color=c, ms=6,
+                label=f"numerical, V = {nv.volume:g} (R_V = {nv.radius_v:.2f}){note}")
+    ax.plot([], [], "k--", lw=1.2, label="first order")
+    ax.plot([], [], "k-", lw=1.4, label="second order")
+    ax.plot([], [], "k:", lw=1.2, label="(E+ns) kissing boundary")
+    ax.plot([], [], "ko", ms=5, label="H_n (exact)")
+    ax.plot([], [], "o", color="k", mfc="white", ms=5, label="E_n, N_n, D_n (computed)")
+    ax.plot([], [], "x", color="0.45", ms=5, label="thesis Table 3.1")
+    ax.plot([], [], "o", color="0.5", mfc="white", ms=6, label="dots: open 1st / filled 2nd order")
+    ax.set_xlim(0.0, 0.7)
+    ax.set_ylim(R_V_MIN - 0.08, 10.15)
+    ax.set_xlabel("Δ   (A = 4πR_V²(1 + Δ))")
+    ax.set_ylabel("R_V   (V = 4πR_V³/3, C0 = 1 units)")
+    ax.set_title("Fig. 3.11: SC phase diagram at large volume (quasi-analytic boundaries, Sec. 3.5)",
+                 fontsize=10)
+    ax.legend(fontsize=7, loc="upper right", framealpha=0.9)
+    ax.grid(alpha=0.2)
+    save_figure(fig, args.out / "fig_3_11_phase_diagram.png")
+
+
+if __name__ == "__main__":
+    main()
