@@ -4,18 +4,20 @@ SC model, C0 = 1 units; Δ (A = 4πR_V²(1+Δ)) on the x axis, R_V (V = 4πR_V³
 on the y axis, from V = 2V_H (R_V = 2^(4/3)) to R_V = 10, Δ up to 0.7, as in the
 thesis.  Everything comes from ``vesfem.diagram.phase_diagram``:
 
-* lines: the quasi-analytic boundaries of Sec. 3.5 -- dashed first order
-  ((E)→(N); (S+ns)→(E+ns) at Δ = (n+1)^(1/3) − 1; the crossings into (S+d_n)
-  or (S+ns)), solid second order ((N)→(S+s) on σ = 1/2; (S+d_n)→(S+ns) on
-  σ = p), dotted the (E+ns) kissing boundaries C_E + C_s = 1 (H_(n+1) to N_(n+1));
-  the (E+ns) curves use the perturbative ellipse energy (3.40)+(D.39);
+* lines: the quasi-analytic boundaries of Sec. 3.5 through the fourth
+  vesiculation -- dashed first order ((E)→(N); (S+ns)→(E+ns) at
+  Δ = (n+1)^(1/3) − 1; the crossings into (S+d_n) or (S+ns)), solid second
+  order ((N)→(S+s) on σ = 1/2; (S+d_n)→(S+ns) on σ = p), dotted the (E+ns)
+  kissing boundaries C_E + C_s = 1 (H_(n+1) to N_(n+1)); the (E+ns) curves use
+  the perturbative ellipse energy (3.40)+(D.39);
 * grey: Δ ≳ R_V/2 − 1, where the arguments of Sec. 3.5 do not apply;
 * points: H_n (exact, filled), E_n, N_n, D_n^(u)/(l) computed here (open),
   with the thesis's Table 3.1 values as small crosses;
 * coloured dots: transitions of the numerical fixed-volume sweeps
   (``vesfem.phase.fixed_volume_sequence``), open = first order, filled = second
-  order, at V = 272 (R_V = 4.02) and R_V = 3.0, 3.5, 5.0 (a volume whose sweep
-  fails is listed in the printed report and left out).
+  order, at V = 272 (R_V = 4.02) and R_V = 3.0, 3.5, 5.0.  A volume whose sweep
+  fails is listed in the printed report and left out; a volume whose necked
+  family does not close onto its multiplet is marked "suspect" in the legend.
 
 The special points and the numerical transitions are printed.  Sweeps are
 checkpointed under ``--meshes``/phase_diagram, so a rerun resumes (the full
@@ -40,15 +42,25 @@ def _v(r):
 
 
 # (V, Δ_max of the sweep); the sweep at R_V = 3.0 stops below the σ = p point of
-# S+2s (Δ ≈ 0.42), where the dumbbell solve fails at this volume
+# S+2s (Δ ≈ 0.44), where the dumbbell solve fails at this volume
 FULL_VOLUMES = [(272.0, 0.35), (_v(3.5), 0.35), (_v(3.0), 0.3), (_v(5.0), 0.3)]
 QUICK_VOLUMES = [(272.0, 0.1)]
 COLOURS = ["C3", "C0", "C2", "C1", "C4"]
 
-# phase labels: (text, Δ, R_V)
-LABELS = [("E", 0.035, 3.3), ("N", 0.205, 2.62), ("S+s", 0.15, 4.6),
-          ("E+s", 0.30, 2.9), ("S+2s", 0.33, 5.6), ("E+2s", 0.49, 3.15), ("S+3s", 0.45, 7.0),
-          ("E+3s", 0.62, 3.7), ("S+4s", 0.62, 6.2)]
+# phase labels: (text, R_V, left boundary, right boundary, text position or None).
+# The label goes midway between the two boundaries at that R_V (a number is a
+# fixed Δ); thin phases get an arrow from the text position.
+LABELS = [("(E)", 3.3, 0.0, "E-N", None),
+          ("(N)", 2.75, "E-N", "N-S+s", (0.06, 2.62)),
+          ("(S+s)", 4.3, "N-S+s", 2 ** (1 / 3) - 1, None),
+          ("(E+s)", 4.0, 2 ** (1 / 3) - 1, "E+s-S+d2", (0.30, 3.05)),
+          ("(S+d2)", 6.0, "S+s-S+d2", "S+d2-S+2s", (0.06, 6.7)),
+          ("(S+2s)", 5.0, "S+d2-S+2s", "S+2s-S+3s", None),
+          ("(E+2s)", 4.4, 3 ** (1 / 3) - 1, "E+2s-S+3s", (0.50, 3.35)),
+          ("(S+d3)", 8.8, "S+2s-S+d3", "S+d3-S+3s (upper)", (0.24, 9.4)),
+          ("(S+3s)", 5.3, "S+2s-S+3s", "S+3s-S+4s", None),
+          ("(E+3s)", 4.5, 4 ** (1 / 3) - 1, "E+3s-S+4s", (0.635, 3.45)),
+          ("(S+4s)", 5.1, "S+3s-S+4s", 0.7, None)]
 
 
 def between(diagram, name, radius_v):
@@ -58,18 +70,7 @@ def between(diagram, name, radius_v):
     return float(np.interp(radius_v, b.radius_v[order], b.delta[order]))
 
 
-def main(argv=None):
-    args = parse_args(__doc__, argv)
-    if args.quick:
-        radii = np.linspace(R_V_MIN, 10.0, 60)
-        volumes, sweep, n_pert = QUICK_VOLUMES, {"step": 0.01, "necks": np.geomspace(0.3, 1e-3, 8)}, 8
-    else:
-        radii = np.linspace(R_V_MIN, 10.0, 300)
-        volumes, sweep, n_pert = FULL_VOLUMES, {"step": 0.005}, 24
-    d = phase_diagram(radii, 0.7, volumes_numeric=volumes, sweep_options=sweep,
-                      n_perturbative=n_pert, checkpoint_dir=args.meshes / "phase_diagram",
-                      progress=None if args.quick else print)
-
+def report(d):
     print("special points (Δ, R_V): computed | thesis Table 3.1")
     for p in d.points:
         t = "" if p.thesis is None else (f"| ({p.thesis[0]:.3f} ± {p.thesis[2]:.3f}, "
@@ -89,25 +90,41 @@ def main(argv=None):
         for w in nv.warnings:
             print(f"    warning: {w}")
 
+
+def main(argv=None):
+    args = parse_args(__doc__, argv)
+    if args.quick:
+        radii = np.linspace(R_V_MIN, 10.0, 60)
+        volumes, sweep, n_pert = QUICK_VOLUMES, {"step": 0.01, "necks": np.geomspace(0.3, 1e-3, 8)}, 8
+    else:
+        radii = np.linspace(R_V_MIN, 10.0, 300)
+        volumes, sweep, n_pert = FULL_VOLUMES, {"step": 0.005}, 24
+    d = phase_diagram(radii, 0.7, volumes_numeric=volumes, sweep_options=sweep,
+                      n_perturbative=n_pert, checkpoint_dir=args.meshes / "phase_diagram",
+                      progress=None if args.quick else print)
+    report(d)
+
     fig = Figure(figsize=(8.0, 8.6), dpi=100 if args.quick else 150)
     ax = fig.add_subplot()
     ax.fill(d.grey["delta"], d.grey["radius_v"], color="0.82", lw=0, zorder=0)
-    ax.text(0.58, 2.75, "Δ ≳ R_V/2 − 1", fontsize=8, color="0.35", rotation=0)
-    style = {1: dict(ls="--", lw=1.2), 2: dict(ls="-", lw=1.4), 0: dict(ls=":", lw=1.2)}
+    ax.text(0.58, 2.75, "Δ ≳ R_V/2 − 1", fontsize=8, color="0.35")
+    style = {1: {"ls": "--", "lw": 1.2}, 2: {"ls": "-", "lw": 1.4}, 0: {"ls": ":", "lw": 1.2}}
     for b in d.boundaries:
         ax.plot(b.delta, b.radius_v, color="k", zorder=2, **style[b.order])
-    for text, x, y in LABELS:
-        ax.text(x, y, f"({text})", fontsize=9, ha="center", va="center", zorder=3,
-                bbox=dict(boxstyle="round,pad=0.1", fc="white", ec="none", alpha=0.7))
-    # the thin dumbbell phases: arrows to the middle of their strips
-    for text, lower, upper, r, xy in (("(S+d2)", "S+s-S+d2", "S+d2-S+2s", 6.0, (0.10, 6.6)),
-                                      ("(S+d3)", "S+2s-S+d3", "S+d3-S+3s (upper)", 8.8, (0.26, 9.3))):
-        x = 0.5 * (between(d, lower, r) + between(d, upper, r))
-        ax.annotate(text, (x, r), xytext=xy, fontsize=9, zorder=3,
-                    arrowprops=dict(arrowstyle="->", lw=0.7))
+    for text, r, left, right, at in LABELS:
+        x = 0.5 * sum(between(d, b, r) if isinstance(b, str) else b for b in (left, right))
+        if at is None:
+            ax.text(x, r, text, fontsize=9, ha="center", va="center", zorder=3,
+                    bbox={"boxstyle": "round,pad=0.1", "fc": "white", "ec": "none", "alpha": 0.7})
+        else:
+            ax.annotate(text, (x, r), xytext=at, fontsize=9, zorder=3,
+                        arrowprops={"arrowstyle": "->", "lw": 0.7})
+    ax.text(0.69, 7.7, "further vesiculations (S+5s, ...) fall\nin this Δ range at large R_V; as in\n"
+            "Fig. 3.11 only the first four are drawn", fontsize=7, ha="right", va="top", color="0.3")
     for p in d.points:
         filled = p.kind == "analytic"
-        ax.plot(p.delta, p.radius_v, "o", ms=5, color="k", mfc="k" if filled else "white", zorder=4)
+        ax.plot(p.delta, p.radius_v, "o", ms=5, color="k", mfc="k" if filled else "white", zorder=4,
+                clip_on=False)
         ax.annotate(p.name.replace("^", ""), (p.delta, p.radius_v), xytext=(4, 3),
                     textcoords="offset points", fontsize=7, zorder=4)
         if p.thesis is not None and not filled:
@@ -131,7 +148,7 @@ def main(argv=None):
     ax.plot([], [], "x", color="0.45", ms=5, label="thesis Table 3.1")
     ax.plot([], [], "o", color="0.5", mfc="white", ms=6, label="dots: open 1st / filled 2nd order")
     ax.set_xlim(0.0, 0.7)
-    ax.set_ylim(R_V_MIN - 0.08, 10.15)
+    ax.set_ylim(R_V_MIN, 10.15)
     ax.set_xlabel("Δ   (A = 4πR_V²(1 + Δ))")
     ax.set_ylabel("R_V   (V = 4πR_V³/3, C0 = 1 units)")
     ax.set_title("Fig. 3.11: SC phase diagram at large volume (quasi-analytic boundaries, Sec. 3.5)",

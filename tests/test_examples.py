@@ -23,25 +23,49 @@ SCRIPTS = sorted(p.name for p in EXAMPLES.glob("fig_*.py"))
 TIMEOUT = 300
 
 
+# The V = 272 phase sweep is computed once, by this script, and its checkpoint
+# (in its --meshes directory) is read by the scripts that draw the same sweep.
+SWEEP_PRODUCER = "fig_3_7_energy_v272.py"
+
+
+def _uses_sweep(name: str) -> bool:
+    text = (EXAMPLES / name).read_text()
+    return "phases_V272" in text or f"from {SWEEP_PRODUCER[:-3]} import" in text
+
+
+SWEEP_USERS = sorted(n for n in SCRIPTS if n != SWEEP_PRODUCER and _uses_sweep(n))
+
+
+def _start(name, d, meshes, env):
+    cmd = [sys.executable, str(EXAMPLES / name), "--quick", "--out", str(d / "figures"),
+           "--meshes", str(meshes)]
+    return subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            cwd=d, env=env)
+
+
+def _finish(p):
+    try:
+        stdout, stderr = p.communicate(timeout=TIMEOUT)
+    except subprocess.TimeoutExpired:
+        p.kill()
+        stdout, stderr = p.communicate()
+    return p.returncode, stdout, stderr
+
+
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory):
-    procs = {}
     # one BLAS thread each: the scripts run side by side
     env = dict(os.environ, OMP_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1", MKL_NUM_THREADS="1")
-    for name in SCRIPTS:
-        d = tmp_path_factory.mktemp(name[:-3])
-        cmd = [sys.executable, str(EXAMPLES / name), "--quick", "--out", str(d / "figures"),
-               "--meshes", str(d / "meshes")]
-        procs[name] = (d, subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                                           text=True, cwd=d, env=env))
+    dirs = {name: tmp_path_factory.mktemp(name[:-3]) for name in SCRIPTS}
+    shared = dirs.get(SWEEP_PRODUCER, tmp_path_factory.mktemp("sweep")) / "meshes"
+    first = {name: _start(name, d, shared if name == SWEEP_PRODUCER else d / "meshes", env)
+             for name, d in dirs.items() if name not in SWEEP_USERS}
     out = {}
-    for name, (d, p) in procs.items():
-        try:
-            stdout, stderr = p.communicate(timeout=TIMEOUT)
-        except subprocess.TimeoutExpired:
-            p.kill()
-            stdout, stderr = p.communicate()
-        out[name] = (d, p.returncode, stdout, stderr)
+    if SWEEP_PRODUCER in first:
+        out[SWEEP_PRODUCER] = (dirs[SWEEP_PRODUCER], *_finish(first.pop(SWEEP_PRODUCER)))
+    later = {name: _start(name, dirs[name], shared, env) for name in SWEEP_USERS}
+    for name, p in {**first, **later}.items():
+        out[name] = (dirs[name], *_finish(p))
     return out
 
 

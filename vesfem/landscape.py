@@ -29,6 +29,7 @@ from . import analytic
 from .branches import solve_shape
 from .collocation import ConvergenceError, Ensemble, Guess, solve
 from .continuation import follow_path
+from .equations import R
 from .models import Model, ParameterError, from_chapter3
 from .necks import _c0_units_model, follow_necks, kissing_family
 from .shape import Shape
@@ -105,7 +106,8 @@ def area_of(volume: float, excess_area: float) -> float:
 
 
 def excess_area_of(volume: float, area: float) -> float:
-    return area / (4.0 * np.pi * _radius_v(volume) ** 2) - 1.0
+    """Δ of the area A at volume V (C0 = 1 units)."""
+    return float(area / (4.0 * np.pi * _radius_v(volume) ** 2) - 1.0)
 
 
 def from_shape(phase: str, volume: float, shape: Shape) -> PhasePoint:
@@ -221,8 +223,9 @@ def necked_branch_near_kissing(volume: float, start: float, samples: int = 8
 
     A neck of radius 0.01 is opened at fixed p between the two spheres of the
     S+s kissing point (:func:`vesfem.necks.kissing_family`), carried in
-    (A, V) to the volume V, and followed in Δ at fixed V; the samples are
-    spaced evenly between ``start`` and the kissing point.  Slower than the
+    (A, V) to the volume V and the middle sample, and followed in Δ at fixed
+    V both ways; the samples are spaced evenly between ``start`` and the
+    kissing point, and the family ends where a step fails near either end.  Slower than the
     pear route, but it needs no pear.
     """
     kiss = analytic.multiplet_special_points(volume, 1)["sigma_half"]
@@ -235,7 +238,8 @@ def necked_branch_near_kissing(volume: float, start: float, samples: int = 8
     model = _c0_units_model()
     a0, v0 = 4.0 * np.pi * opened.c0**2, opened.volume_c0
     deltas = np.linspace(start, k.excess_area, samples + 1)[:-1]
-    a1 = area_of(volume, deltas[-1])
+    middle = samples // 2   # carried there, then followed both ways
+    a1 = area_of(volume, deltas[middle])
 
     def carried(t: float, guess: Guess) -> Shape:
         ensemble = Ensemble("AV", area=a0 + (a1 - a0) * t, volume=v0 + (volume - v0) * t)
@@ -246,8 +250,9 @@ def necked_branch_near_kissing(volume: float, start: float, samples: int = 8
     if len(path) < 4:
         raise ConvergenceError(f"could not carry the neck to V = {volume}")
     shape = replace(path[-1], branch="pear")
-    points = list(_follow_delta(shape, "N", volume, deltas[-1], list(deltas[::-1]), {}))
-    return points[::-1]
+    lower = list(_follow_delta(shape, "N", volume, deltas[middle], list(deltas[middle::-1]), {}))
+    upper = list(_follow_delta(shape, "N", volume, deltas[middle], list(deltas[middle + 1:]), {}))
+    return lower[::-1] + upper
 
 
 def ellipse_plus_spheres(volume: float, deltas: Iterable[float], n: int = 1, *,
@@ -290,6 +295,24 @@ def _ellipse_onset(volume: float, n: int, label: str) -> PhasePoint:
     return PhasePoint(label, volume, d_equal, m.energy, float(sigma), float(p), (m.R2,) * n)
 
 
+def _open_dumbbell(p: float, start_neck: float) -> Shape:
+    """A symmetric dumbbell of two Helfrich-size spheres at pressure p, on the
+    σ > p side of the kissing line; the guesses tried in turn differ in σ
+    and in the neck radius (one of them converges in every case seen)."""
+    message = ""
+    for neck in (start_neck, 2 * start_neck):
+        for offset in (0.02, 0.01, 0.005):
+            try:
+                shape = next(kissing_family(p, (2.0, 2.0), [neck], sigma_kiss=p,
+                                            start_neck=neck, sigma_guess=p + offset))
+            except (ConvergenceError, StopIteration) as e:
+                message = str(e)
+                continue
+            if shape.sigma_c0 > p:
+                return shape
+    raise ConvergenceError(f"no dumbbell opened at p = {p:.6g}: {message}")
+
+
 def dumbbell_plus_sphere(volume: float, necks: Iterable[float], *, start_neck: float = 0.05
                          ) -> list[PhasePoint]:
     """S+d₂: a large sphere and a two-part dumbbell sharing (σ, p), per neck radius.
@@ -305,8 +328,8 @@ def dumbbell_plus_sphere(volume: float, necks: Iterable[float], *, start_neck: f
     if not points:
         raise ParameterError(f"volume {volume} has no S+2s point on the line sigma = p")
     p = points[0].p
-    dumbbell = next(kissing_family(p, (2.0, 2.0), [start_neck], sigma_kiss=p,
-                                   sigma_guess=p + 0.02))
+    dumbbell = _open_dumbbell(p, start_neck)
+    start_neck = float(dumbbell.extras["warm"].y[R, -1])
     ensemble = lambda a: Ensemble("neck_V", neck_radius=a, volume=volume,  # noqa: E731
                                   companions=1, companion_root=1)
     necks = sorted(necks, reverse=True)
