@@ -16,12 +16,14 @@ thesis.  Everything comes from ``vesfem.diagram.phase_diagram``:
 * coloured dots: transitions of the numerical fixed-volume sweeps
   (``vesfem.phase.fixed_volume_sequence``), open = first order, filled = second
   order, at V = 272 (R_V = 4.02) and R_V = 3.0, 3.5, 5.0.  A volume whose sweep
-  fails is listed in the printed report and left out; a volume whose necked
-  family does not close onto its multiplet is marked "suspect" in the legend.
+  fails is listed in the printed report and left out; the legend names the
+  candidate phases that did not converge at a volume ("no ...") and the necked
+  families that do not close onto their multiplet ("suspect").
 
 The special points and the numerical transitions are printed.  Sweeps are
-checkpointed under ``--meshes``/phase_diagram, so a rerun resumes (the full
-run takes several minutes; ``--quick`` uses one volume, V = 272, up to Δ = 0.1).
+checkpointed under ``--meshes``/phase_diagram (V = 272: ``--meshes``/phases_V272.json,
+shared with fig_3_7_energy_v272.py), so a rerun resumes; the full run takes several
+minutes, ``--quick`` uses one volume, V = 272, at low resolution (about a minute).
 
     python examples/fig_3_11_phase_diagram.py
     python examples/fig_3_11_phase_diagram.py --quick
@@ -41,10 +43,22 @@ def _v(r):
     return round(4.0 * math.pi * r**3 / 3.0, 3)
 
 
-# (V, Δ_max of the sweep); the sweep at R_V = 3.0 stops below the σ = p point of
-# S+2s (Δ ≈ 0.44), where the dumbbell solve fails at this volume
-FULL_VOLUMES = [(272.0, 0.35), (_v(3.5), 0.35), (_v(3.0), 0.3), (_v(5.0), 0.3)]
-QUICK_VOLUMES = [(272.0, 0.1)]
+# (V, Δ_max of the sweep[, checkpoint]); the sweep at R_V = 3.0 stops below the σ = p
+# point of S+2s (Δ ≈ 0.44), where the dumbbell solve failed at this volume.  The
+# V = 272 sweep is the one of fig_3_7_energy_v272.py (same Δ_max, step and necks),
+# shared through its checkpoint MESHES/phases_V272.json (phases_V272_quick.json
+# with --quick).
+QUICK_SWEEP = {"step": 0.01, "necks": np.geomspace(0.3, 1e-3, 8)}
+FULL_SWEEP = {"step": 0.005, "necks": None}
+
+
+def volumes(meshes, quick):
+    if quick:
+        return [(272.0, 0.35, meshes / "phases_V272_quick.json")]
+    return [(272.0, 0.35, meshes / "phases_V272.json"), (_v(3.5), 0.35), (_v(3.0), 0.3),
+            (_v(5.0), 0.3)]
+
+
 COLOURS = ["C3", "C0", "C2", "C1", "C4"]
 
 # phase labels: (text, R_V, left boundary, right boundary, text position or None).
@@ -79,10 +93,10 @@ def report(d):
     print("numerical transitions (R_V, Δ, from -> to, order):")
     for nv in d.numeric:
         head = f"  V = {nv.volume:g} (R_V = {nv.radius_v:.3f}), Δ <= {nv.delta_max:g}:"
-        if nv.status != "ok":
+        if nv.status == "failed":
             print(head, "FAILED:", nv.message)
             continue
-        print(head, f"{nv.seconds:.0f} s")
+        print(head, f"{nv.seconds:.0f} s", "" if nv.status == "ok" else f"PARTIAL: {nv.message}")
         for t in nv.transitions:
             print(f"    Δ = {t.delta:.4f}  {t.before} -> {t.after}  (order {t.order})")
         for t in nv.dropped:
@@ -94,12 +108,10 @@ def report(d):
 def main(argv=None):
     args = parse_args(__doc__, argv)
     if args.quick:
-        radii = np.linspace(R_V_MIN, 10.0, 60)
-        volumes, sweep, n_pert = QUICK_VOLUMES, {"step": 0.01, "necks": np.geomspace(0.3, 1e-3, 8)}, 8
+        radii, sweep, n_pert = np.linspace(R_V_MIN, 10.0, 60), QUICK_SWEEP, 8
     else:
-        radii = np.linspace(R_V_MIN, 10.0, 300)
-        volumes, sweep, n_pert = FULL_VOLUMES, {"step": 0.005}, 24
-    d = phase_diagram(radii, 0.7, volumes_numeric=volumes, sweep_options=sweep,
+        radii, sweep, n_pert = np.linspace(R_V_MIN, 10.0, 300), FULL_SWEEP, 24
+    d = phase_diagram(radii, 0.7, volumes_numeric=volumes(args.meshes, args.quick), sweep_options=sweep,
                       n_perturbative=n_pert, checkpoint_dir=args.meshes / "phase_diagram",
                       progress=None if args.quick else print)
     report(d)
@@ -130,14 +142,16 @@ def main(argv=None):
         if p.thesis is not None and not filled:
             ax.plot(p.thesis[0], p.thesis[1], "x", ms=5, color="0.45", mew=1.0, zorder=4)
     for k, nv in enumerate(d.numeric):
-        if nv.status != "ok":
+        if nv.status == "failed":
             continue
         c = COLOURS[k % len(COLOURS)]
         for t in nv.transitions:
             ax.plot(t.delta, t.radius_v, "o", ms=6, color=c, mfc="white" if t.order == 1 else c,
                     mew=1.4, zorder=5)
-        suspect = sorted({w.split(":")[0] for w in nv.warnings})
-        note = f"; {', '.join(suspect)} family suspect" if suspect else ""
+        suspect = sorted({w.split(":")[0] for w in nv.warnings if "did not converge" not in w})
+        missing = sorted({w.split(" ")[0] for w in nv.warnings if "did not converge" in w})
+        note = (f"; {', '.join(suspect)} family suspect" if suspect else "") + \
+               (f"; no {', '.join(missing)}" if missing else "")
         ax.plot([], [], "o", color=c, ms=6,
                 label=f"numerical, V = {nv.volume:g} (R_V = {nv.radius_v:.2f}){note}")
     ax.plot([], [], "k--", lw=1.2, label="first order")

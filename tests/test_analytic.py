@@ -564,3 +564,11 @@ def test_necking_boundary():
 def test_bad_input_raises(call, name):
     with pytest.raises(ValueError, match=name):
         call()
+
+
+@pytest.mark.parametrize("n", [1, 2, 3])
+def test_vectorised_multiplet_energies_match_the_scalar_solution(n):
+    d_max = an.max_multiplet_excess_area(n)
+    deltas = np.concatenate([[0.0, 1e-10, 1e-6, d_max], np.linspace(0.0, d_max, 97)[1:-1]])
+    exact = np.array([an.multiplet(272.0, d, n).energy for d in deltas])
+    assert np.max(np.abs(an.multiplet_energies(272.0, deltas, n) - exact)) < 1e-9

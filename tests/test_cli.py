@@ -478,3 +478,24 @@ def test_solve_necked_branch_json():
     assert 1e-3 < out["neck_radius_c0"] < 0.03
     assert out["neck_radius_c0"] == pytest.approx(out["neck_radius"] * out["c0"], rel=1e-12)
     assert out["sigma_c0"] > 0.5
+
+
+def test_phase_diagram_json():
+    """vesfem phase-diagram: the documented keys and H_2 = (2^(1/3) − 1, 2·2^(1/3)) (Table 3.1)."""
+    res = CliRunner().invoke(cli.app, ["phase-diagram", "--n-max", "2", "--json"])
+    assert res.exit_code == 0, res.output
+    out = json.loads(res.stdout)
+    assert {"units", "radius_v_range", "delta_max", "n_max", "boundaries", "special_points",
+            "grey_region", "numeric"} <= set(out)
+    h2 = next(p for p in out["special_points"] if p["name"] == "H_2")
+    assert (h2["delta"], h2["radius_v"]) == pytest.approx((2 ** (1 / 3) - 1, 2 * 2 ** (1 / 3)))
+    # first- and second-order phase boundaries, and kissing curves (no order)
+    assert all(b["order"] in (1, 2) or b["name"].startswith("kissing") for b in out["boundaries"])
+
+
+@pytest.mark.parametrize("args, word", [
+    (["--radius-v", "3:2"], "radius-v"), (["--delta-max", "2"], "delta-max"),
+    (["--n-max", "0"], "n-max"), (["--volume", "-1"], "volume")])
+def test_phase_diagram_bad_input(args, word):
+    res = CliRunner().invoke(cli.app, ["phase-diagram", *args])
+    assert res.exit_code == 2 and word in res.output

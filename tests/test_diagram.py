@@ -24,11 +24,16 @@ RADII = np.linspace(dg.R_V_MIN, 10.0, 40)
 
 
 @pytest.fixture(scope="module")
-def diagram():
+def checkpoint(tmp_path_factory):
+    return tmp_path_factory.mktemp("diagram") / "sweep_V272.json"
+
+
+@pytest.fixture(scope="module")
+def diagram(checkpoint):
     """The analytic diagram plus the V = 272 sweep up to Δ = 0.1 (E, N, S+s) and one bad volume."""
     warnings.simplefilter("ignore", RuntimeWarning)
     return dg.phase_diagram(RADII, 0.7, n_perturbative=6,
-                            volumes_numeric=[(V272, 0.1), -1.0],
+                            volumes_numeric=[(V272, 0.1, checkpoint), -1.0],
                             sweep_options={"step": 0.01, "necks": np.geomspace(0.3, 1e-3, 8)})
 
 
@@ -200,6 +205,13 @@ def test_numerical_E_N_transition_near_the_quasi_analytic_boundary(diagram):
     assert 0.0 < quasi - en.delta < 1.5e-3
     assert ns.delta == pytest.approx(dg.sigma_half_delta(R272), abs=2e-4)
     assert (R272, en.delta, "E", "N", 1) in diagram.dots()
+    assert nv.warnings == []          # N closes onto S+s at V = 272
+
+
+def test_sweep_kept_its_own_checkpoint(diagram, checkpoint):
+    from vesfem.phase import load_candidates
+
+    assert {"S", "E", "N", "S+s"} <= set(load_candidates(checkpoint, V272))
 
 
 def test_failed_volume_is_recorded_not_faked(diagram):

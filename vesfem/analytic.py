@@ -373,6 +373,28 @@ def multiplet(volume, excess_area, n=1):
     return _build_multiplet(float(volume), min(max(d, 0.0), max_multiplet_excess_area(n)), n, R_V * r1, R_V * r2)
 
 
+def multiplet_energies(volume, excess_area, n=1):
+    """E of the S+ns multiplet (3.32) at many Δ at once, vectorised.
+
+    The small reduced radius r2(Δ) is found by bisection (64 halvings, exact
+    to rounding) on Δ(r2) = r1² + n r2² − 1, r1 = (1 − n r2³)^(1/3), which
+    increases on 0 <= r2 <= (n+1)^(−1/3) (Fig. 3.4); the energies agree with
+    :func:`multiplet` to round-off.  Δ is clipped to [0, (n+1)^(1/3) − 1].
+    """
+    n = _int("n", n, 1)
+    R_V = volume_radius(volume)
+    d = np.clip(np.asarray(excess_area, dtype=float), 0.0, max_multiplet_excess_area(n))
+    lo = np.zeros_like(d)
+    hi = np.full_like(d, (n + 1.0) ** (-1.0 / 3.0))
+    for _ in range(64):
+        mid = 0.5 * (lo + hi)
+        below = np.expm1((2.0 / 3.0) * np.log1p(-n * mid**3)) + n * mid * mid < d
+        lo, hi = np.where(below, mid, lo), np.where(below, hi, mid)
+    r2 = 0.5 * (lo + hi)
+    r1 = np.cbrt(np.maximum(1.0 - n * r2**3, 0.0))
+    return _out(2.0 * math.pi * ((2.0 - R_V * r1) ** 2 + n * (2.0 - R_V * r2) ** 2))
+
+
 def multiplet_energy_curve(volume, n=1, num=201, excess_area=None):
     """Energy curve E(Δ) of the S+ns multiplet at fixed volume (Fig. 3.4).
 

@@ -13,6 +13,7 @@ Commands (``vesfem COMMAND --help`` shows each one's flags and examples)::
     vesfem gallery --shape prolate:0.8 --shape oblate:0.8 --shape stomatocyte:0.5 --output gallery.png
     vesfem branch  --model sc --branch oblate --v-from 0.95 --v-to 0.55 --step 0.01 --output oblate.jsonl
     vesfem phases  --model sc --volume 272 --excess-area 0:0.35 --json
+    vesfem phase-diagram --volume 272 --json
 
 ``solve``, ``render`` and ``export`` share one set of shape options (model,
 branch, state point, tolerance, seed), defined once in :data:`SOLVE_OPTIONS`.
@@ -106,7 +107,7 @@ class _Group(TyperGroup):
 app = typer.Typer(
     cls=_Group, add_completion=False, no_args_is_help=True, pretty_exceptions_show_locals=False,
     help="Equilibrium shapes of fluid lipid-bilayer vesicles (SC, ΔA, ADE): solve, render, "
-         "export, gallery, branch, phases.  Energies in κ, lengths in R_A (CONVENTIONS.md).",
+         "export, gallery, branch, phases, phase-diagram.  Energies in κ, lengths in R_A (CONVENTIONS.md).",
     epilog="Exit status: 0 converged, 1 not converged / check failed / cannot render, "
            "2 bad input.  See 'vesfem COMMAND --help' for examples.")
 
@@ -925,6 +926,75 @@ def phases(
     if result["failed"]:
         said = "; ".join(f"{label}: {msg}" for label, msg in result["failed"].items())
         raise _Failure(1, f"incomplete: candidates that did not converge were left out ({said})")
+
+
+_DIAGRAM_EPILOG = """Examples:
+
+vesfem phase-diagram --json
+
+vesfem phase-diagram --radius-v 2.52:10 --delta-max 0.7 --n-max 4
+
+vesfem phase-diagram --volume 272 --volume 113.1 --checkpoints sweeps/ --json
+
+The SC phase diagram at large volume (Fig. 3.11, C0 = 1 units): the quasi-analytic
+boundaries of section 3.5 as curves Δ(R_V) with their order, the special points of
+Table 3.1 (H_n exact; E_n, D_n, N_n computed, each beside the thesis's value) and, for
+every --volume, the transitions of a numerical sweep (vesfem phases; about a minute
+each, resumable with --checkpoints).  JSON keys: units, radius_v_range, delta_max,
+n_max, boundaries, special_points, grey_region, numeric.  Exit 0 done, 1 a numerical
+sweep was incomplete or failed (the rest is still printed), 2 bad input."""
+
+
+@app.command("phase-diagram", epilog=_epilog(_DIAGRAM_EPILOG))
+@_guarded
+def phase_diagram_command(
+    radius_v: str = typer.Option("2.5198:10", help="range LO:HI of R_V (V = 4πR_V³/3, C0 = 1 units)"),
+    delta_max: float = typer.Option(0.7, help="largest excess area Δ, in (0, 1]"),
+    n_max: int = typer.Option(4, help="boundaries through the n_max-th vesiculation, 1..6"),
+    volume: Optional[List[float]] = typer.Option(None, help="a volume V for a numerical sweep "
+                                                 "(repeatable)"),
+    checkpoints: Optional[Path] = typer.Option(None, help="folder for the sweeps' checkpoints"),
+    as_json: bool = typer.Option(False, "--json", help="print one JSON object"),
+):
+    """The large-volume phase diagram of the SC model (Fig. 3.11, Table 3.1)."""
+    from .diagram import phase_diagram
+
+    try:
+        lo, hi = (float(x) for x in radius_v.split(":"))
+    except ValueError:
+        raise ParameterError(f"radius-v must be a range LO:HI such as 2.52:10, got {radius_v!r}") from None
+    if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi):
+        raise ParameterError(f"radius-v range must satisfy 0 < LO < HI, got {radius_v!r}")
+    if not (math.isfinite(delta_max) and 0 < delta_max <= 1):
+        raise ParameterError(f"delta-max must lie in (0, 1], got {delta_max}")
+    if not 1 <= n_max <= 6:
+        raise ParameterError(f"n-max must lie in 1..6, got {n_max}")
+    for v in volume or []:
+        if not (math.isfinite(v) and v > 0):
+            raise ParameterError(f"volume must be > 0 (C0 = 1 units), got {v}")
+    with _Steps("phase diagram", 1 + len(volume or [])) as steps, \
+            warnings.catch_warnings(), np.errstate(all="ignore"):
+        warnings.simplefilter("ignore", RuntimeWarning)
+        steps.step("boundaries")
+        diagram = phase_diagram(np.linspace(lo, hi, 200), delta_max, n_max=n_max,
+                                volumes_numeric=list(volume or []),
+                                checkpoint_dir=checkpoints,
+                                progress=lambda line: steps.bar.set_postfix_str(line[-60:]))
+    out = diagram.summary()
+    if as_json:
+        typer.echo(json.dumps(_plain(out)))
+    else:
+        typer.echo(f"R_V in [{lo:g}, {hi:g}], Δ <= {delta_max:g} (C0 = 1 units)")
+        for p in out["special_points"]:
+            typer.echo(f"  {p['name']:<8} Δ = {p['delta']:.4f}  R_V = {p['radius_v']:.3f}")
+        for nv in diagram.numeric:
+            for t in nv.transitions:
+                typer.echo(f"  V = {nv.volume:g}: Δ = {t.delta:.5f}  {t.before} -> {t.after}"
+                           f"  (order {t.order})")
+    bad = [nv for nv in diagram.numeric if nv.status != "ok"]
+    if bad:
+        raise _Failure(1, "incomplete numerical sweeps: " + "; ".join(
+            f"V = {nv.volume:g} {nv.status}" for nv in bad))
 
 
 def main():  # pragma: no cover - entry point

@@ -204,8 +204,11 @@ class NumericTransition:
 class NumericVolume:
     """The outcome of :func:`vesfem.phase.fixed_volume_sequence` at one volume.
 
-    ``status`` is "ok" or "failed" (then ``message`` holds the error and
-    ``transitions`` is empty).  Transitions at Δ = 0 (S → E) and those within
+    ``status`` is "ok", "partial" (some candidate phases did not converge,
+    ``message`` names them and ``warnings`` gives their errors; the
+    transitions are those among the remaining candidates, so a missing phase
+    can make them wrong) or "failed" (the sweep raised: ``message`` holds the
+    error and ``transitions`` is empty).  Transitions at Δ = 0 (S → E) and those within
     half a sweep step of the sweep's upper end (artefacts of a candidate's
     samples ending there) are not kept as dots; the latter are listed in
     ``dropped``.  ``warnings`` lists necked candidates that do not close onto
@@ -274,53 +277,12 @@ class PhaseDiagram:
 
 
 # ---------------------------------------------------------------------------
-# fast sphere multiplets and the perturbative ellipse (same formulas as
-# vesfem.analytic, vectorised; tests/test_diagram.py checks them against it)
+# fast sphere multiplets and the perturbative ellipse (vectorised; the ellipse
+# is the formula of vesfem.analytic, tests/test_diagram.py checks it against it)
 # ---------------------------------------------------------------------------
-def _delta_of_r2(r2, n):
-    """Δ(r2) = r1² + n r2² − 1 with r1³ = 1 − n r2³ (analytic.multiplet_reduced_radii)."""
-    return np.expm1((2.0 / 3.0) * np.log1p(-n * r2**3)) + n * r2 * r2
-
-
-def _r2_of_delta(d, n):
-    """Reduced small radius r2 of S+ns at excess area Δ (array or scalar), by bisection.
-
-    Δ(r2) increases from 0 to (n+1)^(1/3) − 1 on 0 <= r2 <= (n+1)^(−1/3);
-    Δ is clipped to that range.  64 halvings: exact to rounding.
-    """
-    d = np.clip(np.asarray(d, dtype=float), 0.0, analytic.max_multiplet_excess_area(n))
-    lo = np.zeros_like(d)
-    hi = np.full_like(d, (n + 1.0) ** (-1.0 / 3.0))
-    for _ in range(64):
-        mid = 0.5 * (lo + hi)
-        below = _delta_of_r2(mid, n) < d
-        lo = np.where(below, mid, lo)
-        hi = np.where(below, hi, mid)
-    return 0.5 * (lo + hi)
-
-
-def _r2_scalar(d, n):
-    top = analytic.max_multiplet_excess_area(n)
-    r2max = (n + 1.0) ** (-1.0 / 3.0)
-    if d <= 0.0:
-        return 0.0
-    if d >= top:
-        return r2max
-    f = lambda x: math.expm1((2.0 / 3.0) * math.log1p(-n * x**3)) + n * x * x - d
-    if f(r2max) <= 0.0:
-        return r2max
-    return brentq(f, 0.0, r2max, xtol=1e-16, rtol=4.0 * np.finfo(float).eps)
-
-
 def _multiplet_energy(R_V, d, n):
-    """Energy 2π[(2 − R1)² + n(2 − R2)²] of S+ns at (R_V, Δ) (3.25), (3.32); vectorised."""
-    if np.ndim(d) == 0 and np.ndim(R_V) == 0:
-        r2 = _r2_scalar(float(d), n)
-        r1 = max(1.0 - n * r2**3, 0.0) ** (1.0 / 3.0)
-        return 2.0 * math.pi * ((2.0 - R_V * r1) ** 2 + n * (2.0 - R_V * r2) ** 2)
-    r2 = _r2_of_delta(d, n)
-    r1 = np.cbrt(np.maximum(1.0 - n * r2**3, 0.0))
-    return 2.0 * math.pi * ((2.0 - R_V * r1) ** 2 + n * (2.0 - R_V * r2) ** 2)
+    """Energy 2π[(2 − R1)² + n(2 − R2)²] of S+ns at (R_V, Δ) (3.25), (3.32); vectorised in Δ."""
+    return analytic.multiplet_energies(_volume(R_V), d, n)
 
 
 def _ellipse_energy_vec(R_V, d):
@@ -851,13 +813,15 @@ def _numeric(volumes: Iterable, delta_max: float, sweep_options: dict,
     out = []
     step = float(sweep_options.get("step", 0.005))
     for item in volumes:
+        ck = None
         if isinstance(item, (tuple, list)):
             V, dmax = float(item[0]), float(item[1])
+            if len(item) > 2 and item[2] is not None:
+                ck = Path(item[2])
         else:
             V, dmax = float(item), delta_max
         R = float(np.cbrt(3.0 * V / FOUR_PI)) if math.isfinite(V) else math.nan
-        ck = None
-        if checkpoint_dir is not None:
+        if ck is None and checkpoint_dir is not None:
             Path(checkpoint_dir).mkdir(parents=True, exist_ok=True)
             necks = sweep_options.get("necks")
             tag = f"s{step:.4g}" + ("" if necks is None else f"_n{len(necks)}")
@@ -875,7 +839,9 @@ def _numeric(volumes: Iterable, delta_max: float, sweep_options: dict,
                 progress(f"V = {V:g} (R_V = {R:.3f}): failed: {type(exc).__name__}: {exc}")
             continue
         keep, dropped = [], []
-        notes = _closure_warnings(res.get("candidates", {}))
+        missing = dict(res.get("failed") or {})
+        notes = [f"{label} did not converge: {msg}" for label, msg in missing.items()]
+        notes += _closure_warnings(res.get("candidates", {}))
         if progress is not None:
             for w in notes:
                 progress(f"V = {V:g} (R_V = {R:.3f}): warning: {w}")
@@ -884,7 +850,9 @@ def _numeric(volumes: Iterable, delta_max: float, sweep_options: dict,
             if t.delta <= 0.0:
                 continue
             (dropped if t.delta > dmax - 0.5 * step else keep).append(nt)
-        out.append(NumericVolume(V, R, dmax, "ok", "", keep, dropped,
+        status = "partial" if missing else "ok"
+        message = f"candidates not computed: {', '.join(missing)}" if missing else ""
+        out.append(NumericVolume(V, R, dmax, status, message, keep, dropped,
                                  time.perf_counter() - t0, notes))
     return out
 
@@ -903,13 +871,15 @@ def phase_diagram(radii_v: Sequence[float] | np.ndarray | None = None, delta_max
     (Fig. 3.11: 4).  ``n_perturbative``: samples of each curve that needs the
     perturbative E+ns energy (these are the slow ones).
 
-    ``volumes_numeric``: volumes V (or pairs (V, Δ_max)) at which
-    :func:`vesfem.phase.fixed_volume_sequence` is run up to Δ_max (default
-    ``numeric_delta_max``, itself by default min(delta_max, 0.35)) with
-    ``sweep_options`` (``step``, ``necks``); each becomes a
-    :class:`NumericVolume`, failed ones with their error message.
+    ``volumes_numeric``: volumes V, or tuples (V, Δ_max) or (V, Δ_max,
+    checkpoint path), at which :func:`vesfem.phase.fixed_volume_sequence` is
+    run up to Δ_max (default ``numeric_delta_max``, itself by default
+    min(delta_max, 0.35)) with ``sweep_options`` (``step``, ``necks``); each
+    becomes a :class:`NumericVolume`, failed ones with their error message.
     ``checkpoint_dir``: where the sweeps keep their JSON checkpoints (a rerun
-    resumes).  ``progress(message)`` is called with a line of text as each
+    resumes), named after V, Δ_max, the step and the number of necks, unless a
+    volume names its own checkpoint file (e.g. one shared with another script,
+    which must then have been made with the same Δ_max and ``sweep_options``).  ``progress(message)`` is called with a line of text as each
     candidate phase of a sweep is finished.
 
     Returns a :class:`PhaseDiagram`; ``.summary()`` is JSON-serialisable.

@@ -28,7 +28,7 @@ with A + B = ½ (C.34), sin(πA) sin(πB) = ½ cos π(A − B) =
 instead of the measured +1 (and disagrees with the connection formula (C.37)).
 
 Lengths, σ̂ = σ + ½ and p are in C0 = 1 units throughout (the solver runs with
-c0 = 1, ``vesfem.necks._c0_units_model``).
+c0 = 1, ``vesfem.necks.c0_units_model``).
 """
 from __future__ import annotations
 
@@ -42,7 +42,7 @@ from .collocation import Ensemble, Guess, guess_from_contour, solve
 from .equations import DIFF, NSTATE, PSI, J, R
 from .geometry import Contour
 from .landscape import ellipse_plus_spheres
-from .necks import _c0_units_model, follow_necks, prepared, solve_staged
+from .necks import c0_units_model, follow_necks, prepared, solve_staged
 from .shape import Shape
 
 Q_C0 = -2.0   # q = −2 c0 with c0 = 1 (SC model in C0 = 1 units)
@@ -214,7 +214,7 @@ def limit_bodies(shape: Shape, body: Guess, companion_root: int, tol: float = 1e
     symmetric half contour).  Returns (body shape, C_A, C_B).
     """
     warm = shape.extras["warm"]
-    closed = solve(_c0_units_model(), body, ensemble=Ensemble(
+    closed = solve(c0_units_model(), body, ensemble=Ensemble(
         "sigma_p", sigma_hat=warm.sigma_hat, p=warm.p), c0_solver=1.0, tol=tol)
     radius = Ensemble("AV", companions=1, companion_root=companion_root).companion_radius(
         warm.sigma_hat, warm.p, warm.q)
@@ -249,7 +249,7 @@ def ellipse_sphere_family(volume: float, excess_area: float, neck_values, *,
     sigma_hat, p = body.sigma_hat, body.p
     radius = point.radii[0]
     root = _companion_root(sigma_hat, p, radius)
-    model = _c0_units_model()
+    model = c0_units_model()
     guess = body_sphere_guess(body, radius, start_neck, sigma_hat, p)
     start = solve_staged(model, guess, ensemble=Ensemble("neck", p=p, neck_radius=start_neck),
                          c0_solver=1.0, tols=(1e-3, tol))

@@ -31,7 +31,7 @@ from .collocation import ConvergenceError, Ensemble, Guess, solve
 from .continuation import follow_path
 from .equations import R
 from .models import Model, ParameterError, from_chapter3
-from .necks import _c0_units_model, follow_necks, kissing_family
+from .necks import c0_units_model, follow_necks, kissing_family
 from .shape import Shape
 
 
@@ -172,7 +172,7 @@ def ellipse_branch(volume: float, deltas: Iterable[float], *, start: float | Non
     volume = _check_volume(volume)
     deltas = [float(d) for d in deltas]
     first = deltas[0] if start is None else start
-    model = _c0_units_model()
+    model = c0_units_model()
     guess = _c0_units_guess(Model("sc", *from_chapter3(volume, first)), "prolate")
     shape = solve(model, guess, branch="prolate", ensemble=_av(volume, first), c0_solver=1.0)
     yield from _follow_delta(shape, "E", volume, first, deltas, {})
@@ -180,7 +180,7 @@ def ellipse_branch(volume: float, deltas: Iterable[float], *, start: float | Non
 
 def _follow_delta(shape: Shape, phase: str, volume: float, first: float, deltas, ensemble_kw
                   ) -> Iterator[PhasePoint]:
-    model = _c0_units_model()
+    model = c0_units_model()
 
     def solve_at(d: float, guess: Guess) -> Shape:
         return solve(model, guess, branch=shape.branch, junction=shape.extras["junction"],
@@ -205,7 +205,7 @@ def necked_branch(volume: float, necks: Iterable[float], *, start: float = 0.07
     the pear in c0 stalls), :func:`necked_branch_near_kissing` is used.
     """
     volume = _check_volume(volume)
-    model = _c0_units_model()
+    model = c0_units_model()
     try:
         guess = _c0_units_guess(Model("sc", *from_chapter3(volume, start)), "pear")
     except ConvergenceError:
@@ -217,15 +217,15 @@ def necked_branch(volume: float, necks: Iterable[float], *, start: float = 0.07
     return [from_shape("N", volume, s) for s in family]
 
 
-def necked_branch_near_kissing(volume: float, start: float, samples: int = 8
+def necked_branch_near_kissing(volume: float, start: float, samples: int = 12
                                ) -> list[PhasePoint]:
     """N between Δ = ``start`` and the σ = 1/2 kissing point, in order of Δ.
 
     A neck of radius 0.01 is opened at fixed p between the two spheres of the
     S+s kissing point (:func:`vesfem.necks.kissing_family`), carried in
-    (A, V) to the volume V and the middle sample, and followed in Δ at fixed
-    V both ways; the samples are spaced evenly between ``start`` and the
-    kissing point, and the family ends where a step fails near either end.  Slower than the
+    (A, V) to the volume V at Δ = ``start`` less twice the width of the window
+    up to the kissing point, where the neck is still wide, and followed in Δ at
+    fixed V towards the kissing point, ending where a step fails.  Slower than the
     pear route, but it needs no pear.
     """
     kiss = analytic.multiplet_special_points(volume, 1)["sigma_half"]
@@ -235,11 +235,12 @@ def necked_branch_near_kissing(volume: float, start: float, samples: int = 8
     opened = next(kissing_family(k.p, (k.R1, k.R2), [0.01], start_neck=0.01, sigma_guess=0.52))
     if opened.sigma_c0 <= 0.5:
         raise ConvergenceError("the neck opened on the wrong side of the sigma = 1/2 line")
-    model = _c0_units_model()
+    model = c0_units_model()
     a0, v0 = 4.0 * np.pi * opened.c0**2, opened.volume_c0
-    deltas = np.linspace(start, k.excess_area, samples + 1)[:-1]
-    middle = samples // 2   # carried there, then followed both ways
-    a1 = area_of(volume, deltas[middle])
+    # carried to two window-widths below ``start``, where the neck is still
+    # wide, then followed up towards the kissing point
+    deltas = np.linspace(3 * start - 2 * k.excess_area, k.excess_area, samples + 1)[:-1]
+    a1 = area_of(volume, deltas[0])
 
     def carried(t: float, guess: Guess) -> Shape:
         ensemble = Ensemble("AV", area=a0 + (a1 - a0) * t, volume=v0 + (volume - v0) * t)
@@ -250,9 +251,7 @@ def necked_branch_near_kissing(volume: float, start: float, samples: int = 8
     if len(path) < 4:
         raise ConvergenceError(f"could not carry the neck to V = {volume}")
     shape = replace(path[-1], branch="pear")
-    lower = list(_follow_delta(shape, "N", volume, deltas[middle], list(deltas[middle::-1]), {}))
-    upper = list(_follow_delta(shape, "N", volume, deltas[middle], list(deltas[middle + 1:]), {}))
-    return lower[::-1] + upper
+    return list(_follow_delta(shape, "N", volume, deltas[0], list(deltas), {}))
 
 
 def ellipse_plus_spheres(volume: float, deltas: Iterable[float], n: int = 1, *,
@@ -276,7 +275,7 @@ def ellipse_plus_spheres(volume: float, deltas: Iterable[float], n: int = 1, *,
     body_ra = np.sqrt(area / (4.0 * np.pi))
     body = Model("sc", v=min(body_volume / (4.0 * np.pi * body_ra**3 / 3.0), 0.999), c0=body_ra)
     kw = {"companions": n, "companion_root": -1}
-    shape = solve(_c0_units_model(), _c0_units_guess(body, "prolate"), branch="prolate",
+    shape = solve(c0_units_model(), _c0_units_guess(body, "prolate"), branch="prolate",
                   ensemble=_av(volume, first, **kw), c0_solver=1.0)
     label = "E+s" if n == 1 else f"E+{n}s"
     below = [d for d in deltas if d_equal < d < first][::-1]
@@ -358,7 +357,7 @@ def necked_shape(volume: float, excess_area: float, *, neck_guess: float | None 
         start = float(analytic.necking_boundary(analytic.volume_radius(volume)))
         family = necked_branch(volume, np.geomspace(0.3, 1e-3, 15), start=start)
     family = [q for q in family if q.shape is not None and q.neck_radius]
-    model = _c0_units_model()
+    model = c0_units_model()
     found = []
     for q0, q1 in zip(family, family[1:]):
         lo, hi = sorted((q0.excess_area, q1.excess_area))

@@ -64,8 +64,12 @@ def solve_staged(model: Model, guess: Guess, *, tols=(1e-3, 1e-6), **kw) -> Shap
     return shape
 
 
-def _c0_units_model() -> Model:
-    # The (σ, p) and neck ensembles work in C0 = 1 units; v is an output.
+def c0_units_model() -> Model:
+    """The SC model as the solver sees it in C0 = 1 units (``c0_solver=1``).
+
+    Solves with explicit targets or multipliers (all ensembles but the default
+    (A, V)) work in C0 = 1 units; v and c0 of the result follow from the shape.
+    """
     return Model("sc", v=0.5, c0=1.0)
 
 
@@ -81,7 +85,7 @@ def kissing_family(p: float, radii: tuple[float, float], neck_values, *, sigma_k
     moves by more than its distance to that line has jumped to another sheet
     and is retried smaller.
     """
-    model = _c0_units_model()
+    model = c0_units_model()
     r1, r2 = radii
     if sigma_guess is None:
         sigma_guess = 1 / r1 + 1 / r2 - 0.5  # coexistence of the two spheres (3.34)
@@ -112,7 +116,7 @@ def follow_necks(start: Shape, ensemble_at: Callable[[float], Ensemble], neck_va
     Each shape is yielded when its neck value is reached; the sweep ends
     early when a step ratio would drop below ``min_factor``.
     """
-    model = _c0_units_model()
+    model = c0_units_model()
     junction = start.extras["junction"]
 
     def solve_at(a: float, guess: Guess) -> Shape:

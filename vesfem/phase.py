@@ -12,7 +12,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
-from scipy.interpolate import CubicSpline, PchipInterpolator
+from scipy.interpolate import PchipInterpolator
 from scipy.optimize import brentq
 
 from .collocation import ConvergenceError, solve
@@ -235,7 +235,8 @@ def fixed_volume_candidates(volume: float, delta_max: float, *, step: float = 0.
     from . import analytic, landscape
 
     necks = np.geomspace(0.3, 1e-3, 15) if necks is None else necks
-    grid = np.arange(step, delta_max + 1e-12, step)
+    grid = step * np.arange(1, int(round(delta_max / step)) + 1)
+    grid = grid[grid <= delta_max + 1e-12]
     out: dict[str, list[PhasePoint]] = {}
 
     known = known or {}
@@ -272,11 +273,25 @@ def fixed_volume_candidates(volume: float, delta_max: float, *, step: float = 0.
 
     done("E", ellipse)
 
+    references = energy_references(volume, n_max=max(n_max, 2))
+
     def necked():
-        start = float(analytic.necking_boundary(analytic.volume_radius(volume)))
-        points = list(landscape.necked_branch(volume, necks, start=start))
         half = analytic.multiplet_special_points(volume, 1)["sigma_half"]
-        return points + [kissing_limit("N", half[0])] if half else points
+        if not half:
+            raise ConvergenceError(f"no sigma = 1/2 point of S+s at V = {volume:g}")
+        start = float(analytic.necking_boundary(analytic.volume_radius(volume)))
+        try:
+            points = landscape.necked_branch(volume, necks, start=start)
+            closes_onto(points, half[0], references["S+s"])
+        except ConvergenceError:
+            points = landscape.necked_branch_near_kissing(volume, start)
+            closes_onto(points, half[0], references["S+s"])
+        return points + [kissing_limit("N", half[0])]
+
+    def dumbbell():
+        points = landscape.dumbbell_plus_sphere(volume, necks)
+        closes_onto(points, eqp[0], references["S+2s"])
+        return points + [kissing_limit("S+d2", eqp[0])]
 
     done("N", necked)
     for n in range(1, n_max):
@@ -285,9 +300,34 @@ def fixed_volume_candidates(volume: float, delta_max: float, *, step: float = 0.
                  lambda: landscape.ellipse_plus_spheres(volume, grid, n))
     eqp = analytic.multiplet_special_points(volume, 2)["sigma_eq_p"]
     if eqp and eqp[0].excess_area < delta_max + 0.1:
-        done("S+d2", lambda: landscape.dumbbell_plus_sphere(volume, necks)
-             + [kissing_limit("S+d2", eqp[0])])
+        done("S+d2", dumbbell)
     return out
+
+
+# A necked family closes onto its multiplet when its narrowest neck is below
+# CLOSING_NECK and lies within these of the multiplet's energy and σ there.
+CLOSING_NECK, CLOSING_ENERGY, CLOSING_SIGMA = 0.01, 0.01, 0.05
+
+
+def closes_onto(points: list[PhasePoint], kiss, reference) -> None:
+    """Raise ConvergenceError unless a necked family ends at its kissing point.
+
+    The narrowest computed neck must be small, its energy close to the
+    multiplet's at the same Δ (the gap vanishes like a² ln a, (C.19)) and its σ
+    close to the kissing value; a family that converged to another sheet
+    (other sphere sizes) fails this instead of entering the phase selection.
+    """
+    necked = [q for q in points if q.neck_radius]
+    if not necked:
+        raise ConvergenceError("the necked family has no shape with a neck")
+    last = min(necked, key=lambda q: q.neck_radius)
+    gap = last.energy - float(reference(last.excess_area))
+    if (last.neck_radius > CLOSING_NECK or abs(gap) > CLOSING_ENERGY
+            or abs(last.sigma - kiss.sigma) > CLOSING_SIGMA):
+        raise ConvergenceError(
+            f"the {last.phase} family does not close onto its multiplet: at neck "
+            f"{last.neck_radius:.3g} its energy is {gap:+.3g} from the multiplet's and "
+            f"sigma = {last.sigma:.4g} (kissing value {kiss.sigma:.4g})")
 
 
 def save_candidates(path, volume: float, candidates: dict[str, list[PhasePoint]],
@@ -333,14 +373,7 @@ def energy_references(volume: float, n_max: int = 4) -> dict:
     from . import analytic
 
     def curve(n):
-        # E is smooth in √Δ (R2 ∝ √Δ near Δ = 0): a cubic spline in √Δ through
-        # 4001 exact samples is exact to round-off for this purpose.
-        c = analytic.multiplet_energy_curve(volume, n, num=4000)
-        u = np.concatenate([[0.0], np.sqrt(c["excess_area"])])
-        e = np.concatenate([[float(analytic.sphere_energy(analytic.volume_radius(volume)))],
-                            c["energy"]])
-        spline = CubicSpline(u, e)
-        return lambda d: spline(np.sqrt(np.clip(d, 0.0, u[-1] ** 2)))
+        return lambda d: analytic.multiplet_energies(volume, d, n)
 
     out = {("S+s" if n == 1 else f"S+{n}s"): curve(n) for n in range(1, n_max + 1)}
     out.update({"N": out["S+s"], "S+d2": out["S+2s"]})
