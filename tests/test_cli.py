@@ -426,10 +426,12 @@ def test_branch_json(tmp_path):
 def test_phases_json_from_checkpoint(sweep272, tmp_path):
     """vesfem phases resumes from a checkpoint and prints the documented keys."""
     _, path = sweep272
+    copy = tmp_path / "phases.json"   # the command rewrites its checkpoint
+    shutil.copy(path, copy)
     runner = CliRunner()
     res = runner.invoke(cli.app, ["phases", "--model", "sc", "--volume", "272",
-                                  "--excess-area", "0:0.35", "--step", "0.01",
-                                  "--checkpoint", str(path), "--json"])
+                                  "--excess-area", "0:0.35", "--step", "0.01", "--necks", "8",
+                                  "--checkpoint", str(copy), "--json"])
     assert res.exit_code == 0, res.output
     out = json.loads(res.stdout)
     assert {"model", "volume", "radius_v", "excess_area", "transitions", "points",
@@ -449,6 +451,7 @@ def test_phases_json_from_checkpoint(sweep272, tmp_path):
     (["--volume", "-5"], "volume"),
     (["--volume", "272", "--model", "da"], "model"),
     (["--volume", "272", "--step", "0"], "step"),
+    (["--volume", "272", "--necks", "2"], "necks"),
 ])
 def test_phases_bad_input(args, word):
     res = CliRunner().invoke(cli.app, ["phases", *args])

@@ -874,6 +874,8 @@ def phases(
     volume: float = typer.Option(..., help="volume V > 0 in C0 = 1 units (V = 272 is R_V = 4.02)"),
     excess_area: str = typer.Option("0:0.35", help="range LO:HI of the excess area Δ"),
     step: float = typer.Option(0.005, help="Δ spacing of the Euler-branch and multiplet samples"),
+    necks: int = typer.Option(15, help="neck radii sampled on each necked family, "
+                              "geometric from 0.3 to 1e-3 (C0 = 1 units), 4..100"),
     checkpoint: Optional[Path] = typer.Option(None, help="JSON file: save candidates as they "
                                               "finish, resume from it"),
     picture: Optional[Path] = typer.Option(None, help="PNG of E(Δ) with the transitions"),
@@ -890,6 +892,8 @@ def phases(
         raise ParameterError(f"volume must be > 0 (C0 = 1 units), got {volume}")
     if not (math.isfinite(step) and 0 < step <= 0.05):
         raise ParameterError(f"step must lie in (0, 0.05], got {step}")
+    if not 4 <= necks <= 100:
+        raise ParameterError(f"necks must lie in 4..100, got {necks}")
     lo, hi = _delta_range(excess_area)
     if picture is not None:
         _check_output(picture, (".png",), "picture", "--picture")
@@ -899,7 +903,7 @@ def phases(
         with warnings.catch_warnings(), np.errstate(all="ignore"):
             warnings.simplefilter("ignore", RuntimeWarning)
             result = fixed_volume_sequence(
-                volume, hi, step=step, checkpoint=checkpoint,
+                volume, hi, step=step, necks=np.geomspace(0.3, 1e-3, necks), checkpoint=checkpoint,
                 progress=lambda label, points: (bar.set_postfix_str(label), bar.update()))
     finally:
         bar.close()

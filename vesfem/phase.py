@@ -15,6 +15,7 @@ import numpy as np
 from scipy.interpolate import PchipInterpolator
 from scipy.optimize import brentq
 
+from . import analytic, landscape
 from .collocation import ConvergenceError, solve
 from .landscape import PhasePoint
 from .models import Model
@@ -232,8 +233,6 @@ def fixed_volume_candidates(volume: float, delta_max: float, *, step: float = 0.
     candidate that does not converge raises ConvergenceError, or, given a
     ``failures`` dict, is left out and its message recorded there.
     """
-    from . import analytic, landscape
-
     necks = np.geomspace(0.3, 1e-3, 15) if necks is None else necks
     grid = step * np.arange(1, int(round(delta_max / step)) + 1)
     grid = grid[grid <= delta_max + 1e-12]
@@ -370,8 +369,6 @@ def energy_references(volume: float, n_max: int = 4) -> dict:
     exactly between samples); the necked families N and S+d₂ use the
     multiplets they close onto, S+s and S+2s.
     """
-    from . import analytic
-
     def curve(n):
         return lambda d: analytic.multiplet_energies(volume, d, n)
 
@@ -392,8 +389,6 @@ def fixed_volume_sequence(volume: float, delta_max: float, *, step: float = 0.00
     it, so an interrupted sweep loses nothing computed; a checkpoint made
     with other ``delta_max``, ``step`` or ``necks`` is not reused.
     """
-    from . import analytic
-
     settings = {"delta_max": float(delta_max), "step": float(step),
                 "necks": None if necks is None else [float(a) for a in necks]}
     known = load_candidates(checkpoint, volume, settings) if checkpoint is not None else {}
