@@ -27,7 +27,7 @@ from scipy.optimize import brentq
 
 from . import analytic
 from .branches import solve_shape
-from .collocation import ConvergenceError, Ensemble, Guess, solve
+from .collocation import DEFAULT_TOL, ConvergenceError, Ensemble, Guess, solve
 from .continuation import follow_path
 from .equations import R
 from .models import Model, ParameterError, from_chapter3
@@ -178,13 +178,13 @@ def ellipse_branch(volume: float, deltas: Iterable[float], *, start: float | Non
     yield from _follow_delta(shape, "E", volume, first, deltas, {})
 
 
-def _follow_delta(shape: Shape, phase: str, volume: float, first: float, deltas, ensemble_kw
-                  ) -> Iterator[PhasePoint]:
+def _follow_delta(shape: Shape, phase: str, volume: float, first: float, deltas, ensemble_kw,
+                  tol: float = DEFAULT_TOL) -> Iterator[PhasePoint]:
     model = c0_units_model()
 
     def solve_at(d: float, guess: Guess) -> Shape:
         return solve(model, guess, branch=shape.branch, junction=shape.extras["junction"],
-                     ensemble=_av(volume, d, **ensemble_kw), c0_solver=1.0,
+                     ensemble=_av(volume, d, **ensemble_kw), c0_solver=1.0, tol=tol,
                      max_nodes=max(5000, 4 * shape.nodes))
 
     if deltas and abs(deltas[0] - first) < 1e-15:
@@ -223,8 +223,8 @@ def necked_branch_near_kissing(volume: float, start: float, samples: int = 12
 
     A neck of radius 0.01 is opened at fixed p between the two spheres of the
     S+s kissing point (:func:`vesfem.necks.kissing_family`), carried in
-    (A, V) to the volume V at Δ = ``start`` less twice the width of the window
-    up to the kissing point, where the neck is still wide, and followed in Δ at
+    (A, V) to the volume V at Δ = ``start`` less 1.5 times the width of the
+    window up to the kissing point, where the neck is still wide, and followed in Δ at
     fixed V towards the kissing point, ending where a step fails.  Slower than the
     pear route, but it needs no pear.
     """
@@ -237,9 +237,9 @@ def necked_branch_near_kissing(volume: float, start: float, samples: int = 12
         raise ConvergenceError("the neck opened on the wrong side of the sigma = 1/2 line")
     model = c0_units_model()
     a0, v0 = 4.0 * np.pi * opened.c0**2, opened.volume_c0
-    # carried to two window-widths below ``start``, where the neck is still
+    # carried to 1.5 window-widths below ``start``, where the neck is still
     # wide, then followed up towards the kissing point
-    deltas = np.linspace(3 * start - 2 * k.excess_area, k.excess_area, samples + 1)[:-1]
+    deltas = np.linspace(start - 1.5 * (k.excess_area - start), k.excess_area, samples + 1)[:-1]
     a1 = area_of(volume, deltas[0])
 
     def carried(t: float, guess: Guess) -> Shape:
@@ -247,11 +247,11 @@ def necked_branch_near_kissing(volume: float, start: float, samples: int = 12
         return solve(model, guess, junction="neck", ensemble=ensemble, c0_solver=1.0,
                      tol=1e-6, max_nodes=8000)
 
-    path = list(follow_path(opened, carried, 0.0, [0.25, 0.5, 0.75, 1.0], name="(A, V) path"))
-    if len(path) < 4:
+    path = list(follow_path(opened, carried, 0.0, np.linspace(0.125, 1.0, 8), name="(A, V) path"))
+    if len(path) < 8:
         raise ConvergenceError(f"could not carry the neck to V = {volume}")
     shape = replace(path[-1], branch="pear")
-    return list(_follow_delta(shape, "N", volume, deltas[0], list(deltas), {}))
+    return list(_follow_delta(shape, "N", volume, deltas[0], list(deltas), {}, tol=1e-6))
 
 
 def ellipse_plus_spheres(volume: float, deltas: Iterable[float], n: int = 1, *,
