@@ -121,8 +121,9 @@ class Ensemble:
 class _Problem:
     """Packs unknown parameters and boundary conditions for one solve.
 
-    Only the states that enter boundary conditions are collocated: ψ, u, γ, r, D,
-    plus A and V in the (A, V) ensemble and M when q is free.  z, G (and A, V,
+    Only the states that enter boundary conditions are collocated: ψ, J, γ, r, D,
+    plus A and V in the (A, V) ensemble, V in the neck_V ensemble and M when q
+    is free.  z, G (and A, V,
     M otherwise) are integrated afterwards from the collocation interpolant.
     """
 
@@ -144,7 +145,7 @@ class _Problem:
         self._at = {row: i for i, row in enumerate(self.rows)}
 
     def active(self, y_full: np.ndarray) -> np.ndarray:
-        """The collocated rows of a full (9 per segment) state array."""
+        """The collocated rows of a full (NSTATE per segment) state array."""
         return np.vstack([y_full[k * NSTATE + np.array(self.rows)] for k in range(self.nseg)])
 
     def pack(self, g: Guess) -> np.ndarray:
@@ -297,12 +298,10 @@ def solve(model: Model, guess: Guess, *, branch: str = "", ensemble: Ensemble = 
 
 def _check_neck(shape: Shape) -> None:
     """Refuse shapes whose neck the mesh does not resolve or whose contour crosses itself."""
-    neck = shape.neck_radius
-    if neck is None:
+    i = shape.neck_index
+    if i is None:
         return
-    r = shape.r
-    minima = 1 + np.nonzero((r[1:-1] <= r[:-2]) & (r[1:-1] <= r[2:]))[0]
-    i = minima[np.argmin(r[minima])]
+    r, neck = shape.r, shape.r[i]
     spacing = max(shape.s[i + 1] - shape.s[i], shape.s[i] - shape.s[i - 1])
     if spacing > neck:
         raise ConvergenceError(f"neck radius {neck:.2e} is below what the mesh resolves "
@@ -354,6 +353,7 @@ def _to_shape(model: Model, prob: _Problem, sol, warm: Guess, branch: str) -> Sh
         hamiltonian_max=float(ham / scale), m0=model.m0, alpha=model.alpha,
         symmetric=prob.symmetric,
         extras={"warm": warm, "scale": float(scale), "junction": prob.junction,
+                "ensemble": prob.ensemble,
                 "companions": prob.companion_spheres(sigma_hat, p, q)},
     )
 

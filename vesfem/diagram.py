@@ -65,7 +65,9 @@ from pathlib import Path
 import numpy as np
 from scipy.optimize import brentq, minimize_scalar
 
-from . import analytic
+from . import analytic, landscape
+from .collocation import ConvergenceError
+from .landscape import phase_label
 
 __all__ = [
     "ELLIPSE_DELTA_CAP",
@@ -113,13 +115,6 @@ THESIS_TABLE_3_1 = {
     "N_3": (0.476, 3.92, 0.005, 0.05),
     "N_4": (0.613, 4.30, 0.005, 0.05),
 }
-
-
-def _phase(n: int, body: str = "S") -> str:
-    """Thesis label of one body plus n spheres: S, S+s, S+2s, E+s, ..."""
-    if n == 0:
-        return body
-    return f"{body}+s" if n == 1 else f"{body}+{n}s"
 
 
 def _volume(R_V: float) -> float:
@@ -577,8 +572,8 @@ def _special_points(n_max: int, r_top: float) -> tuple[list[SpecialPoint], dict]
         if roots:
             extra[f"E_{n}"] = roots[0]
             pts.append(SpecialPoint(f"E_{n}", top, roots[0], "quasi-analytic",
-                                    f"largest volume of ({_phase(n - 1, 'E')}): the {_phase(n - 1)} "
-                                    f"and {_phase(n)} energies meet at Δ = {n}^(1/3) − 1",
+                                    f"largest volume of ({phase_label(n - 1, 'E')}): the {phase_label(n - 1)} "
+                                    f"and {phase_label(n)} energies meet at Δ = {n}^(1/3) − 1",
                                     THESIS_TABLE_3_1.get(f"E_{n}")))
     for n in range(2, n_max + 1):
         # N_n: the E+(n-1)s kissing boundary meets the first-order E+(n-1)s -> S+d_n line
@@ -602,8 +597,8 @@ def _special_points(n_max: int, r_top: float) -> tuple[list[SpecialPoint], dict]
             R = roots[-1]
             extra[f"N_{n}"] = R
             pts.append(SpecialPoint(f"N_{n}", first_order_crossing(R, n), R, "quasi-analytic",
-                                    f"the ({_phase(n - 1, 'E')}) kissing boundary meets the first-order "
-                                    f"({_phase(n - 1, 'E')}) -> (S+d{n}) line (perturbative ellipse)",
+                                    f"the ({phase_label(n - 1, 'E')}) kissing boundary meets the first-order "
+                                    f"({phase_label(n - 1, 'E')}) -> (S+d{n}) line (perturbative ellipse)",
                                     THESIS_TABLE_3_1.get(f"N_{n}")))
     for n in range(3, n_max + 1):
         # D_n: the first-order crossing into S+ns sits on the σ = p point of S+ns
@@ -664,7 +659,7 @@ def _boundaries(radii: np.ndarray, delta_max: float, n_max: int, extra: dict,
         r_b = extra.get(f"E_{n + 1}", r_hi)
         lo, hi = max(r_a, r_lo), min(r_b, r_hi)
         if lo < hi:
-            out.append(Boundary(f"{_phase(n)}-{_phase(n, 'E')}", _phase(n), _phase(n, "E"), 1,
+            out.append(Boundary(f"{phase_label(n)}-{phase_label(n, 'E')}", phase_label(n), phase_label(n, "E"), 1,
                                 np.array([d, d]), np.array([lo, hi]),
                                 f"sphere boundary (3.30): Δ = {n + 1}^(1/3) − 1, from H_{n + 1} to E_{n + 1}"))
     for n in range(2, n_max + 1):
@@ -686,8 +681,8 @@ def _boundaries(radii: np.ndarray, delta_max: float, n_max: int, extra: dict,
             pairs = [(sigma_eq_p_delta(R, n), R) for R in rs]
             pairs = [(d, R) for d, R in pairs if d is not None and d <= delta_max + 1e-12]
             if len(pairs) > 1:
-                out.append(_curve(f"S+d{n}-{_phase(n)}" + ("" if len(spans) == 1 else f" ({'lower' if k == 0 else 'upper'})"),
-                                  f"S+d{n}", _phase(n), 2,
+                out.append(_curve(f"S+d{n}-{phase_label(n)}" + ("" if len(spans) == 1 else f" ({'lower' if k == 0 else 'upper'})"),
+                                  f"S+d{n}", phase_label(n), 2,
                                   "σ = p curve R_V = 2/r2 (n small Helfrich spheres)", pairs))
         # first-order crossing into S+d_n (or S+ns where there is no dumbbell phase)
         r_e = extra.get(f"E_{n}")
@@ -698,7 +693,7 @@ def _boundaries(radii: np.ndarray, delta_max: float, n_max: int, extra: dict,
             rs = sorted(set(_within(radii, max(r_e, r_lo), r_hi)) | ds)
             pairs = [(multiplet_crossing(R, n) if R > r_e + 1e-9 else analytic.max_multiplet_excess_area(n - 1), R)
                      for R in rs]
-            _split_dumbbell(out, pairs, n, extra, _phase(n - 1),
+            _split_dumbbell(out, pairs, n, extra, phase_label(n - 1),
                             f"S+{n - 1}s and S+{n}s multiplet energies cross (dumbbell ≈ multiplet)"
                             .replace("S+1s", "S+s"))
             if r_n is not None:
@@ -706,8 +701,8 @@ def _boundaries(radii: np.ndarray, delta_max: float, n_max: int, extra: dict,
                 ds = {x for x in (extra.get(f"D_{n}^(l)"),) if x is not None and a < x < b}
                 rs = sorted(set(np.linspace(a, b, n_perturbative)) | ds)
                 pairs = [(first_order_crossing(R, n), R) for R in rs]
-                _split_dumbbell(out, pairs, n, extra, _phase(n - 1, "E"),
-                                f"perturbative {_phase(n - 1, 'E')} energy = S+{n}s energy")
+                _split_dumbbell(out, pairs, n, extra, phase_label(n - 1, "E"),
+                                f"perturbative {phase_label(n - 1, 'E')} energy = S+{n}s energy")
         # E+(n-1)s kissing boundary, H_n to N_n
         r_h = analytic.helfrich_multiplet_point(n)[1]
         top = r_n if r_n is not None else r_e
@@ -717,7 +712,7 @@ def _boundaries(radii: np.ndarray, delta_max: float, n_max: int, extra: dict,
                       else kissing_delta(R, n - 1), R) for R in rs]
             pairs = [(d, R) for d, R in pairs if d is not None and d <= delta_max + 1e-12]
             if len(pairs) > 1:
-                out.append(_curve(f"kissing {_phase(n - 1, 'E')}", _phase(n - 1, "E"), "kissing", 0,
+                out.append(_curve(f"kissing {phase_label(n - 1, 'E')}", phase_label(n - 1, "E"), "kissing", 0,
                                   "C_E + C_s = 1 on the perturbative E+ns multiplet", pairs))
     return out
 
@@ -749,7 +744,7 @@ def _split_dumbbell(out, pairs, n, extra, before, method):
     for flag, g in groups:
         if len(g) < 2:
             continue
-        after = f"S+d{n}" if flag else _phase(n)
+        after = f"S+d{n}" if flag else phase_label(n)
         name = f"{before}-{after}"
         i = 2
         while any(b.name == name for b in out):
@@ -768,41 +763,21 @@ def _grey_region(r_lo: float, r_hi: float, delta_max: float) -> dict:
             "delta": poly_d, "radius_v": poly_r}
 
 
-# A necked family whose narrowest computed neck lies further than this (in E or σ)
-# from the kissing limit appended to it is reported as not closing onto it.
-CLOSURE_TOLERANCE = 0.05
-
-
 def _closure_warnings(candidates: dict) -> list[str]:
-    """Necked candidates (N, S+d_n) whose narrowest computed neck is not close to the
-    multiplet they close onto (S+s, S+ns) at the same (V, Δ): a sign that the
-    continuation followed another family, so the phase sequence next to it is suspect.
-
-    Near the kissing limit a necked shape differs from its multiplet by
-    O(a² ln a) in energy and O(a ln a) in σ (Appendix C), far below
-    ``CLOSURE_TOLERANCE`` at the narrowest necks used.
+    """Necked candidates (N, S+d2) that do not close onto the multiplet at their
+    kissing point (:func:`vesfem.landscape.closes_onto`): a sign that the
+    continuation followed another family, so the phase sequence next to it is
+    suspect.  Fresh sweeps refuse such families; a checkpoint may still hold one.
     """
     out = []
-    for label, pts in candidates.items():
-        if label == "N":
-            n = 1
-        elif label.startswith("S+d") and label[3:].isdigit():
-            n = int(label[3:])
-        else:
-            continue
-        necked = [q for q in pts if q.neck_radius is not None and q.neck_radius > 0]
+    for label, n in (("N", 1), ("S+d2", 2)):
+        necked = [q for q in candidates.get(label, []) if q.neck_radius]
         if not necked:
             continue
-        last = min(necked, key=lambda q: q.neck_radius)
-        top = analytic.max_multiplet_excess_area(n)
-        if last.excess_area > top + 1e-6:
-            continue
-        m = analytic.multiplet(last.volume, min(last.excess_area, top), n)
-        dE, ds = last.energy - m.energy, last.sigma - m.sigma
-        if abs(dE) > CLOSURE_TOLERANCE or abs(ds) > CLOSURE_TOLERANCE:
-            out.append(f"{label}: the narrowest neck (a = {last.neck_radius:.3g}, Δ = {last.excess_area:.4f}) "
-                       f"has E − E({_phase(n)}) = {dE:+.3f}, σ − σ({_phase(n)}) = {ds:+.3f}: "
-                       f"the family does not close onto {_phase(n)}")
+        try:
+            landscape.closes_onto(necked, landscape.kissing_point(necked[0].volume, n))
+        except ConvergenceError as e:
+            out.append(f"{label}: {e}")
     return out
 
 

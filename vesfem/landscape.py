@@ -89,6 +89,13 @@ def outline_of(shape: Shape) -> tuple[np.ndarray, np.ndarray]:
 CONTOUR_POINTS = 400
 
 
+def phase_label(n: int, body: str = "S") -> str:
+    """Thesis label of one body plus n equal spheres: S, S+s, S+2s, E+s, …"""
+    if n == 0:
+        return body
+    return f"{body}+s" if n == 1 else f"{body}+{n}s"
+
+
 def _radius_v(volume: float) -> float:
     return float(analytic.volume_radius(volume))
 
@@ -139,7 +146,7 @@ def sphere_point(volume: float) -> PhasePoint:
 def multiplet_points(volume: float, deltas: Iterable[float], n: int = 1) -> list[PhasePoint]:
     """S+ns: one large and n small spheres (analytic, (3.25)–(3.34))."""
     volume = _check_volume(volume)
-    label = "S+s" if n == 1 else f"S+{n}s"
+    label = phase_label(n)
     d_equal = analytic.max_multiplet_excess_area(n)
     deltas = [float(d) for d in deltas]
     if deltas and max(deltas) > d_equal:  # include the end, where all radii are equal
@@ -202,19 +209,68 @@ def necked_branch(volume: float, necks: Iterable[float], *, start: float = 0.07
     is followed in its neck radius through ``necks`` at fixed V (the
     ``neck_V`` ensemble), which passes the fold in Δ between pear and budded
     shapes.  Where the pear cannot be reached (large V: the continuation of
-    the pear in c0 stalls), :func:`necked_branch_near_kissing` is used.
+    the pear in c0 stalls) or its family does not close onto S+s
+    (:func:`closes_onto`), :func:`necked_branch_near_kissing` is used.
+    Raises ConvergenceError when neither route gives a family that closes
+    (volumes without an S+s point on σ = 1/2 have nothing to close onto).
     """
     volume = _check_volume(volume)
-    model = c0_units_model()
+    if not analytic.multiplet_special_points(volume, 1)["sigma_half"]:
+        return _necked_branch_from_pear(volume, necks, start)  # nothing to close onto
+    kiss = kissing_point(volume, 1)
     try:
-        guess = _c0_units_guess(Model("sc", *from_chapter3(volume, start)), "pear")
+        points = _necked_branch_from_pear(volume, necks, start)
+        closes_onto(points, kiss)
     except ConvergenceError:
-        return necked_branch_near_kissing(volume, start)
-    shape = solve(model, guess, branch="pear", junction="neck", ensemble=_av(volume, start),
-                  c0_solver=1.0)
+        points = necked_branch_near_kissing(volume, start)
+        closes_onto(points, kiss)
+    return points
+
+
+def _necked_branch_from_pear(volume: float, necks: Iterable[float], start: float
+                             ) -> list[PhasePoint]:
+    guess = _c0_units_guess(Model("sc", *from_chapter3(volume, start)), "pear")
+    shape = solve(c0_units_model(), guess, branch="pear", junction="neck",
+                  ensemble=_av(volume, start), c0_solver=1.0)
     family = follow_necks(shape, lambda a: Ensemble("neck_V", neck_radius=a, volume=volume),
                           necks)
     return [from_shape("N", volume, s) for s in family]
+
+
+def kissing_point(volume: float, n: int) -> analytic.Multiplet:
+    """Where the necked family of S+ns closes: S+s on σ = 1/2, S+2s on σ = p."""
+    key = "sigma_half" if n == 1 else "sigma_eq_p"
+    points = analytic.multiplet_special_points(volume, n)[key]
+    if not points:
+        line = "sigma = 1/2" if n == 1 else "sigma = p"
+        raise ParameterError(f"volume {volume:g} has no {phase_label(n)} point on the line {line}")
+    return points[0]
+
+
+# A necked family closes onto its multiplet when its narrowest neck is below
+# CLOSING_NECK and lies within these of the multiplet's energy and σ there.
+CLOSING_NECK, CLOSING_ENERGY, CLOSING_SIGMA = 0.01, 0.01, 0.05
+
+
+def closes_onto(points: list[PhasePoint], kiss: analytic.Multiplet) -> None:
+    """Raise ConvergenceError unless a necked family ends at its kissing point.
+
+    The narrowest computed neck must be small, its energy close to the
+    multiplet's at the same Δ (the gap vanishes like a² ln a, (C.19)) and its σ
+    close to the kissing value; a family that converged to another sheet
+    (other sphere sizes) fails this instead of entering the phase selection.
+    """
+    necked = [q for q in points if q.neck_radius]
+    if not necked:
+        raise ConvergenceError("the necked family has no shape with a neck")
+    last = min(necked, key=lambda q: q.neck_radius)
+    gap = last.energy - float(analytic.multiplet_energies(kiss.volume, last.excess_area, kiss.n))
+    if (last.neck_radius > CLOSING_NECK or abs(gap) > CLOSING_ENERGY
+            or abs(last.sigma - kiss.sigma) > CLOSING_SIGMA):
+        raise ConvergenceError(
+            f"the {last.phase} family does not close onto {phase_label(kiss.n)}: at neck "
+            f"{last.neck_radius:.3g} its energy is {gap:+.3g} from the multiplet's and "
+            f"sigma = {last.sigma:.4g} (kissing value {kiss.sigma:.4g})")
 
 
 def necked_branch_near_kissing(volume: float, start: float, samples: int = 12
@@ -228,10 +284,7 @@ def necked_branch_near_kissing(volume: float, start: float, samples: int = 12
     fixed V towards the kissing point, ending where a step fails.  Slower than the
     pear route, but it needs no pear.
     """
-    kiss = analytic.multiplet_special_points(volume, 1)["sigma_half"]
-    if not kiss:
-        raise ParameterError(f"volume {volume} has no S+s point on the line sigma = 1/2")
-    k = kiss[0]
+    k = kissing_point(volume, 1)
     opened = next(kissing_family(k.p, (k.R1, k.R2), [0.01], start_neck=0.01, sigma_guess=0.52))
     if opened.sigma_c0 <= 0.5:
         raise ConvergenceError("the neck opened on the wrong side of the sigma = 1/2 line")
@@ -277,7 +330,7 @@ def ellipse_plus_spheres(volume: float, deltas: Iterable[float], n: int = 1, *,
     kw = {"companions": n, "companion_root": -1}
     shape = solve(c0_units_model(), _c0_units_guess(body, "prolate"), branch="prolate",
                   ensemble=_av(volume, first, **kw), c0_solver=1.0)
-    label = "E+s" if n == 1 else f"E+{n}s"
+    label = phase_label(n, "E")
     below = [d for d in deltas if d_equal < d < first][::-1]
     above = [d for d in deltas if d >= first]
     points = list(_follow_delta(shape, label, volume, first, below, kw))[::-1]
@@ -319,24 +372,24 @@ def dumbbell_plus_sphere(volume: float, necks: Iterable[float], *, start_neck: f
     The dumbbell of two Helfrich-size spheres is first solved alone at the p
     of the S+2s point on σ = p (where its neck closes, section 3.4), then the
     large sphere is attached as a companion (larger root of (3.28)) and the
-    family is followed in the neck radius at fixed V.  Returns the points in
-    order of decreasing neck radius.
+    family is followed in the neck radius at fixed V; it must close onto
+    S+2s (:func:`closes_onto`).  Returns the points in order of decreasing
+    neck radius.
     """
     volume = _check_volume(volume)
-    points = analytic.multiplet_special_points(volume, 2)["sigma_eq_p"]
-    if not points:
-        raise ParameterError(f"volume {volume} has no S+2s point on the line sigma = p")
-    p = points[0].p
-    dumbbell = _open_dumbbell(p, start_neck)
+    kiss = kissing_point(volume, 2)
+    dumbbell = _open_dumbbell(kiss.p, start_neck)
     start_neck = float(dumbbell.extras["warm"].y[R, -1])
     ensemble = lambda a: Ensemble("neck_V", neck_radius=a, volume=volume,  # noqa: E731
                                   companions=1, companion_root=1)
+    attached = next(follow_necks(dumbbell, ensemble, [start_neck]))
     necks = sorted(necks, reverse=True)
     wider = [a for a in necks if a > start_neck][::-1]
     narrower = [a for a in necks if a <= start_neck]
-    out = [from_shape("S+d2", volume, s) for s in follow_necks(dumbbell, ensemble, wider)]
+    out = [from_shape("S+d2", volume, s) for s in follow_necks(attached, ensemble, wider)]
     out = out[::-1] + [from_shape("S+d2", volume, s)
-                       for s in follow_necks(dumbbell, ensemble, narrower)]
+                       for s in follow_necks(attached, ensemble, narrower)]
+    closes_onto(out, kiss)
     return out
 
 

@@ -110,7 +110,8 @@ def follow_necks(start: Shape, ensemble_at: Callable[[float], Ensemble], neck_va
 
     ``start`` is a solved necked shape (solver in C0 = 1 units, junction at
     the neck or a symmetric waist), re-solved first in ``ensemble_at(a)``,
-    the ensemble of the family that pins the neck radius to a.  Steps in ln a start at ln 1.3, are halved on failure and grown by
+    the ensemble of the family that pins the neck radius to a, unless it was
+    solved in that family already.  Steps in ln a start at ln 1.3, are halved on failure and grown by
     1.3 on success (capped at ln 3); the values may increase or decrease.
     ``jumped(old, new)`` rejects a converged step that left the branch.
     Each shape is yielded when its neck value is reached; the sweep ends
@@ -123,10 +124,13 @@ def follow_necks(start: Shape, ensemble_at: Callable[[float], Ensemble], neck_va
         return solve(model, prepared(guess), junction=junction, ensemble=ensemble_at(a),
                      c0_solver=1.0, tol=tol, max_nodes=max_nodes, branch=start.branch)
 
-    # The north segment ends at the neck: its last r is the neck radius.  The
-    # start is re-solved in the family's own ensemble first.
+    # The north segment ends at the neck: its last r is the neck radius.  A
+    # start solved in another ensemble is re-solved in the family's first.
     a0 = float(start.extras["warm"].y[R, -1])
-    last = solve_at(a0, start.extras["warm"])
+    own = start.extras.get("ensemble")
+    in_family = own is not None and own.neck_radius is not None and ensemble_at(
+        own.neck_radius) == own
+    last = start if in_family else solve_at(a0, start.extras["warm"])
     warm, log_a, step = last.extras["warm"], np.log(a0), np.log(1.3)
     for target in neck_values:
         log_target = np.log(target)

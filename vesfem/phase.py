@@ -256,7 +256,7 @@ def fixed_volume_candidates(volume: float, delta_max: float, *, step: float = 0.
     while analytic.max_multiplet_excess_area(n_max) < delta_max:
         n_max += 1
     for n in range(1, n_max + 1):
-        done("S+s" if n == 1 else f"S+{n}s", lambda: landscape.multiplet_points(volume, grid, n))
+        done(landscape.phase_label(n), lambda: landscape.multiplet_points(volume, grid, n))
     floor = lambda d: min(analytic.multiplet(volume, d, n).energy  # noqa: E731
                           for n in range(1, n_max + 1)
                           if d <= analytic.max_multiplet_excess_area(n))
@@ -272,61 +272,26 @@ def fixed_volume_candidates(volume: float, delta_max: float, *, step: float = 0.
 
     done("E", ellipse)
 
-    references = energy_references(volume, n_max=max(n_max, 2))
+    half = analytic.multiplet_special_points(volume, 1)["sigma_half"]
+    eqp = analytic.multiplet_special_points(volume, 2)["sigma_eq_p"]
 
     def necked():
-        half = analytic.multiplet_special_points(volume, 1)["sigma_half"]
         if not half:
-            raise ConvergenceError(f"no sigma = 1/2 point of S+s at V = {volume:g}")
+            raise ConvergenceError(f"no S+s point on sigma = 1/2 at V = {volume:g}")
         start = float(analytic.necking_boundary(analytic.volume_radius(volume)))
-        try:
-            points = landscape.necked_branch(volume, necks, start=start)
-            closes_onto(points, half[0], references["S+s"])
-        except ConvergenceError:
-            points = landscape.necked_branch_near_kissing(volume, start)
-            closes_onto(points, half[0], references["S+s"])
-        return points + [kissing_limit("N", half[0])]
+        return landscape.necked_branch(volume, necks, start=start) + [kissing_limit("N", half[0])]
 
     def dumbbell():
-        points = landscape.dumbbell_plus_sphere(volume, necks)
-        closes_onto(points, eqp[0], references["S+2s"])
-        return points + [kissing_limit("S+d2", eqp[0])]
+        return landscape.dumbbell_plus_sphere(volume, necks) + [kissing_limit("S+d2", eqp[0])]
 
     done("N", necked)
     for n in range(1, n_max):
         if analytic.max_multiplet_excess_area(n) < delta_max:
-            done("E+s" if n == 1 else f"E+{n}s",
+            done(landscape.phase_label(n, "E"),
                  lambda: landscape.ellipse_plus_spheres(volume, grid, n))
-    eqp = analytic.multiplet_special_points(volume, 2)["sigma_eq_p"]
     if eqp and eqp[0].excess_area < delta_max + 0.1:
         done("S+d2", dumbbell)
     return out
-
-
-# A necked family closes onto its multiplet when its narrowest neck is below
-# CLOSING_NECK and lies within these of the multiplet's energy and σ there.
-CLOSING_NECK, CLOSING_ENERGY, CLOSING_SIGMA = 0.01, 0.01, 0.05
-
-
-def closes_onto(points: list[PhasePoint], kiss, reference) -> None:
-    """Raise ConvergenceError unless a necked family ends at its kissing point.
-
-    The narrowest computed neck must be small, its energy close to the
-    multiplet's at the same Δ (the gap vanishes like a² ln a, (C.19)) and its σ
-    close to the kissing value; a family that converged to another sheet
-    (other sphere sizes) fails this instead of entering the phase selection.
-    """
-    necked = [q for q in points if q.neck_radius]
-    if not necked:
-        raise ConvergenceError("the necked family has no shape with a neck")
-    last = min(necked, key=lambda q: q.neck_radius)
-    gap = last.energy - float(reference(last.excess_area))
-    if (last.neck_radius > CLOSING_NECK or abs(gap) > CLOSING_ENERGY
-            or abs(last.sigma - kiss.sigma) > CLOSING_SIGMA):
-        raise ConvergenceError(
-            f"the {last.phase} family does not close onto its multiplet: at neck "
-            f"{last.neck_radius:.3g} its energy is {gap:+.3g} from the multiplet's and "
-            f"sigma = {last.sigma:.4g} (kissing value {kiss.sigma:.4g})")
 
 
 def save_candidates(path, volume: float, candidates: dict[str, list[PhasePoint]],
@@ -372,7 +337,7 @@ def energy_references(volume: float, n_max: int = 4) -> dict:
     def curve(n):
         return lambda d: analytic.multiplet_energies(volume, d, n)
 
-    out = {("S+s" if n == 1 else f"S+{n}s"): curve(n) for n in range(1, n_max + 1)}
+    out = {landscape.phase_label(n): curve(n) for n in range(1, n_max + 1)}
     out.update({"N": out["S+s"], "S+d2": out["S+2s"]})
     return out
 
