@@ -8,10 +8,10 @@ import time
 
 import numpy as np
 
-from vesfem.branches import solve_shape
-from vesfem.collocation import solve
-from vesfem.continuation import follow
-from vesfem.models import Model
+from vesfem.core.model import Model
+from vesfem.solver.branches import solve_shape
+from vesfem.solver.collocation import solve
+from vesfem.solver.continuation import follow
 
 
 def best_of(fn, repeat=5):
@@ -30,7 +30,7 @@ def main():
     print(f"cold solve v=0.8 prolate: best {t_cold * 1e3:.1f} ms, median {med_cold * 1e3:.1f} ms, "
           f"{cold.nodes} nodes, |E - E_ref|/E = {abs(cold.energy - ref.energy) / ref.energy:.1e}")
 
-    warm = cold.extras["warm"]
+    warm = cold.state.warm
     nxt = Model("sc", v=0.79)
     t_warm, med_warm, step = best_of(lambda: solve(nxt, warm, branch="prolate"), repeat=10)
     print(f"warm step 0.80 -> 0.79: best {t_warm * 1e3:.1f} ms, median {med_warm * 1e3:.1f} ms, "

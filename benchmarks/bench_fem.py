@@ -7,8 +7,8 @@ does), the FEM cross-check (``fem.fem_report``, ``--check-fem``) and the
 stability solve (``fem.stability_report``, ``--stability``) of the same shape,
 best of ``REPEAT`` runs each, and the ratios to the collocation time, measured
 in this one run.  Then C^pear of the SC prolate branch at v = 0.9 by both
-methods of ``vesfem.stability``.  ``--necked`` adds a necked shape with
-a ≈ 1.7e-3 R_A from the fixed-p neck family of ``vesfem.necks``.
+methods of ``vesfem.fem.stability``.  ``--necked`` adds a necked shape with
+a ≈ 1.7e-3 R_A from the fixed-p neck family of ``vesfem.solver.necks``.
 """
 import argparse
 import os
@@ -18,13 +18,17 @@ import time
 
 import numpy as np
 
-sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "tests"))
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
 
-from vesfem.branches import solve_shape  # noqa: E402
-from vesfem.fem import fem_report, stability_report  # noqa: E402
-from vesfem.models import Model  # noqa: E402
-from vesfem.stability import (locate_bifurcation_by_continuation,  # noqa: E402
-                              locate_instability, pear_seed, prolate_branch)
+from vesfem.core.model import Model  # noqa: E402
+from vesfem.fem.stability import (  # noqa: E402
+    locate_bifurcation_by_continuation,
+    locate_instability,
+    pear_seed,
+    prolate_branch,
+)
+from vesfem.fem.weak_form import fem_report, stability_report  # noqa: E402
+from vesfem.solver.branches import solve_shape  # noqa: E402
 
 REPEAT = 3
 
@@ -65,9 +69,9 @@ def main():
     row("pear v=0.9 c0=6.5", lambda: pear_seed(0.9, 6.5))
     row("stomatocyte v=0.5 c0=0", lambda: solve_shape(Model("sc", v=0.5), "stomatocyte"))
     if args.necked:
-        from test_fem import _necked_shape
+        from tests.shapes import necked_kissing_shape
 
-        row("necked, p=0.3 family (C0 = 1), a_C0=1e-2", _necked_shape, repeat=1)
+        row("necked, p=0.3 family (C0 = 1), a_C0=1e-2", necked_kissing_shape, repeat=1)
     print()
     print("| C^pear, SC | eigenvalue crossing c0 | evaluations | s | pear continuation c0 "
           "| shapes | extrapolation spread | s | difference |")

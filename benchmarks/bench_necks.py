@@ -9,9 +9,11 @@ import time
 import numpy as np
 from scipy.interpolate import interp1d
 
-from vesfem.analytic import sphere_radii
-from vesfem.collocation import Ensemble, Guess, solve
-from vesfem.necks import c0_units_model, kissing_family, prepared
+from vesfem.core.model import SC_C0_UNITS
+from vesfem.core.state import Ensemble, Guess
+from vesfem.solver.collocation import solve
+from vesfem.solver.necks import kissing_family, prepared
+from vesfem.theory.analytic import sphere_radii
 
 P = 0.3
 NECKS = [1e-2, 1e-3, 1e-4, 1e-5]
@@ -25,20 +27,20 @@ def family():
 
 def neck_solve(shape, tol):
     a = shape.neck_radius_c0
-    return solve(c0_units_model(), prepared(shape.extras["warm"]), junction="neck",
-                 ensemble=Ensemble("neck", p=P, neck_radius=a), c0_solver=1.0, tol=tol,
+    return solve(SC_C0_UNITS, prepared(shape.state.warm), junction="neck",
+                 ensemble=Ensemble("neck", p=P, neck_radius=a), tol=tol,
                  max_nodes=100000)
 
 
 def uniform_nodes(shape, reference, limit=2**13):
     """Smallest uniform mesh (doubling) whose energy is within 1e-8 of the reference."""
-    w = shape.extras["warm"]
+    w = shape.state.warm
     n = 256
     while n <= limit:
         x = np.linspace(0, 1, n)
         g = Guess(x, interp1d(w.x, w.y, kind="cubic")(x), w.lengths, w.sigma_hat, w.p, w.q)
         try:
-            s = solve(c0_units_model(), g, junction="neck", c0_solver=1.0, tol=1.0, max_nodes=n,
+            s = solve(SC_C0_UNITS, g, junction="neck", tol=1.0, max_nodes=n,
                       ensemble=Ensemble("neck", p=P, neck_radius=shape.neck_radius_c0),
                       hamiltonian_tol=1.0)
             if abs(s.energy - reference) / reference < 1e-8:

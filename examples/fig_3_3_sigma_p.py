@@ -1,6 +1,6 @@
 """Thesis Fig. 3.3: the (σ, p) diagram of spheres (SC model, C0 = 1 units).
 
-Drawn from the analytic results of Section 3.3 (vesfem.analytic):
+Drawn from the analytic results of Section 3.3 (vesfem.theory.analytic):
 
 * the parabola p = (1 + 2σ)²/8 (3.30), above which no sphere is stationary
   (below it the two radii R± of (3.29));
@@ -21,12 +21,13 @@ small excess areas Δ, starting next to the l = 2 point of the sphere R0 = R_V.
 from __future__ import annotations
 
 import numpy as np
+from _common import parse_args, progress, save_figure
 from matplotlib.figure import Figure
 
-from _common import parse_args, progress, save_figure
-from vesfem import analytic
-from vesfem.branches import solve_shape
-from vesfem.models import Model, from_chapter3
+from vesfem.core.model import Model
+from vesfem.core.units import from_chapter3
+from vesfem.solver.branches import solve_shape
+from vesfem.theory import analytic
 
 VOLUME = 272.0
 

@@ -6,7 +6,7 @@ small spheres R2 with common (σ, p) (3.27), R1³ + nR2³ = R_V³,
 R1² + nR2² = R_V²(1 + Δ), E = 2π(2 − R1)² + n·2π(2 − R2)² (3.25, 3.32); the
 curve ends where all radii are equal, Δ = (n+1)^(1/3) − 1 (open circle).  Marked on
 each curve: the kissing points σ = 1/2 (unequal spheres, (3.24)) and σ = p (a Helfrich
-sphere, R = 2) (vesfem.analytic.multiplet_special_points).  The sphere S,
+sphere, R = 2) (vesfem.theory.analytic.multiplet_special_points).  The sphere S,
 E = 2π(2 − R_V)², sits at Δ = 0 (black square).
 
 As the caption says: for the small volume the curves of successive n do not
@@ -18,10 +18,10 @@ intersect; for the larger volume they do.  The script prints the crossings it fi
 from __future__ import annotations
 
 import numpy as np
+from _common import parse_args, save_figure
 from matplotlib.figure import Figure
 
-from _common import parse_args, save_figure
-from vesfem import analytic
+from vesfem.theory import analytic
 
 VOLUMES = (272.0, 2723.0)
 N_MAX = 6

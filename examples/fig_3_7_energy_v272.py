@@ -1,7 +1,7 @@
 """Thesis Fig. 3.7: energy E(Δ) of the phase sequence at V = 272 (R_V = 4.02).
 
 SC model, C0 = 1 units, E in units of κ, Δ the excess area (A = 4πR_V²(1 + Δ)).
-Everything drawn comes from one computed sweep, ``vesfem.phase.fixed_volume_sequence``
+Everything drawn comes from one computed sweep, ``vesfem.phases.sequence.fixed_volume_sequence``
 (V = 272, 0 ≤ Δ ≤ 0.35): the candidate phases S, E, N, S+s, E+s, S+d2, S+2s (Euler
 shapes by collocation, multiplets analytic), the lowest-energy curve among them and
 its transitions.
@@ -29,12 +29,13 @@ import sys
 import time
 
 import numpy as np
+from _common import parse_args, save_figure
 from matplotlib.figure import Figure
 from scipy.interpolate import PchipInterpolator
 from scipy.optimize import brentq
 
-from _common import parse_args, save_figure
-from vesfem import analytic, phase
+from vesfem.phases import sequence as phase
+from vesfem.theory import analytic
 
 VOLUME = 272.0
 DELTA_MAX = 0.35
@@ -105,10 +106,10 @@ def print_table(res) -> None:
 class Branch:
     """E, σ, p of one candidate phase as functions of Δ on its sampled range.
 
-    Multiplets are evaluated exactly (vesfem.analytic); an Euler branch is
+    Multiplets are evaluated exactly (vesfem.theory.analytic); an Euler branch is
     interpolated (PCHIP) through its samples, its energy as the difference to
-    the multiplet it closes onto (vesfem.phase.energy_references), as
-    vesfem.phase.lowest_sequence does, so small differences keep their sign.
+    the multiplet it closes onto (vesfem.phases.sequence.energy_references), as
+    vesfem.phases.sequence.lowest_sequence does, so small differences keep their sign.
     """
 
     def __init__(self, label: str, points, reference=None):

@@ -1,7 +1,7 @@
 """Thesis Fig. 3.8: the shape in each phase of the sequence at V = 272 (R_V = 4.02).
 
 SC model, C0 = 1 units.  From the computed sweep of fig_3_7_energy_v272.py
-(``vesfem.phase.fixed_volume_sequence``, shared through its checkpoint in MESHES):
+(``vesfem.phases.sequence.fixed_volume_sequence``, shared through its checkpoint in MESHES):
 for each phase of the lowest-energy sequence, S, E, N, S+s, E+s, S+d2, S+2s, the
 state in the middle of the phase's Δ-interval is drawn as a meridian cross-section,
 all to one scale (lengths in units of 1/C0; the bar is the Helfrich radius 2/C0):
@@ -21,12 +21,12 @@ sweep, Δ = 0.35.
 from __future__ import annotations
 
 import numpy as np
+from _common import parse_args, save_figure
+from fig_3_7_energy_v272 import COLOURS, MULTIPLETS, VOLUME, intervals, print_table, sweep
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle, Polygon
 
-from _common import parse_args, save_figure
-from fig_3_7_energy_v272 import COLOURS, MULTIPLETS, VOLUME, intervals, print_table, sweep
-from vesfem import analytic
+from vesfem.theory import analytic
 
 GAP = 0.8        # between components of one state (1/C0)
 SPACING = 3.0    # between states in a row

@@ -1,13 +1,13 @@
 """Thesis Fig. 3.9: (σ, p) trajectory of the phase sequence at V = 272 (R_V = 4.02).
 
 SC model, C0 = 1 units: σ = Σ/(κC0²), p = P/(κC0³).  From the computed sweep of
-fig_3_7_energy_v272.py (``vesfem.phase.fixed_volume_sequence``, shared through its
+fig_3_7_energy_v272.py (``vesfem.phases.sequence.fixed_volume_sequence``, shared through its
 checkpoint in MESHES), the multipliers (σ, p) of the lowest-energy phase as Δ goes
 from 0 to 0.35 (thick, coloured by phase; dots: computed samples, the multiplets
 S+s, S+2s analytic), with the thin lines of the (σ, p) plane (Sec. 3.3):
 
 * the sphere-existence parabola p = (1 + 2σ)²/8 (3.30), no spheres above it;
-* the l = 2 threshold (σ_2(R0), p_2(R0)) of (3.38) (``vesfem.analytic.bifurcation_line``),
+* the l = 2 threshold (σ_2(R0), p_2(R0)) of (3.38) (``vesfem.theory.analytic.bifurcation_line``),
   with the point of the sphere R0 = R_V where (S) turns into (E);
 * σ = 1/2 (p < 1/2), the kissing line of unequal spheres, where (N) vesiculates;
 * σ = p, the Helfrich spheres, where the neck of (S+d2) closes.
@@ -28,12 +28,20 @@ R ≈ 4), and the (S+d2) → (S+2s) end on σ = p.
 from __future__ import annotations
 
 import numpy as np
+from _common import parse_args, save_figure
+from fig_3_7_energy_v272 import (
+    COLOURS,
+    VOLUME,
+    branches,
+    intervals,
+    point_labels,
+    print_table,
+    side_values,
+    sweep,
+)
 from matplotlib.figure import Figure
 
-from _common import parse_args, save_figure
-from fig_3_7_energy_v272 import (COLOURS, VOLUME, branches, intervals, point_labels, print_table,
-                                 side_values, sweep)
-from vesfem import analytic
+from vesfem.theory import analytic
 
 
 def draw(ax, res, br, ivals, num, inset=False):

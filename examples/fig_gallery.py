@@ -7,7 +7,7 @@ colour range of the mean curvature H = (C_m + C_p)/2, each cut open along the
 meridian plane (the far half of the surface, seen from the cut, so that the
 dimple of the discocyte and the invagination of the stomatocyte show), and a pear
 when the pear
-branch (vesfem.branches) delivers an up/down-asymmetric shape at the requested
+branch (vesfem.solver.branches) delivers an up/down-asymmetric shape at the requested
 state (the script checks ψ(s) against π − ψ(L − s) and leaves it out, saying so,
 when the solve returns a symmetric shape).
 
@@ -25,12 +25,12 @@ from __future__ import annotations
 import math
 
 import numpy as np
-
 from _common import parse_args, progress, wrote
-from vesfem.branches import solve_shape
-from vesfem.mesh import Surface, revolve, write_contour, write_surface
-from vesfem.models import Model
-from vesfem.render import check_gl, render_gallery
+
+from vesfem.core.model import Model
+from vesfem.io.meshes import Surface, revolve, write_contour, write_surface
+from vesfem.solver.branches import solve_shape
+from vesfem.viz.render import check_gl, render_gallery
 
 FULL = [("prolate", 0.9, 0.0), ("prolate", 0.65, 0.0), ("oblate", 0.8, 0.0),
         ("oblate", 0.6, 0.0), ("stomatocyte", 0.5, 0.0), ("pear", 0.8, 3.0)]

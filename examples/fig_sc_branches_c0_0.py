@@ -3,8 +3,8 @@
 The c0 = 0 section of the SC phase diagram of Seifert, Berndl and Lipowsky (the
 thesis's Ref. [27], summarised in its Sections 1 and 5): E/8π against the reduced
 volume v in R_A = 1 units, each branch followed by continuation in v
-(vesfem.continuation.follow), the crossings located by Brent's method on the
-energy difference (vesfem.phase.energy_crossing).  The prolate → oblate transition
+(vesfem.solver.continuation.follow), the crossings located by Brent's method on the
+energy difference (vesfem.phases.sequence.energy_crossing).  The prolate → oblate transition
 is discontinuous (first order): the branches cross with different slopes
 dE/dv = (4π/3) p (3.22).  Near v = 1 both leave the sphere (E = 8π) as
 E ≈ 8π + 24πΔ, Δ = v^(−2/3) − 1 (the C0 → 0 limit of (3.40), dashed).
@@ -23,15 +23,15 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from _common import parse_args, progress, save_figure, wrote
 from matplotlib.figure import Figure
 
-from _common import parse_args, progress, save_figure, wrote
-from vesfem.branches import solve_shape
-from vesfem.collocation import solve
-from vesfem.continuation import follow
-from vesfem.mesh import resample_contour, write_contour
-from vesfem.models import Model
-from vesfem.phase import energy_crossing
+from vesfem.core.model import Model
+from vesfem.io.meshes import resample_contour, write_contour
+from vesfem.phases.sequence import energy_crossing
+from vesfem.solver.branches import solve_shape
+from vesfem.solver.collocation import solve
+from vesfem.solver.continuation import follow
 
 COLOURS = {"prolate": "C0", "oblate": "C3", "stomatocyte": "C2"}
 
@@ -49,8 +49,8 @@ def follow_branch(name, v_start, v_end, step):
 
 def shape_at(shapes, v):
     near = min(shapes, key=lambda s: abs(s.v - v))
-    return solve(Model("sc", v=v), near.extras["warm"], branch=near.branch,
-                 junction=near.extras["junction"])
+    return solve(Model("sc", v=v), near.state.warm, branch=near.branch,
+                 junction=near.state.junction)
 
 
 def main(argv=None):

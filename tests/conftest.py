@@ -1,8 +1,8 @@
 """Shared solved shapes (solved once per test session)."""
 import pytest
 
-from vesfem.branches import solve_shape
-from vesfem.models import Model
+from vesfem.core.model import Model
+from vesfem.solver.branches import solve_shape
 
 
 @pytest.fixture(scope="session")
@@ -20,7 +20,7 @@ def sweep272(tmp_path_factory):
     """The V = 272 phase sequence up to Δ = 0.35 at small resolution, with its checkpoint."""
     import numpy as np
 
-    from vesfem.phase import fixed_volume_sequence
+    from vesfem.phases.sequence import fixed_volume_sequence
 
     path = tmp_path_factory.mktemp("sweep") / "phases_V272.json"
     result = fixed_volume_sequence(272.0, 0.35, step=0.01, necks=np.geomspace(0.3, 1e-3, 8),

@@ -3,7 +3,7 @@
 The scripts run in subprocesses, all started at once (they are independent),
 writing into a temporary directory (``--out``, ``--meshes``) so the committed
 full-resolution figures in examples/figures and the meshes in meshes/ are not
-touched.  Meshes the scripts write are read back with vesfem.mesh.
+touched.  Meshes the scripts write are read back with vesfem.io.meshes.
 """
 from __future__ import annotations
 
@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 from matplotlib.image import imread
 
-from vesfem import mesh
+from vesfem.io import meshes as mesh
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 SCRIPTS = sorted(p.name for p in EXAMPLES.glob("fig_*.py"))
@@ -88,8 +88,8 @@ def test_example_runs_quick_and_writes_its_png(runs, name):
     assert counts.max() / counts.sum() < 0.97 and len(colours) > 20, f"{png} looks blank"
     for line in stdout.splitlines():   # meshes it wrote read back
         if line.endswith(".vtu") and "/meshes/" in line:
-            c = mesh.read_contour(line)
-            assert c.r.min() >= -1e-12 and c.s[-1] > 0 and "v" in c.scalars
+            c, scalars = mesh.read_contour(line)
+            assert c.r.min() >= -1e-12 and c.s[-1] > 0 and "v" in scalars
         elif line.endswith(".ply"):
             s = mesh.read_surface(line)
             assert s.n_triangles > 0 and s.volume() > 0

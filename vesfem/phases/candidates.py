@@ -1,0 +1,430 @@
+"""Candidate phases at fixed volume V in C0 = 1 units (thesis section 3.4).
+
+Each function returns the samples of one phase's energy curve E(Δ) at fixed V
+as :class:`PhasePoint` records: the Euler shapes are solved numerically, the
+sphere multiplets are analytic (3.25)–(3.34).
+
+* ``S``: the sphere, Δ = 0.
+* ``E``: the up/down-symmetric prolate "ellipse", continued in Δ.
+* ``N``: the necked (budded) branch, a family at fixed V followed in its neck
+  radius a; a → 0 is the vesiculation into S+s on the σ = 1/2 line.
+* ``S+ns``: one large and n equal small spheres (analytic).
+* ``E+ns``: an ellipse and n spheres that share its (σ, p), the spheres
+  carried as companions of the Euler body (collocation ``Ensemble``).
+* ``S+d2``: a sphere and a symmetric two-part dumbbell, followed in the
+  dumbbell's neck radius; a → 0 is S+2s on the σ = p line.
+
+Shapes are solved in C0 = 1 units (c0 = 1 in the solver); the ``Shape``
+records of the Euler bodies are in their own R_A = 1 units as everywhere.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from typing import Iterable, Iterator
+
+import numpy as np
+from scipy.optimize import brentq
+
+from vesfem.core.errors import ConvergenceError, ParameterError
+from vesfem.core.model import SC_C0_UNITS, Model
+from vesfem.core.shape import Shape
+from vesfem.core.state import Ensemble, Guess, R
+from vesfem.core.units import area_of, excess_area_of, from_chapter3, radius_of_volume
+from vesfem.solver.branches import solve_shape
+from vesfem.solver.collocation import DEFAULT_TOL, solve
+from vesfem.solver.continuation import follow_path
+from vesfem.solver.necks import follow_necks, kissing_family
+from vesfem.theory import analytic
+
+
+@dataclass(frozen=True)
+class PhasePoint:
+    """One state (V, Δ) of one phase, C0 = 1 units.
+
+    ``energy`` is the total bending energy of all components (κ units);
+    ``sigma``, ``pressure`` the shared multipliers σ = Σ/(κC0²), p = P/(κC0³);
+    ``radii`` the radii of the spherical components; ``neck_radius`` the
+    smallest neck of the Euler body (None without one); ``shape`` the Euler
+    body (R_A = 1 units), None for a pure multiplet; ``outline`` its contour
+    (r, z) in C0 = 1 units, thinned (:func:`outline_of`).
+    """
+
+    phase: str
+    volume: float
+    excess_area: float
+    energy: float
+    sigma: float
+    pressure: float
+    radii: tuple[float, ...] = ()
+    neck_radius: float | None = None
+    shape: Shape | None = None
+    outline: tuple[np.ndarray, np.ndarray] | None = None
+
+    def summary(self, contour: bool = False) -> dict:
+        """Plain numbers for JSON; with ``contour`` also the body's outline."""
+        out = {"phase": self.phase, "volume": self.volume, "delta": self.excess_area,
+               "energy": self.energy, "sigma": self.sigma, "p": self.pressure,
+               "radii": list(self.radii), "neck_radius": self.neck_radius}
+        if contour and self.outline is not None:
+            out["r"], out["z"] = (x.tolist() for x in self.outline)
+        return out
+
+    @classmethod
+    def from_summary(cls, d: dict) -> "PhasePoint":
+        """The inverse of :meth:`summary` (the outline if stored, no shape)."""
+        outline = (np.array(d["r"]), np.array(d["z"])) if "r" in d else None
+        return cls(d["phase"], d["volume"], d["delta"], d["energy"], d["sigma"], d["p"],
+                   tuple(d["radii"]), d["neck_radius"], outline=outline)
+
+
+def outline_of(shape: Shape) -> tuple[np.ndarray, np.ndarray]:
+    """The contour r, z of ``shape`` in C0 = 1 units, thinned to at most
+    ``CONTOUR_POINTS`` nodes plus those around the neck."""
+    r, z = shape.r * shape.c0, shape.z * shape.c0
+    keep = np.linspace(0, r.size - 1, min(r.size, CONTOUR_POINTS)).astype(int)
+    if shape.neck_index is not None:
+        keep = np.concatenate([keep, shape.neck_index + np.arange(-20, 21)])
+    keep = np.unique(keep.clip(0, r.size - 1))
+    return r[keep], z[keep]
+
+
+CONTOUR_POINTS = 400
+
+
+def phase_label(n: int, body: str = "S") -> str:
+    """Thesis label of one body plus n equal spheres: S, S+s, S+2s, E+s, …"""
+    if n == 0:
+        return body
+    return f"{body}+s" if n == 1 else f"{body}+{n}s"
+
+
+def _check_volume(volume: float) -> float:
+    volume = float(volume)
+    if not np.isfinite(volume) or volume <= 0:
+        raise ParameterError(f"volume must be > 0 (C0 = 1 units), got {volume}")
+    return volume
+
+
+def from_shape(phase: str, volume: float, shape: Shape) -> PhasePoint:
+    """The phase point of a solved Euler body and its companion spheres."""
+    companions = shape.state.companions
+    n, radius = companions.count, companions.radius
+    c0 = shape.c0  # R_A of the body in C0 = 1 units
+    area = 4.0 * np.pi * c0**2 + companions.area
+    radii = (float(radius),) * n if n else ()
+    energy = shape.energy + sum(float(analytic.sphere_energy(r)) for r in radii)
+    return PhasePoint(phase, volume, excess_area_of(volume, area), float(energy),
+                      float(shape.sigma_c0), float(shape.pressure_c0), radii,
+                      shape.neck_radius_c0, shape, outline_of(shape))
+
+
+def sphere_point(volume: float) -> PhasePoint:
+    """S: the sphere of volume V, Δ = 0, E = 2π(2 − R_V)² (3.32).
+
+    Its multipliers lie anywhere on the sphere line (3.28); the point
+    reported is where the l = 2 sheet leaves it (3.38), where E starts.
+    """
+    volume = _check_volume(volume)
+    radius = radius_of_volume(volume)
+    sigma, p = analytic.bifurcation_line(2, radius)
+    return PhasePoint("S", volume, 0.0, float(analytic.sphere_energy(radius)), float(sigma),
+                      float(p), (radius,))
+
+
+def multiplet_points(volume: float, deltas: Iterable[float], n: int = 1) -> list[PhasePoint]:
+    """S+ns: one large and n small spheres (analytic, (3.25)–(3.34))."""
+    volume = _check_volume(volume)
+    label = phase_label(n)
+    d_equal = analytic.max_multiplet_excess_area(n)
+    deltas = [float(d) for d in deltas]
+    if deltas and max(deltas) > d_equal:  # include the end, where all radii are equal
+        deltas = sorted([d for d in deltas if d < d_equal] + [d_equal])
+    out = []
+    for d in deltas:
+        if 0 < d <= d_equal:
+            m = analytic.multiplet(volume, d, n)
+            out.append(PhasePoint(label, volume, float(d), m.energy, m.sigma, m.p,
+                                  (m.R1,) + (m.R2,) * n))
+    return out
+
+
+def _c0_units_guess(model: Model, branch: str) -> Guess:
+    """A solved R_A = 1 shape of ``branch`` as a guess in C0 = 1 units."""
+    shape = solve_shape(model, branch)
+    return shape.state.warm.scaled(model.c0)
+
+
+def _av(volume: float, excess_area: float, **kw) -> Ensemble:
+    return Ensemble("AV", area=area_of(volume, excess_area), volume=volume, **kw)
+
+
+def ellipse_branch(volume: float, deltas: Iterable[float], *, start: float | None = None
+                   ) -> Iterator[PhasePoint]:
+    """E: the symmetric prolate at fixed V through increasing ``deltas`` (> 0).
+
+    Starts from the R_A = 1 prolate at the first Δ and continues in Δ.
+    """
+    volume = _check_volume(volume)
+    deltas = [float(d) for d in deltas]
+    first = deltas[0] if start is None else start
+    model = SC_C0_UNITS
+    guess = _c0_units_guess(Model("sc", *from_chapter3(volume, first)), "prolate")
+    shape = solve(model, guess, branch="prolate", ensemble=_av(volume, first))
+    yield from _follow_delta(shape, "E", volume, first, deltas, {})
+
+
+def _follow_delta(shape: Shape, phase: str, volume: float, first: float, deltas, ensemble_kw,
+                  tol: float = DEFAULT_TOL) -> Iterator[PhasePoint]:
+    model = SC_C0_UNITS
+
+    def solve_at(d: float, guess: Guess) -> Shape:
+        return solve(model, guess, branch=shape.branch, junction=shape.state.junction,
+                     ensemble=_av(volume, d, **ensemble_kw), tol=tol,
+                     max_nodes=max(5000, 4 * shape.nodes))
+
+    if deltas and abs(deltas[0] - first) < 1e-15:
+        yield from_shape(phase, volume, shape)
+        deltas = deltas[1:]
+    for s in follow_path(shape, solve_at, first, deltas, name="excess area"):
+        yield from_shape(phase, volume, s)
+
+
+def necked_branch(volume: float, necks: Iterable[float], *, start: float = 0.07
+                  ) -> list[PhasePoint]:
+    """N: the budded branch at fixed V (section 3.4), in order along the branch.
+
+    First route: the pear of the state (V, Δ = ``start``) (:mod:`vesfem.solver.branches`)
+    is followed in its neck radius through ``necks`` at fixed V (the
+    ``neck_V`` ensemble), which passes the fold in Δ between pear and budded
+    shapes.  Where the pear cannot be reached (large V: the continuation of
+    the pear in c0 stalls) or its family does not close onto S+s
+    (:func:`closes_onto`), :func:`necked_branch_near_kissing` is used.
+    Raises ConvergenceError when neither route gives a family that closes
+    (volumes without an S+s point on σ = 1/2 have nothing to close onto).
+    """
+    volume = _check_volume(volume)
+    if not analytic.multiplet_special_points(volume, 1)["sigma_half"]:
+        return _necked_branch_from_pear(volume, necks, start)  # nothing to close onto
+    kiss = kissing_point(volume, 1)
+    try:
+        points = _necked_branch_from_pear(volume, necks, start)
+        closes_onto(points, kiss)
+    except ConvergenceError:
+        points = necked_branch_near_kissing(volume, start)
+        closes_onto(points, kiss)
+    return points
+
+
+def _necked_branch_from_pear(volume: float, necks: Iterable[float], start: float
+                             ) -> list[PhasePoint]:
+    guess = _c0_units_guess(Model("sc", *from_chapter3(volume, start)), "pear")
+    shape = solve(SC_C0_UNITS, guess, branch="pear", junction="neck",
+                  ensemble=_av(volume, start))
+    family = follow_necks(shape, lambda a: Ensemble("neck_V", neck_radius=a, volume=volume),
+                          necks)
+    return [from_shape("N", volume, s) for s in family]
+
+
+def kissing_point(volume: float, n: int) -> analytic.Multiplet:
+    """Where the necked family of S+ns closes: S+s on σ = 1/2, S+2s on σ = p."""
+    key = "sigma_half" if n == 1 else "sigma_eq_p"
+    points = analytic.multiplet_special_points(volume, n)[key]
+    if not points:
+        line = "sigma = 1/2" if n == 1 else "sigma = p"
+        raise ParameterError(f"volume {volume:g} has no {phase_label(n)} point on the line {line}")
+    return points[0]
+
+
+# A necked family closes onto its multiplet when its narrowest neck is below
+# CLOSING_NECK and lies within these of the multiplet's energy and σ there.
+CLOSING_NECK, CLOSING_ENERGY, CLOSING_SIGMA = 0.01, 0.01, 0.05
+
+
+def closes_onto(points: list[PhasePoint], kiss: analytic.Multiplet) -> None:
+    """Raise ConvergenceError unless a necked family ends at its kissing point.
+
+    The narrowest computed neck must be small, its energy close to the
+    multiplet's at the same Δ (the gap vanishes like a² ln a, (C.19)) and its σ
+    close to the kissing value; a family that converged to another sheet
+    (other sphere sizes) fails this instead of entering the phase selection.
+    """
+    necked = [q for q in points if q.neck_radius]
+    if not necked:
+        raise ConvergenceError("the necked family has no shape with a neck")
+    last = min(necked, key=lambda q: q.neck_radius)
+    gap = last.energy - float(analytic.multiplet_energies(kiss.volume, last.excess_area, kiss.n))
+    if (last.neck_radius > CLOSING_NECK or abs(gap) > CLOSING_ENERGY
+            or abs(last.sigma - kiss.sigma) > CLOSING_SIGMA):
+        raise ConvergenceError(
+            f"the {last.phase} family does not close onto {phase_label(kiss.n)}: at neck "
+            f"{last.neck_radius:.3g} its energy is {gap:+.3g} from the multiplet's and "
+            f"sigma = {last.sigma:.4g} (kissing value {kiss.sigma:.4g})")
+
+
+def necked_branch_near_kissing(volume: float, start: float, samples: int = 12
+                               ) -> list[PhasePoint]:
+    """N between Δ = ``start`` and the σ = 1/2 kissing point, in order of Δ.
+
+    A neck of radius 0.01 is opened at fixed p between the two spheres of the
+    S+s kissing point (:func:`vesfem.solver.necks.kissing_family`), carried in
+    (A, V) to the volume V at Δ = ``start`` less 1.5 times the width of the
+    window up to the kissing point, where the neck is still wide, and followed in Δ at
+    fixed V towards the kissing point, ending where a step fails.  Slower than the
+    pear route, but it needs no pear.
+    """
+    k = kissing_point(volume, 1)
+    opened = next(kissing_family(k.p, (k.R1, k.R2), [0.01], start_neck=0.01, sigma_guess=0.52))
+    if opened.sigma_c0 <= 0.5:
+        raise ConvergenceError("the neck opened on the wrong side of the sigma = 1/2 line")
+    model = SC_C0_UNITS
+    a0, v0 = 4.0 * np.pi * opened.c0**2, opened.volume_c0
+    # carried to 1.5 window-widths below ``start``, where the neck is still
+    # wide, then followed up towards the kissing point
+    deltas = np.linspace(start - 1.5 * (k.excess_area - start), k.excess_area, samples + 1)[:-1]
+    a1 = area_of(volume, deltas[0])
+
+    def carried(t: float, guess: Guess) -> Shape:
+        ensemble = Ensemble("AV", area=a0 + (a1 - a0) * t, volume=v0 + (volume - v0) * t)
+        return solve(model, guess, junction="neck", ensemble=ensemble,
+                     tol=1e-6, max_nodes=8000)
+
+    path = list(follow_path(opened, carried, 0.0, np.linspace(0.125, 1.0, 8), name="(A, V) path"))
+    if len(path) < 8:
+        raise ConvergenceError(f"could not carry the neck to V = {volume}")
+    shape = replace(path[-1], branch="pear")
+    return list(_follow_delta(shape, "N", volume, deltas[0], list(deltas), {}, tol=1e-6))
+
+
+def ellipse_plus_spheres(volume: float, deltas: Iterable[float], n: int = 1, *,
+                         start_offset: float = 0.02) -> list[PhasePoint]:
+    """E+ns: an ellipse and n equal spheres that share its (σ, p).
+
+    The phase starts where the S+ns multiplet has all radii equal,
+    Δ = (n+1)^(1/3) − 1 (section 3.5), with the ellipse growing out of one of
+    the spheres on the l = 2 threshold.  The branch is started ``start_offset``
+    above that point from a prolate body that takes the area left over by n
+    spheres of 0.95 times the equal radius, and followed in Δ both ways.
+    The companions are the smaller root of (3.28).
+    """
+    volume = _check_volume(volume)
+    deltas = sorted(float(d) for d in deltas)
+    d_equal = analytic.max_multiplet_excess_area(n)
+    first = d_equal + start_offset
+    radius = 0.95 * radius_of_volume(volume) * (n + 1) ** (-1.0 / 3.0)
+    area = area_of(volume, first) - n * 4.0 * np.pi * radius**2
+    body_volume = volume - n * 4.0 * np.pi * radius**3 / 3.0
+    body_ra = np.sqrt(area / (4.0 * np.pi))
+    body = Model("sc", v=min(body_volume / (4.0 * np.pi * body_ra**3 / 3.0), 0.999), c0=body_ra)
+    kw = {"companions": n, "companion_root": -1}
+    shape = solve(SC_C0_UNITS, _c0_units_guess(body, "prolate"), branch="prolate",
+                  ensemble=_av(volume, first, **kw))
+    label = phase_label(n, "E")
+    below = [d for d in deltas if d_equal < d < first][::-1]
+    above = [d for d in deltas if d >= first]
+    points = list(_follow_delta(shape, label, volume, first, below, kw))[::-1]
+    points += list(_follow_delta(shape, label, volume, first, above, kw))
+    return [_ellipse_onset(volume, n, label)] + points
+
+
+def _ellipse_onset(volume: float, n: int, label: str) -> PhasePoint:
+    """The Δ = (n+1)^(1/3) − 1 end of E+ns: n + 1 equal spheres, one of them on
+    its l = 2 threshold (3.38), where the ellipse grows out of it."""
+    d_equal = analytic.max_multiplet_excess_area(n)
+    m = analytic.multiplet(volume, d_equal, n)
+    sigma, p = analytic.bifurcation_line(2, m.R1)
+    return PhasePoint(label, volume, d_equal, m.energy, float(sigma), float(p), (m.R2,) * n)
+
+
+def _open_dumbbell(p: float, start_neck: float) -> Shape:
+    """A symmetric dumbbell of two Helfrich-size spheres at pressure p, on the
+    σ > p side of the kissing line; the guesses tried in turn differ in σ
+    and in the neck radius (one of them converges in every case seen)."""
+    message = ""
+    for neck in (start_neck, 2 * start_neck):
+        for offset in (0.02, 0.01, 0.005):
+            try:
+                shape = next(kissing_family(p, (2.0, 2.0), [neck], sigma_kiss=p,
+                                            start_neck=neck, sigma_guess=p + offset))
+            except (ConvergenceError, StopIteration) as e:
+                message = str(e)
+                continue
+            if shape.sigma_c0 > p:
+                return shape
+    raise ConvergenceError(f"no dumbbell opened at p = {p:.6g}: {message}")
+
+
+def dumbbell_plus_sphere(volume: float, necks: Iterable[float], *, start_neck: float = 0.05
+                         ) -> list[PhasePoint]:
+    """S+d₂: a large sphere and a two-part dumbbell sharing (σ, p), per neck radius.
+
+    The dumbbell of two Helfrich-size spheres is first solved alone at the p
+    of the S+2s point on σ = p (where its neck closes, section 3.4), then the
+    large sphere is attached as a companion (larger root of (3.28)) and the
+    family is followed in the neck radius at fixed V; it must close onto
+    S+2s (:func:`closes_onto`).  Returns the points in order of decreasing
+    neck radius.
+    """
+    volume = _check_volume(volume)
+    kiss = kissing_point(volume, 2)
+    dumbbell = _open_dumbbell(kiss.p, start_neck)
+    start_neck = float(dumbbell.state.warm.y[R, -1])
+    ensemble = lambda a: Ensemble("neck_V", neck_radius=a, volume=volume,  # noqa: E731
+                                  companions=1, companion_root=1)
+    attached = next(follow_necks(dumbbell, ensemble, [start_neck]))
+    necks = sorted(necks, reverse=True)
+    wider = [a for a in necks if a > start_neck][::-1]
+    narrower = [a for a in necks if a <= start_neck]
+    out = [from_shape("S+d2", volume, s) for s in follow_necks(attached, ensemble, wider)]
+    out = out[::-1] + [from_shape("S+d2", volume, s)
+                       for s in follow_necks(attached, ensemble, narrower)]
+    closes_onto(out, kiss)
+    return out
+
+
+def necked_shape(volume: float, excess_area: float, *, neck_guess: float | None = None,
+                 family: list[PhasePoint] | None = None) -> Shape:
+    """The necked (N) shape of the state (V, Δ), C0 = 1 units (section 3.4).
+
+    Along the N family at fixed V (:func:`necked_branch`, or ``family`` if
+    given), each pair of neighbours whose Δ brackets ``excess_area`` is
+    refined by Brent's method on Δ(ln a) − Δ, each evaluation a solve at fixed
+    V and neck radius a.  Where the branch folds there are two such shapes (a
+    wide pear-like neck and a narrow bud): ``neck_guess`` (a neck radius,
+    C0 = 1 units) picks the one with the closer neck, by default the lower
+    energy.  Raises ConvergenceError when no necked shape exists there.
+    """
+    volume = _check_volume(volume)
+    if family is None:
+        start = float(analytic.necking_boundary(analytic.volume_radius(volume)))
+        family = necked_branch(volume, np.geomspace(0.3, 1e-3, 15), start=start)
+    family = [q for q in family if q.shape is not None and q.neck_radius]
+    model = SC_C0_UNITS
+    found = []
+    for q0, q1 in zip(family, family[1:]):
+        lo, hi = sorted((q0.excess_area, q1.excess_area))
+        if not lo <= excess_area <= hi:
+            continue
+        solved = {}
+
+        def mismatch(log_a: float) -> float:
+            warm = min((q0, q1), key=lambda q: abs(np.log(q.neck_radius) - log_a))
+            shape = solve(model, warm.shape.state.warm, branch="necked", junction="neck",
+                          tol=1e-6, max_nodes=20000,
+                          ensemble=Ensemble("neck_V", neck_radius=float(np.exp(log_a)),
+                                            volume=volume))
+            solved[log_a] = shape
+            return from_shape("N", volume, shape).excess_area - excess_area
+
+        try:
+            root = brentq(mismatch, np.log(q0.neck_radius), np.log(q1.neck_radius), xtol=1e-10)
+        except (ConvergenceError, ValueError):
+            continue
+        found.append(solved[root] if root in solved else solved[min(
+            solved, key=lambda x: abs(x - root))])
+    if not found:
+        span = [q.excess_area for q in family]
+        where = f"; the necked family spans Δ in [{min(span):.5g}, {max(span):.5g}]" if span else ""
+        raise ConvergenceError(f"no necked shape at V = {volume:g}, Δ = {excess_area:g}{where}")
+    if neck_guess is None:
+        return min(found, key=lambda s: s.energy)
+    return min(found, key=lambda s: abs(np.log(s.neck_radius_c0 / neck_guess)))

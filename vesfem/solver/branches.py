@@ -1,0 +1,111 @@
+"""Named branches: initial guesses and the route to a requested state point.
+
+Guesses (all scaled to R_A = 1):
+
+* ``sphere``: exact (v = 1 only).
+* ``prolate`` / ``oblate``: spheroids of the requested reduced volume; near
+  v = 1 the l = 2 ellipse of (3.39) is a spheroid to first order in Δ^½.
+* ``pear``: two spheres joined by a fat neck (up/down asymmetric), solved
+  on the full contour with the junction at the neck; it converges directly
+  at (v, c0) = (0.85, 3) and other states are reached by continuation in c0,
+  then v.
+* ``stomatocyte``: an outer sphere with an inner sphere joined by a narrow
+  neck, built from its curvature profile, on the full contour.
+
+Where the guess is too far from the shape (low v, large c0) the branch is
+reached by continuation from a state where the guess converges.
+"""
+from __future__ import annotations
+
+from dataclasses import replace
+
+from vesfem.core.errors import ParameterError
+from vesfem.core.model import Model
+from vesfem.core.shape import Shape
+from vesfem.core.state import Ensemble, Guess
+from vesfem.solver.collocation import solve
+from vesfem.solver.continuation import follow
+from vesfem.solver.guesses import (budded_contour, guess_from_contour, sphere_guess,
+                                   spheroid_with_volume, stomatocyte_contour)
+from vesfem.solver.mesh_adaptation import adapted
+
+BRANCHES = ("prolate", "oblate", "pear", "stomatocyte", "sphere")
+SYMMETRIC = {"prolate": True, "oblate": True, "sphere": True, "pear": False, "stomatocyte": False}
+# Reduced volume from which each guess is known to converge for moderate c0;
+# lower v are reached by continuation in v.
+DIRECT_V = {"prolate": 0.7, "oblate": 0.7, "stomatocyte": 0.5, "sphere": 1.0}
+PEAR_START = (0.85, 3.0)   # (v, c0) where the budded guess converges to a pear
+
+
+def initial_guess(branch: str, v: float, c0: float) -> Guess:
+    q = -2.0 * c0
+    if branch == "sphere":
+        return sphere_guess(c0)
+    if branch in ("prolate", "oblate"):
+        c = spheroid_with_volume(v, prolate=branch == "prolate")
+        return guess_from_contour(c, symmetric=True, q=q, n=40)
+    if branch == "pear":
+        c, waist = budded_contour(v)
+        return adapted(guess_from_contour(c, symmetric=False, q=q, junction_s=waist, n=2000), 40)
+    if branch == "stomatocyte":
+        return guess_from_contour(stomatocyte_contour(v), symmetric=False, q=q, n=120)
+    raise ParameterError(f"branch must be one of {', '.join(BRANCHES)}, got {branch!r}")
+
+
+def solve_shape(model: Model, branch: str, **solve_kwargs) -> Shape:
+    """Solve ``branch`` at the model's state point, by continuation if needed.
+
+    SC shapes start from the branch's guess (continued in v when v is below
+    the guess's range).  ΔA and ADE shapes start from the SC shape at the same
+    v, which is an exact ΔA shape at its own m (q = 0) and an exact ADE shape
+    at m0 = m, and are then continued in m (ΔA) or m0 (ADE).
+    Raises ParameterError for an unknown branch or an impossible request and
+    ConvergenceError when no converged shape is found.
+    """
+    if branch not in BRANCHES:
+        raise ParameterError(f"branch must be one of {', '.join(BRANCHES)}, got {branch!r}")
+    if branch == "sphere":
+        if model.v != 1.0:
+            raise ParameterError(f"the sphere branch needs v = 1, got v = {model.v}")
+        return _sphere_shape(model)
+    if model.v == 1.0:
+        raise ParameterError(f"v = 1 is the sphere; the {branch} branch needs v < 1")
+    sc = Model("sc", v=model.v, c0=model.c0)
+    shape = _solve_sc(sc, branch, solve_kwargs)
+    if model.name == "sc":
+        return shape
+    parameter = "m" if model.name == "da" else "m0"
+    start = replace(model, **{parameter: shape.m})
+    warm = shape.state.warm
+    shape = solve(start, warm, branch=branch, junction=shape.state.junction, **solve_kwargs)
+    return _continue(shape, start, parameter, getattr(model, parameter), solve_kwargs)
+
+
+def _solve_sc(model: Model, branch: str, solve_kwargs) -> Shape:
+    if branch == "pear":
+        start = Model("sc", v=PEAR_START[0], c0=PEAR_START[1])
+        shape = solve(start, initial_guess("pear", *PEAR_START), branch="pear", junction="neck",
+                      **solve_kwargs)
+        shape = _continue(shape, start, "c0", model.c0, solve_kwargs)
+        return _continue(shape, replace(start, c0=model.c0), "v", model.v, solve_kwargs)
+    direct = DIRECT_V[branch]
+    v0 = min(model.v, direct) if branch == "stomatocyte" else max(model.v, direct)
+    start = replace(model, v=v0)
+    shape = solve(start, initial_guess(branch, v0, model.c0), branch=branch, **solve_kwargs)
+    return _continue(shape, start, "v", model.v, solve_kwargs)
+
+
+def _continue(shape: Shape, model: Model, parameter: str, target: float, solve_kwargs) -> Shape:
+    if getattr(model, parameter) == target:
+        return shape
+    return list(follow(shape, model, parameter, [target], on_failure="raise",
+                       solve_kwargs=solve_kwargs))[-1]
+
+
+def _sphere_shape(model: Model) -> Shape:
+    """The sphere is degenerate in the (A, V) ensemble: any (σ, p) on its line
+    (3.28) is a solution.  It is solved in the (σ, p) ensemble at σ̂ = 2c0 + 1,
+    above all bifurcation lines (3.38), where the solution is isolated."""
+    g = sphere_guess(model.c0)
+    return solve(model, g, branch="sphere",
+                 ensemble=Ensemble("sigma_p", sigma_hat=g.sigma_hat, p=g.p))

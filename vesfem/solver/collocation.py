@@ -1,0 +1,291 @@
+"""Collocation solves of the shape equations with ``scipy.integrate.solve_bvp``.
+
+The contour is split at a junction into two segments, each integrated from its
+own pole on t ∈ [0, 1] (the thesis's two-sided shooting of Appendix B, here as
+one boundary-value problem).  The south segment is written in the frame
+reflected through the equatorial plane, where it obeys the same equations:
+ψ̃ = π − ψ, ũ = u, γ̃ = −γ, r̃ = r.  At the junction r, ψ, u and γ match.
+Up/down-symmetric shapes use one segment from the pole to the equator
+(ψ = π/2, γ = 0 there).  Starting each segment at its own pole avoids the
+round-off that spoils a single pole-to-pole segment near the far pole.
+
+Boundary conditions per segment at its pole: ψ = r = z = A = V = M = G = 0 and,
+on the north segment, γ = 0 (H = 0, (3.15)); γ̃ = 0 at the south pole then
+follows from the conservation of H and is reported as a diagnostic.
+
+Ensembles: (A, V) fixes A = 4π, V = 4πv/3 with σ, p unknown; (σ, p) fixes the
+multipliers and leaves A, V free (the sheets Φ_n(σ, p), (3.16)).
+"""
+from __future__ import annotations
+
+import numpy as np
+from scipy.integrate import solve_bvp
+
+from vesfem.core.contour import Contour, self_intersects
+from vesfem.core.errors import ConvergenceError
+from vesfem.core.model import Model
+from vesfem.core.shape import Shape
+from vesfem.core.state import (
+    AREA,
+    BENDING,
+    DIFF,
+    GAMMA,
+    MEANCURV,
+    NSTATE,
+    PSI,
+    VOLUME,
+    CompanionSpheres,
+    Ensemble,
+    Guess,
+    J,
+    R,
+    SolverState,
+    Z,
+)
+from vesfem.core.units import FOUR_PI, Units
+from vesfem.solver import equations as eq
+
+DEFAULT_TOL = 1e-7
+DEFAULT_MAX_NODES = 20000
+
+
+class _Problem:
+    """Packs unknown parameters and boundary conditions for one solve.
+
+    Only the states that enter boundary conditions are collocated: ψ, J, γ, r, D,
+    plus A and V in the (A, V) ensemble, V in the neck_V ensemble, M when q is free
+    and A for the ADE condition on q.  z, G (and A, V, M otherwise) are integrated
+    afterwards from the collocation interpolant.  Everything is in the model's units.
+    """
+
+    def __init__(self, model: Model, ensemble: Ensemble, symmetric: bool,
+                 junction: float | str):
+        self.model, self.ensemble, self.symmetric = model, ensemble, symmetric
+        self.junction = junction
+        self.av = ensemble.kind == "AV"
+        self.neck = ensemble.kind == "neck"
+        self.neck_v = ensemble.kind == "neck_V"
+        if self.av:
+            self.area_target = ensemble.area if ensemble.area is not None else model.area
+        if self.av or self.neck_v:
+            self.volume_target = ensemble.volume if ensemble.volume is not None else model.volume
+        self.q_free = model.q_fixed is None
+        self.q_fixed = model.q_fixed
+        self.nseg = 1 if symmetric else 2
+        needs_area = self.av or model.name == "ade"
+        self.rows = [PSI, J, GAMMA, R, DIFF] + ([AREA] if needs_area else []) + (
+            [VOLUME] if self.av or self.neck_v else []) + ([MEANCURV] if self.q_free else [])
+        self.nrow = len(self.rows)
+        self._at = {row: i for i, row in enumerate(self.rows)}
+
+    def active(self, y_full: np.ndarray) -> np.ndarray:
+        """The collocated rows of a full (NSTATE per segment) state array."""
+        return np.vstack([y_full[k * NSTATE + np.array(self.rows)] for k in range(self.nseg)])
+
+    def pack(self, g: Guess) -> np.ndarray:
+        p = list(g.lengths)
+        if self.av or self.neck_v:
+            p += [g.sigma_hat, g.p]
+        elif self.neck:
+            p += [g.sigma_hat]
+        if self.q_free:
+            p += [g.q]
+        return np.array(p, float)
+
+    def unpack(self, params):
+        lengths = params[: self.nseg]
+        i = self.nseg
+        if self.av or self.neck_v:
+            sigma_hat, p = params[i], params[i + 1]
+            i += 2
+        elif self.neck:
+            sigma_hat, p = params[i], self.ensemble.p
+            i += 1
+        else:
+            sigma_hat, p = self.ensemble.sigma_hat, self.ensemble.p
+        q = params[i] if self.q_free else self.q_fixed
+        return lengths, sigma_hat, p, q
+
+    def fun(self, x, y, params):
+        lengths, sigma_hat, p, q = self.unpack(params)
+        out = np.empty_like(y)
+        nr = self.nrow
+        for k in range(self.nseg):
+            psi, j, gamma, r, d = y[k * nr:k * nr + 5]
+            rates = eq.core_rates(x, psi, j, gamma, r, d, sigma_hat, p, q)
+            if nr > 5:
+                integral = dict(zip((Z, AREA, VOLUME, MEANCURV, BENDING),
+                                    eq.integral_rates(psi, j, r, d)))
+                rates += tuple(integral[row] for row in self.rows[5:])
+            out[k * nr:(k + 1) * nr] = rates
+            out[k * nr:(k + 1) * nr] *= lengths[k]
+        return out
+
+    def bc(self, ya, yb, params):
+        lengths, sigma_hat, p, q = self.unpack(params)
+        at, nr = self._at, self.nrow
+        n, nb = ya[:nr], yb[:nr]
+        integrals = [at[row] for row in (AREA, VOLUME, MEANCURV) if row in at]
+        res = [n[at[PSI]], n[at[R]], n[at[GAMMA]], n[at[DIFF]]] + [n[i] for i in integrals]
+        if self.symmetric:
+            res += [nb[at[PSI]] - np.pi / 2, nb[at[GAMMA]]]
+            total = 2.0 * nb
+        else:
+            s, sb = ya[nr:], yb[nr:]
+            res += [s[at[PSI]], s[at[R]], s[at[DIFF]]] + [s[i] for i in integrals]
+            res += [nb[at[R]] - sb[at[R]], nb[at[PSI]] + sb[at[PSI]] - np.pi,
+                    nb[at[J]] - sb[at[J]], nb[at[GAMMA]] + sb[at[GAMMA]]]
+            if self.junction == "neck":
+                res += [nb[at[PSI]] - np.pi / 2]
+            else:
+                res += [lengths[0] - self.junction * (lengths[0] + lengths[1])]
+            total = nb + sb
+        spheres = self.companion_spheres(sigma_hat, p, q)
+        if self.av:
+            res += [total[at[AREA]] + spheres["area"] - self.area_target,
+                    total[at[VOLUME]] + spheres["volume"] - self.volume_target]
+        elif self.neck_v:
+            res += [total[at[VOLUME]] + spheres["volume"] - self.volume_target]
+        if self.neck or self.neck_v:
+            res += [nb[at[R]] - self.ensemble.neck_radius]
+        if self.q_free:
+            area = total[at[AREA]] + spheres["area"] if AREA in at else None
+            res += [self.model.q_condition(q, total[at[MEANCURV]], area)]
+        return np.array(res)
+
+    def companion_spheres(self, sigma_hat, p, q) -> dict:
+        """Radius, total area and volume of the companion spheres (solver units)."""
+        n = self.ensemble.companions
+        if n == 0:
+            return {"count": 0, "radius": None, "area": 0.0, "volume": 0.0}
+        radius = self.ensemble.companion_radius(sigma_hat, p, q)
+        return {"count": n, "radius": radius, "area": n * 4.0 * np.pi * radius**2,
+                "volume": n * 4.0 * np.pi * radius**3 / 3.0}
+
+    def full_state(self, sol) -> np.ndarray:
+        """All rows per segment on ``sol.x``.
+
+        The running integrals that were not collocated are integrated with the
+        collocation's own Simpson rule, y_{i+1} − y_i = h/6 (f_i + 4 f_mid + f_{i+1})
+        at the collocation midpoint state, so they are exactly what collocating
+        them would have given.
+        """
+        x, y, h = sol.x, sol.y, np.diff(sol.x)
+        f = self.fun(x, y, sol.p)
+        ym = 0.5 * (y[:, 1:] + y[:, :-1]) - 0.125 * h * (f[:, 1:] - f[:, :-1])
+        lengths, _, _, _ = self.unpack(sol.p)
+        out = np.zeros((NSTATE * self.nseg, x.size))
+        for k in range(self.nseg):
+            seg, segm = y[k * self.nrow:(k + 1) * self.nrow], ym[k * self.nrow:(k + 1) * self.nrow]
+            full = out[k * NSTATE:(k + 1) * NSTATE]
+            for row in (PSI, J, GAMMA, R, DIFF):
+                full[row] = seg[self._at[row]]
+            core = (PSI, J, R, DIFF)
+            ends = eq.integral_rates(*(seg[self._at[row]] for row in core))
+            mids = eq.integral_rates(*(segm[self._at[row]] for row in core))
+            for row, fe, fm in zip((Z, AREA, VOLUME, MEANCURV, BENDING), ends, mids):
+                if row in self._at:
+                    full[row] = seg[self._at[row]]
+                    continue
+                step = lengths[k] * h / 6.0 * (fe[:-1] + 4.0 * fm + fe[1:])
+                full[row] = np.concatenate([[0.0], np.cumsum(step)])
+        return out
+
+
+def solve(model: Model, guess: Guess, *, branch: str = "", ensemble: Ensemble = Ensemble(),
+          junction: float | str = 0.5, tol: float = DEFAULT_TOL,
+          max_nodes: int = DEFAULT_MAX_NODES,
+          hamiltonian_tol: float | None = None) -> Shape:
+    """Solve the shape equations from ``guess``; raise ConvergenceError on failure.
+
+    The solve runs in the model's units (``model.units``): the guess, the ensemble's
+    targets and multipliers are in those units, and the returned Shape is in R_A = 1
+    units with ``shape.state`` recording the solve.  ``junction`` is where the two
+    segments meet on a full contour: a fraction of the total arclength, or ``"neck"``
+    for the point where ψ = π/2 that the guess places there (an equator or a neck).
+    """
+    prob = _Problem(model, ensemble, guess.symmetric, junction)
+    sol = solve_bvp(prob.fun, prob.bc, guess.x, prob.active(guess.y), p=prob.pack(guess),
+                    tol=tol, max_nodes=max_nodes)
+    if sol.status != 0:
+        raise ConvergenceError(f"solve_bvp did not converge ({branch or 'shape'}): {sol.message}")
+    lengths, sigma_hat, p, q = prob.unpack(sol.p)
+    y = prob.full_state(sol)
+    if np.any(lengths <= 0) or np.any(y[R] < -1e-12) or (
+            not guess.symmetric and np.any(y[NSTATE + R] < -1e-12)):
+        raise ConvergenceError("solve_bvp converged to a non-physical contour (r < 0)")
+    if ensemble.companions:
+        disc = sigma_hat**2 + p * q
+        radius = ensemble.companion_radius(sigma_hat, p, q)
+        if disc < 0 or not radius > 0:
+            raise ConvergenceError("the multipliers left the region where companion spheres "
+                                   "exist (3.30)")
+    warm = Guess(sol.x, y, tuple(lengths), sigma_hat, p, q)
+    shape = _to_shape(model, prob, sol, warm, branch)
+    _check_neck(shape)
+    htol = 10.0 * tol if hamiltonian_tol is None else hamiltonian_tol
+    if shape.hamiltonian_max > htol * max(1.0, abs(shape.sigma), abs(shape.pressure)):
+        raise ConvergenceError(
+            f"Hamiltonian check failed: max|H| = {shape.hamiltonian_max:.2e} > {htol:.1e}")
+    return shape
+
+
+def _check_neck(shape: Shape) -> None:
+    """Refuse shapes whose neck the mesh does not resolve or whose contour crosses itself."""
+    i = shape.neck_index
+    if i is None:
+        return
+    r, neck = shape.r, shape.r[i]
+    spacing = max(shape.s[i + 1] - shape.s[i], shape.s[i] - shape.s[i - 1])
+    if spacing > neck:
+        raise ConvergenceError(f"neck radius {neck:.2e} is below what the mesh resolves "
+                               f"(node spacing {spacing:.2e} there)")
+    # Only a narrow neck can bring the two bodies into contact (beyond a kissing line).
+    if neck < 0.2 * r.max() and self_intersects(shape.r, shape.z):
+        raise ConvergenceError("the contour intersects itself (an unphysical neck beyond "
+                               "the kissing boundary)")
+
+
+def _to_shape(model: Model, prob: _Problem, sol, warm: Guess, branch: str) -> Shape:
+    x, y = warm.x, warm.y
+    lengths, sigma_hat, p, q = warm.lengths, warm.sigma_hat, warm.p, warm.q
+    north = y[:NSTATE]
+    south = north if prob.symmetric else y[NSTATE:]
+    ham = max(np.max(np.abs(eq.hamiltonian(north, sigma_hat, p, q))),
+              np.max(np.abs(eq.hamiltonian(south, sigma_hat, p, q))))
+    ln, ls = lengths[0], lengths[-1]
+    total = north[:, -1] + south[:, -1]
+    area, volume = total[AREA], total[VOLUME]
+    mint, bending = total[MEANCURV], total[BENDING]
+    # Rescale to R_A = 1: R_A measures 1/scale in solver units (scale = 1 to solver
+    # precision for an (A, V) solve in R_A = 1 units).
+    scale = np.sqrt(FOUR_PI / area)
+    zc = north[Z, -1] + south[Z, -1]
+    s = np.concatenate([ln * x, ln + ls - ls * x[::-1][1:]]) * scale
+    r = np.concatenate([north[R], south[R, ::-1][1:]]) * scale
+    r[0] = r[-1] = 0.0   # the poles (the collocated values are round-off away from 0)
+    z = np.concatenate([north[Z], (zc - south[Z])[::-1][1:]]) * scale
+    psi = np.concatenate([north[PSI], (np.pi - south[PSI])[::-1][1:]])
+    cm = np.concatenate([eq.meridional_curvature(north),
+                         eq.meridional_curvature(south)[::-1][1:]]) / scale
+    cp = np.concatenate([eq.parallel_curvature(north),
+                         eq.parallel_curvature(south)[::-1][1:]]) / scale
+    v = volume * scale**3 / (FOUR_PI / 3)
+    exact_targets = (model.units is Units.R_A and prob.ensemble.kind == "AV"
+                     and prob.ensemble.area is None and prob.ensemble.volume is None)
+    reduced = model if exact_targets else model.in_r_a_units(1.0 / scale, min(float(v), 1.0))
+    mint_r = mint * scale
+    energy = reduced.energy(bending, mint_r, FOUR_PI)
+    sigma = reduced.sigma_from_hat(sigma_hat / scale**2)
+    companions = CompanionSpheres(**prob.companion_spheres(sigma_hat, p, q))
+    return Shape(
+        model=reduced, branch=branch, contour=Contour(s, r, z, psi, cm, cp),
+        sigma=float(sigma), pressure=float(p / scale**3), q=float(q / scale),
+        energy=float(energy), bending_energy=float(bending),
+        area=float(area * scale**2), volume=float(volume * scale**3),
+        mean_curvature_integral=float(mint_r),
+        nodes=int(x.size * prob.nseg), residual=float(np.max(sol.rms_residuals)),
+        hamiltonian_max=float(ham / scale), symmetric=prob.symmetric,
+        state=SolverState(warm=warm, units=model.units, scale=float(scale),
+                          junction=prob.junction, ensemble=prob.ensemble, companions=companions),
+    )

@@ -1,0 +1,115 @@
+"""Branch following: natural-parameter continuation with a secant predictor.
+
+A branch is followed in one model parameter (v, c0, m, m0, …) from a solved
+shape.  Each step is warm-started from the secant extrapolation of the last
+two shapes; a failed step is retried with half the step, down to ``min_step``.
+"""
+from __future__ import annotations
+
+from dataclasses import replace
+from typing import Callable, Iterable, Iterator
+
+import numpy as np
+from scipy.interpolate import interp1d
+
+from vesfem.core.errors import ConvergenceError
+from vesfem.core.model import Model
+from vesfem.core.shape import Shape
+from vesfem.core.state import Guess
+from vesfem.solver.collocation import solve
+from vesfem.solver.mesh_adaptation import adapted
+
+
+def _on_mesh(g: Guess, x: np.ndarray) -> np.ndarray:
+    return interp1d(g.x, g.y, kind="cubic", assume_sorted=True)(x)
+
+
+def secant_guess(prev: Guess, last: Guess, ratio: float) -> Guess:
+    """Extrapolate ``last + ratio (last − prev)`` on the mesh of ``last``."""
+    y = last.y + ratio * (last.y - _on_mesh(prev, last.x))
+    lerp = lambda a, b: b + ratio * (b - a)  # noqa: E731
+    return Guess(last.x, y, tuple(lerp(a, b) for a, b in zip(prev.lengths, last.lengths)),
+                 lerp(prev.sigma_hat, last.sigma_hat), lerp(prev.p, last.p),
+                 lerp(prev.q, last.q))
+
+
+def follow(start: Shape, model: Model, parameter: str, values: Iterable[float], *,
+           min_step: float = 1e-4, max_halvings: int = 6, on_failure: str = "stop",
+           solve_kwargs: dict | None = None) -> Iterator[Shape]:
+    """Yield shapes along ``values`` of the model ``parameter`` starting from ``start``.
+
+    Intermediate steps are inserted automatically when a step fails to
+    converge; after ``max_halvings`` failures in a row, or below ``min_step``,
+    iteration stops (``on_failure="stop"``) or raises ConvergenceError
+    (``"raise"``): the end of a branch (a fold) is found quickly.  Shapes already yielded are kept
+    by the caller, so an interrupted sweep loses nothing computed.
+    """
+    # A failing step should fail fast: cap the mesh at a few times the start's.
+    kw = dict(branch=start.branch, junction=start.state.junction,
+              max_nodes=max(5000, 4 * start.nodes))
+    kw.update(solve_kwargs or {})
+    return follow_path(start, lambda value, guess: solve(replace(model, **{parameter: value}),
+                                                         guess, **kw),
+                       getattr(model, parameter), values, min_step=min_step,
+                       max_halvings=max_halvings, on_failure=on_failure, name=parameter)
+
+
+def follow_path(start: Shape, solve_at: Callable[[float, Guess], Shape], start_value: float,
+                values: Iterable[float], *, min_step: float = 1e-4, max_halvings: int = 6,
+                on_failure: str = "stop", name: str = "the parameter") -> Iterator[Shape]:
+    """:func:`follow` for any one-parameter family: ``solve_at(value, guess)`` solves it.
+
+    This is how branches are followed in quantities that are not model
+    parameters, such as the excess area Δ at fixed volume in C0 = 1 units.
+    """
+    history = [(start_value, start.state.warm)]
+    current = start_value
+    start_nodes = start.state.warm.x.size
+    for target in values:
+        step = target - current
+        failures = 0
+        while abs(target - current) > 1e-15:
+            nxt = current + step if abs(step) < abs(target - current) else target
+            shape = _try_step(history, solve_at, nxt, start_nodes)
+            if shape is None:
+                step /= 2.0
+                failures += 1
+                if abs(step) < min_step or failures > max_halvings:
+                    if on_failure == "raise":
+                        raise ConvergenceError(
+                            f"continuation in {name} stalled at {current:.6g} "
+                            f"(step below {min_step:g})")
+                    return
+                continue
+            history = history[-1:] + [(nxt, shape.state.warm)]
+            current, failures = nxt, 0
+            if nxt == target:
+                yield shape
+            step = min(abs(step) * 1.5, abs(target - current) or abs(step)) * np.sign(step)
+
+
+def _try_step(history, solve_at, value, start_nodes: int) -> Shape | None:
+    (v_last, g_last) = history[-1]
+    if len(history) > 1:
+        v_prev, g_prev = history[-2]
+        guess = secant_guess(g_prev, g_last, (value - v_last) / (v_last - v_prev))
+    else:
+        guess = g_last
+    # solve_bvp only ever adds nodes: re-mesh once warm starts have piled them up.
+    if guess.x.size > 2 * start_nodes:
+        guess = adapted(guess, nodes_per_radian=40.0)
+    try:
+        return solve_at(value, guess)
+    except (ConvergenceError, ValueError, FloatingPointError):
+        return None
+
+
+def branch(start: Shape, model: Model, parameter: str, values: Iterable[float],
+           progress: Callable[[Shape], None] | None = None, **kw) -> list[Shape]:
+    """Collect :func:`follow` into a list, calling ``progress`` after each shape."""
+    out = []
+    for shape in follow(start, model, parameter, values, **kw):
+        out.append(shape)
+        if progress is not None:
+            progress(shape)
+    return out
