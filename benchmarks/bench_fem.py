@@ -3,8 +3,8 @@
 Run:  python benchmarks/bench_fem.py [--necked]
 
 For each shape: the collocation solve (``solve_shape``, what ``vesfem solve``
-does), the FEM cross-check (``fem.fem_report``, ``--check-fem``) and the
-stability solve (``fem.stability_report``, ``--stability``) of the same shape,
+does), the FEM cross-check (``cross_check.fem_report``, ``--check-fem``) and the
+stability solve (``cross_check.stability_report``, ``--stability``) of the same shape,
 best of ``REPEAT`` runs each, and the ratios to the collocation time, measured
 in this one run.  Then C^pear of the SC prolate branch at v = 0.9 by both
 methods of ``vesfem.fem.stability``.  ``--necked`` adds a necked shape with
@@ -21,13 +21,13 @@ import numpy as np
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
 
 from vesfem.core.model import Model  # noqa: E402
+from vesfem.fem.cross_check import fem_report, stability_report  # noqa: E402
 from vesfem.fem.stability import (  # noqa: E402
     locate_bifurcation_by_continuation,
     locate_instability,
     pear_seed,
     prolate_branch,
 )
-from vesfem.fem.weak_form import fem_report, stability_report  # noqa: E402
 from vesfem.solver.branches import solve_shape  # noqa: E402
 
 REPEAT = 3

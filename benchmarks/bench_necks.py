@@ -13,7 +13,7 @@ from vesfem.core.model import SC_C0_UNITS
 from vesfem.core.state import Ensemble, Guess
 from vesfem.solver.collocation import solve
 from vesfem.solver.necks import kissing_family, prepared
-from vesfem.theory.analytic import sphere_radii
+from vesfem.theory.spheres import sphere_radii
 
 P = 0.3
 NECKS = [1e-2, 1e-3, 1e-4, 1e-5]

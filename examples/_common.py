@@ -23,8 +23,10 @@ def parse_args(doc: str, argv=None) -> argparse.Namespace:
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--quick", action="store_true",
                     help="small resolution (seconds; used by tests/test_examples.py)")
-    ap.add_argument("--out", type=Path, default=FIGURES, help=f"figure directory (default {FIGURES})")
-    ap.add_argument("--meshes", type=Path, default=MESHES, help=f"mesh directory (default {MESHES})")
+    ap.add_argument("--out", type=Path, default=FIGURES,
+                    help=f"figure directory (default {FIGURES})")
+    ap.add_argument("--meshes", type=Path, default=MESHES,
+                    help=f"mesh directory (default {MESHES})")
     args = ap.parse_args(argv)
     # floating-point warnings of failed continuation steps (retried with smaller
     # steps) are noise here: the result is a converged shape or an exception

@@ -111,7 +111,8 @@ def main(argv=None):
         radii, sweep, n_pert = np.linspace(R_V_MIN, 10.0, 60), QUICK_SWEEP, 8
     else:
         radii, sweep, n_pert = np.linspace(R_V_MIN, 10.0, 300), FULL_SWEEP, 24
-    d = phase_diagram(radii, 0.7, volumes_numeric=volumes(args.meshes, args.quick), sweep_options=sweep,
+    d = phase_diagram(radii, 0.7, volumes_numeric=volumes(args.meshes, args.quick),
+                      sweep_options=sweep,
                       n_perturbative=n_pert, checkpoint_dir=args.meshes / "phase_diagram",
                       progress=None if args.quick else print)
     report(d)
@@ -131,8 +132,9 @@ def main(argv=None):
         else:
             ax.annotate(text, (x, r), xytext=at, fontsize=9, zorder=3,
                         arrowprops={"arrowstyle": "->", "lw": 0.7})
-    ax.text(0.69, 7.7, "further vesiculations (S+5s, ...) fall\nin this Δ range at large R_V; as in\n"
-            "Fig. 3.11 only the first four are drawn", fontsize=7, ha="right", va="top", color="0.3")
+    ax.text(0.69, 7.7, "further vesiculations (S+5s, ...) fall\nin this Δ range at large R_V; "
+            "as in\nFig. 3.11 only the first four are drawn", fontsize=7, ha="right", va="top",
+            color="0.3")
     for p in d.points:
         filled = p.kind == "analytic"
         ax.plot(p.delta, p.radius_v, "o", ms=5, color="k", mfc="k" if filled else "white", zorder=4,
@@ -165,7 +167,8 @@ def main(argv=None):
     ax.set_ylim(R_V_MIN, 10.15)
     ax.set_xlabel("Δ   (A = 4πR_V²(1 + Δ))")
     ax.set_ylabel("R_V   (V = 4πR_V³/3, C0 = 1 units)")
-    ax.set_title("Fig. 3.11: SC phase diagram at large volume (quasi-analytic boundaries, Sec. 3.5)",
+    ax.set_title("Fig. 3.11: SC phase diagram at large volume "
+                 "(quasi-analytic boundaries, Sec. 3.5)",
                  fontsize=10)
     ax.legend(fontsize=7, loc="upper right", framealpha=0.9)
     ax.grid(alpha=0.2)

@@ -1,6 +1,6 @@
 """Thesis Fig. 3.3: the (σ, p) diagram of spheres (SC model, C0 = 1 units).
 
-Drawn from the analytic results of Section 3.3 (vesfem.theory.analytic):
+Drawn from the analytic results of Section 3.3 (vesfem.theory.spheres, .perturbation):
 
 * the parabola p = (1 + 2σ)²/8 (3.30), above which no sphere is stationary
   (below it the two radii R± of (3.29));
@@ -25,9 +25,9 @@ from _common import parse_args, progress, save_figure
 from matplotlib.figure import Figure
 
 from vesfem.core.model import Model
-from vesfem.core.units import from_chapter3
+from vesfem.core.units import from_chapter3, radius_of_volume
 from vesfem.solver.branches import solve_shape
-from vesfem.theory import analytic
+from vesfem.theory.perturbation import bifurcation_line, ellipse_multipliers
 
 VOLUME = 272.0
 
@@ -48,16 +48,17 @@ def draw(ax, n, pts, sigma_range, p_range, inset=False):
     ax.plot(s, (1 + 2 * s) ** 2 / 8, "k-", lw=1.4, label=None if inset else "p = (1+2σ)²/8 (3.30)")
     r0 = np.geomspace(0.3, 1e4, 40 * n)
     for l, style in ((2, "C0-"), (3, "C3-")):
-        sl, pl = analytic.bifurcation_line(l, r0)
+        sl, pl = bifurcation_line(l, r0)
         ax.plot(sl, pl, style, lw=1.3, label=None if inset else f"l = {l} (3.38)")
     ax.plot([0.5, 0.5], [p_range[0] - 10, 0.5], "C2--", lw=1.0,
             label=None if inset else "σ = 1/2, p < 1/2 (kissing, unequal spheres)")
     ax.plot(s, s, "C1-.", lw=1.0, label=None if inset else "σ = p (Helfrich spheres)")
-    s2, p2 = analytic.bifurcation_line(2, analytic.volume_radius(VOLUME))
+    s2, p2 = bifurcation_line(2, radius_of_volume(VOLUME))
     ax.plot([s2], [p2], "ks", ms=4, mfc="white",
-            label=None if inset else f"l = 2 point of the sphere R0 = {analytic.volume_radius(VOLUME):.2f}")
+            label=None if inset
+            else f"l = 2 point of the sphere R0 = {radius_of_volume(VOLUME):.2f}")
     d = np.linspace(0.0, pts[-1, 0], n)
-    e = np.array([analytic.ellipse_multipliers(analytic.volume_radius(VOLUME), x) for x in d])
+    e = np.array([ellipse_multipliers(radius_of_volume(VOLUME), x) for x in d])
     ax.plot(e[:, 0], e[:, 1], ":", color="C4", lw=1.2,
             label=None if inset else "ellipse, V = 272, perturbative (D.38)")
     ax.plot(pts[:, 1], pts[:, 2], "o", color="C4", ms=3.5,
@@ -70,7 +71,8 @@ def draw(ax, n, pts, sigma_range, p_range, inset=False):
 def main(argv=None):
     args = parse_args(__doc__, argv)
     n = 200 if args.quick else 2000
-    deltas = [0.002, 0.01, 0.04] if args.quick else [0.001, 0.0025, 0.005, 0.01, 0.02, 0.03, 0.045, 0.06]
+    deltas = ([0.002, 0.01, 0.04] if args.quick
+              else [0.001, 0.0025, 0.005, 0.01, 0.02, 0.03, 0.045, 0.06])
     pts = prolate_multipliers(deltas)
 
     fig = Figure(figsize=(7.0, 6.0), dpi=110 if args.quick else 160)
@@ -88,7 +90,7 @@ def main(argv=None):
     ax.indicate_inset_zoom(ins, edgecolor="0.4")
     save_figure(fig, args.out / "fig_3_3_sigma_p.png", tight=False)
     # the check stated in the caption, printed for the record
-    s2 = np.array([analytic.bifurcation_line(2, analytic.volume_radius(VOLUME))[0]])
+    s2 = np.array([bifurcation_line(2, radius_of_volume(VOLUME))[0]])
     print(f"prolate σ at V = 272 for Δ = {deltas[0]} … {deltas[-1]}: "
           f"{pts[0, 1]:.5f} … {pts[-1, 1]:.5f} (l = 2 point σ2 = {s2[0]:.5f})")
 

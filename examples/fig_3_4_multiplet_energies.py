@@ -6,7 +6,7 @@ small spheres R2 with common (σ, p) (3.27), R1³ + nR2³ = R_V³,
 R1² + nR2² = R_V²(1 + Δ), E = 2π(2 − R1)² + n·2π(2 − R2)² (3.25, 3.32); the
 curve ends where all radii are equal, Δ = (n+1)^(1/3) − 1 (open circle).  Marked on
 each curve: the kissing points σ = 1/2 (unequal spheres, (3.24)) and σ = p (a Helfrich
-sphere, R = 2) (vesfem.theory.analytic.multiplet_special_points).  The sphere S,
+sphere, R = 2) (vesfem.theory.multiplets.multiplet_special_points).  The sphere S,
 E = 2π(2 − R_V)², sits at Δ = 0 (black square).
 
 As the caption says: for the small volume the curves of successive n do not
@@ -21,7 +21,9 @@ import numpy as np
 from _common import parse_args, save_figure
 from matplotlib.figure import Figure
 
-from vesfem.theory import analytic
+from vesfem.core.units import radius_of_volume
+from vesfem.theory.multiplets import multiplet_energy_curve, multiplet_special_points
+from vesfem.theory.spheres import sphere_energy
 
 VOLUMES = (272.0, 2723.0)
 N_MAX = 6
@@ -44,19 +46,21 @@ def main(argv=None):
     fig = Figure(figsize=(11.0, 4.6), dpi=100 if args.quick else 150)
     for panel, volume in enumerate(VOLUMES):
         ax = fig.add_subplot(1, 2, panel + 1)
-        r_v = analytic.volume_radius(volume)
+        r_v = radius_of_volume(volume)
         curves = {}
         for n in range(1, N_MAX + 1):
-            c = analytic.multiplet_energy_curve(volume, n=n, num=num)
+            c = multiplet_energy_curve(volume, n=n, num=num)
             curves[n] = c
-            (line,) = ax.plot(c["excess_area"], c["energy"], "-", lw=1.4, label=f"S+{n}s" if n > 1 else "S+s")
-            ax.plot(c["excess_area"][-1:], c["energy"][-1:], "o", color=line.get_color(), mfc="white", ms=5)
-            sp = analytic.multiplet_special_points(volume, n=n, num_scan=400 if args.quick else 4001)
+            (line,) = ax.plot(c["excess_area"], c["energy"], "-", lw=1.4,
+                              label=f"S+{n}s" if n > 1 else "S+s")
+            ax.plot(c["excess_area"][-1:], c["energy"][-1:], "o", color=line.get_color(),
+                    mfc="white", ms=5)
+            sp = multiplet_special_points(volume, n=n, num_scan=400 if args.quick else 4001)
             for m in sp["sigma_half"]:
                 ax.plot([m.excess_area], [m.energy], "v", color="k", ms=5)
             for m in sp["sigma_eq_p"]:
                 ax.plot([m.excess_area], [m.energy], "D", color="k", ms=4, mfc="white")
-        e0 = analytic.sphere_energy(r_v)
+        e0 = sphere_energy(r_v)
         ax.plot([0.0], [e0], "ks", ms=5)
         ax.plot([], [], "kv", ms=5, label="σ = 1/2")
         ax.plot([], [], "kD", ms=4, mfc="white", label="σ = p")
@@ -71,9 +75,11 @@ def main(argv=None):
         ax.grid(alpha=0.25)
         ax.legend(fontsize=7.5, ncol=2, loc="upper right")
         found = {(n, n + 1): crossings(curves, n, n + 1) for n in range(1, N_MAX)}
-        text = ", ".join(f"S+{a}s×S+{b}s at Δ = {x[0]:.4f}" for (a, b), x in found.items() if len(x))
+        text = ", ".join(f"S+{a}s×S+{b}s at Δ = {x[0]:.4f}"
+                         for (a, b), x in found.items() if len(x))
         print(f"V = {volume:g}: successive curves cross: {text or 'none'}")
-    fig.suptitle("Fig. 3.4: sphere-multiplet energies E(Δ) at fixed volume (SC, C0 = 1 units)",
+    fig.suptitle("Fig. 3.4: sphere-multiplet energies E(Δ) at fixed volume "
+                 "(SC, C0 = 1 units)",
                  fontsize=11)
     save_figure(fig, args.out / "fig_3_4_multiplet_energies.png")
 

@@ -35,7 +35,7 @@ from scipy.interpolate import PchipInterpolator
 from scipy.optimize import brentq
 
 from vesfem.phases import sequence as phase
-from vesfem.theory import analytic
+from vesfem.theory.multiplets import max_multiplet_excess_area, multiplet
 
 VOLUME = 272.0
 DELTA_MAX = 0.35
@@ -66,7 +66,8 @@ def sweep(args) -> dict:
     t0 = time.perf_counter()
 
     def progress(label, points):
-        print(f"  candidate {label:5s} {len(points):3d} points  ({time.perf_counter() - t0:5.1f} s)",
+        print(f"  candidate {label:5s} {len(points):3d} points  "
+              f"({time.perf_counter() - t0:5.1f} s)",
               file=sys.stderr, flush=True)
 
     res = phase.fixed_volume_sequence(VOLUME, DELTA_MAX, checkpoint=path, progress=progress, **kw)
@@ -86,7 +87,7 @@ def print_table(res) -> None:
     print(f"transitions at V = {VOLUME:g} (R_V = {res['radius_v']:.4f}), C0 = 1 units:")
     print(f"  {'pt':>4s} {'Δ':>9s}  {'from':>5s} -> {'to':5s} {'order':>5s} {'E':>9s} "
           f"{'σ before':>9s} {'σ after':>9s} {'neck a':>8s}  thesis Δ")
-    for name, t in zip(point_labels(trs), trs):
+    for name, t in zip(point_labels(trs), trs, strict=True):
         neck = t.neck_after if t.neck_after is not None else t.neck_before
         thesis = THESIS_DELTA.get((t.before, t.after))
         print(f"  {name:>4s} {t.delta:9.5f}  {t.before:>5s} -> {t.after:5s} {t.order:5d} "
@@ -97,7 +98,7 @@ def print_table(res) -> None:
           f"R1, R2 = {THESIS_VESICLE_RADII} at the vesiculation point 2)")
     split = [t for t in trs if (t.before, t.after) == ("N", "S+s")]
     if split:
-        m = analytic.multiplet(VOLUME, split[0].delta, 1)
+        m = multiplet(VOLUME, split[0].delta, 1)
         print(f"  computed S+s radii at point 2: R1 = {m.R1:.3f}, R2 = {m.R2:.3f}")
 
 
@@ -106,7 +107,7 @@ def print_table(res) -> None:
 class Branch:
     """E, σ, p of one candidate phase as functions of Δ on its sampled range.
 
-    Multiplets are evaluated exactly (vesfem.theory.analytic); an Euler branch is
+    Multiplets are evaluated exactly (vesfem.theory.multiplets); an Euler branch is
     interpolated (PCHIP) through its samples, its energy as the difference to
     the multiplet it closes onto (vesfem.phases.sequence.energy_references), as
     vesfem.phases.sequence.lowest_sequence does, so small differences keep their sign.
@@ -132,7 +133,7 @@ class Branch:
         x = np.clip(np.asarray(delta, dtype=float), self.lo, self.hi)
         if self.n is not None:
             out = np.array([[m.energy, m.sigma, m.p] for m in
-                            (analytic.multiplet(VOLUME, float(v), self.n) for v in np.ravel(x))])
+                            (multiplet(VOLUME, float(v), self.n) for v in np.ravel(x))])
             return out.reshape(np.shape(x) + (3,))
         if self.lo == self.hi:
             q = self.points[0]
@@ -179,11 +180,11 @@ def side_values(br: dict[str, Branch], t) -> tuple[np.ndarray, np.ndarray]:
 
 def multiplet_energy(n):
     """E(Δ) of S+ns (analytic; NaN where it does not exist), a reference curve."""
-    top = analytic.max_multiplet_excess_area(n)
+    top = max_multiplet_excess_area(n)
 
     def energy(delta):
         delta = np.atleast_1d(np.asarray(delta, dtype=float))
-        return np.array([analytic.multiplet(VOLUME, d, n).energy if 0 < d <= top else np.nan
+        return np.array([multiplet(VOLUME, d, n).energy if 0 < d <= top else np.nan
                          for d in delta])
     return energy
 
@@ -213,7 +214,7 @@ def draw_curves(ax, br, ivals, transitions, labels, num, ref=None, lo=0.0, hi=DE
         ax.plot(d, br[ph](d)[:, 0] - ref(d), "-", color="k", lw=3.2, alpha=0.8, zorder=2,
                 solid_capstyle="butt", label="lowest energy" if (legend and first) else None)
         first = False
-    for name, t in zip(labels, transitions):
+    for t in transitions:
         if not lo <= t.delta <= hi:
             continue
         y = t.energy - float(np.ravel(ref(np.array([t.delta])))[0])
@@ -249,7 +250,7 @@ def main(argv=None):
     gs = fig.add_gridspec(2, 2, height_ratios=[1.5, 1.0])
     ax = fig.add_subplot(gs[0, :])
     draw_curves(ax, br, ivals, trs, labels, num, legend=True)
-    for name, t in zip(labels, trs):
+    for name, t in zip(labels, trs, strict=True):
         ax.annotate(name, (t.delta, t.energy), xytext=(-4, 8), textcoords="offset points",
                     ha="right", fontsize=10, fontweight="bold")
     ax.set_xlim(-0.005, DELTA_MAX)
@@ -274,7 +275,7 @@ def main(argv=None):
     ins = ax.inset_axes([0.045, 0.05, 0.28, 0.36])
     lo, hi = 0.06, 0.09
     draw_curves(ins, br, ivals, trs, labels, num, lo=lo, hi=hi)
-    for name, t in zip(labels, trs):
+    for name, t in zip(labels, trs, strict=True):
         if lo <= t.delta <= hi:
             ins.annotate(name, (t.delta, t.energy), xytext=(5, 4), textcoords="offset points",
                          fontsize=9, fontweight="bold")
@@ -286,13 +287,13 @@ def main(argv=None):
     ax.indicate_inset_zoom(ins, edgecolor="0.5")
 
     # bottom: E − E(S+s) and E − E(S+2s), symlog
-    d_equal = analytic.max_multiplet_excess_area(1)
+    d_equal = max_multiplet_excess_area(1)
     for col, (lo, hi, ref_name) in enumerate(((0.05, 0.10, "S+s"),
                                               (d_equal - 0.005, DELTA_MAX, "S+2s"))):
         bx = fig.add_subplot(gs[1, col])
         ref = multiplet_energy(MULTIPLETS[ref_name])
         draw_curves(bx, br, ivals, trs, labels, num, ref=ref, lo=lo, hi=hi)
-        for name, t in zip(labels, trs):
+        for name, t in zip(labels, trs, strict=True):
             if lo <= t.delta <= hi:
                 y = t.energy - ref(t.delta)[0]
                 bx.annotate(name, (t.delta, y), xytext=(5, 5), textcoords="offset points",

@@ -26,7 +26,7 @@ from fig_3_7_energy_v272 import COLOURS, MULTIPLETS, VOLUME, intervals, print_ta
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle, Polygon
 
-from vesfem.theory import analytic
+from vesfem.theory.multiplets import multiplet
 
 GAP = 0.8        # between components of one state (1/C0)
 SPACING = 3.0    # between states in a row
@@ -37,7 +37,7 @@ def representative(res, ph, lo, hi):
     """(Δ, outline or None, radii, point or None) of phase ``ph`` in the middle of [lo, hi]."""
     mid = 0.5 * (lo + hi)
     if ph in MULTIPLETS:
-        m = analytic.multiplet(VOLUME, mid, MULTIPLETS[ph])
+        m = multiplet(VOLUME, mid, MULTIPLETS[ph])
         return mid, None, (m.R1,) + (m.R2,) * m.n, None
     pts = [q for q in res["candidates"][ph]
            if (q.outline is not None or ph == "S") and lo - 1e-12 <= q.excess_area <= hi + 1e-12]
@@ -111,7 +111,7 @@ def main(argv=None):
                     ax.add_patch(Circle((a[0] + x, a[1]), b, fill=False, ec=colour, lw=1.6))
             q = s["point"]
             energy = q.energy if q is not None else (
-                analytic.multiplet(VOLUME, s["delta"], MULTIPLETS[ph]).energy)
+                multiplet(VOLUME, s["delta"], MULTIPLETS[ph]).energy)
             extra = ""
             if q is not None and q.neck_radius is not None and ph not in ("E", "E+s"):
                 extra = f", neck a = {q.neck_radius:.3f}"

@@ -7,7 +7,7 @@ from 0 to 0.35 (thick, coloured by phase; dots: computed samples, the multiplets
 S+s, S+2s analytic), with the thin lines of the (σ, p) plane (Sec. 3.3):
 
 * the sphere-existence parabola p = (1 + 2σ)²/8 (3.30), no spheres above it;
-* the l = 2 threshold (σ_2(R0), p_2(R0)) of (3.38) (``vesfem.theory.analytic.bifurcation_line``),
+* the l = 2 threshold (σ_2(R0), p_2(R0)) of (3.38) (``vesfem.theory.bifurcation_line``),
   with the point of the sphere R0 = R_V where (S) turns into (E);
 * σ = 1/2 (p < 1/2), the kissing line of unequal spheres, where (N) vesiculates;
 * σ = p, the Helfrich spheres, where the neck of (S+d2) closes.
@@ -41,7 +41,8 @@ from fig_3_7_energy_v272 import (
 )
 from matplotlib.figure import Figure
 
-from vesfem.theory import analytic
+from vesfem.theory.multiplets import multiplet
+from vesfem.theory.perturbation import bifurcation_line
 
 
 def draw(ax, res, br, ivals, num, inset=False):
@@ -51,7 +52,7 @@ def draw(ax, res, br, ivals, num, inset=False):
     ax.plot(s, (1 + 2 * s) ** 2 / 8, "k-", lw=0.9,
             label=None if inset else "p = (1+2σ)²/8 (3.30): no spheres above")
     r0 = np.geomspace(1.0, 1e4, 4000)
-    s2, p2 = analytic.bifurcation_line(2, r0)
+    s2, p2 = bifurcation_line(2, r0)
     ax.plot(s2, p2, "-", color="0.35", lw=0.9, label=None if inset else "l = 2 threshold (3.38)")
     ax.plot([0.5, 0.5], [-10.0, 0.5], "--", color="0.35", lw=0.9,
             label=None if inset else "σ = 1/2 (kissing, unequal spheres)")
@@ -70,7 +71,7 @@ def draw(ax, res, br, ivals, num, inset=False):
             ax.plot([q.sigma for q in pts], [q.pressure for q in pts], ".",
                     color=COLOURS.get(ph, "k"), ms=4, zorder=4)
     first_order = [t for t in trs if t.order == 1] or [None]
-    for name, t in zip(point_labels(trs), trs):
+    for name, t in zip(point_labels(trs), trs, strict=True):
         before, after = side_values(br, t)
         if t.before == "S":   # S is one point: the l = 2 point of the sphere R0 = R_V
             before = np.array([t.energy, t.sigma_before, br["S"].points[0].pressure])
@@ -92,7 +93,7 @@ def draw(ax, res, br, ivals, num, inset=False):
                         fontsize=8 if inset else 10, fontweight="bold", zorder=7)
         if (t.before, t.after) == ("S+s", "E+s") and not inset:
             # the sphere of radius R1 = R2 (the parabola point), (3.28)
-            m = analytic.multiplet(VOLUME, t.delta, 1)
+            m = multiplet(VOLUME, t.delta, 1)
             sig = np.linspace(-1.0, 1.0, 50)
             ax.plot(sig, (1 + 2 * sig) / m.R2 - 2 / m.R2**2, ":", color="C1", lw=1.0, zorder=2,
                     label=f"sphere line R = {m.R2:.2f} (3.28)")
@@ -105,7 +106,7 @@ def main(argv=None):
     br = branches(res)
     ivals = intervals(res)
     num = 200 if args.quick else 800
-    for name, t in zip(point_labels(res["transitions"]), res["transitions"]):
+    for name, t in zip(point_labels(res["transitions"]), res["transitions"], strict=True):
         before, after = side_values(br, t)
         if t.before == "S":
             before = np.array([t.energy, t.sigma_before, br["S"].points[0].pressure])
@@ -122,7 +123,8 @@ def main(argv=None):
     ax.set_ylabel("p = P/κC0³")
     ax.grid(alpha=0.25)
     ax.set_title(f"Fig. 3.9: (σ, p) trajectory, V = {VOLUME:g} (R_V = {res['radius_v']:.2f}), "
-                 "0 ≤ Δ ≤ 0.35.  Open circles + dashed tie lines: first order; filled: second order",
+                 "0 ≤ Δ ≤ 0.35.  Open circles + dashed tie lines: first order; "
+                 "filled: second order",
                  fontsize=9)
     ax.legend(fontsize=8, loc="upper center", ncol=3, bbox_to_anchor=(0.5, -0.08))
 

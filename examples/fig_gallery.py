@@ -28,9 +28,11 @@ import numpy as np
 from _common import parse_args, progress, wrote
 
 from vesfem.core.model import Model
-from vesfem.io.meshes import Surface, revolve, write_contour, write_surface
+from vesfem.io.files import write_contour, write_surface
+from vesfem.io.surface import Surface, revolve
 from vesfem.solver.branches import solve_shape
-from vesfem.viz.render import check_gl, render_gallery
+from vesfem.viz.opengl import check_gl
+from vesfem.viz.scene import render_gallery
 
 FULL = [("prolate", 0.9, 0.0), ("prolate", 0.65, 0.0), ("oblate", 0.8, 0.0),
         ("oblate", 0.6, 0.0), ("stomatocyte", 0.5, 0.0), ("pear", 0.8, 3.0)]
@@ -70,7 +72,8 @@ def main(argv=None):
         s = solve_shape(Model("sc", v=v, c0=c0), branch)
         if branch == "pear" and up_down_asymmetry(s) < 1e-6:
             print(f"pear branch at v = {v}, c0 = {c0} returned an up/down-symmetric shape "
-                  f"(E/8π = {s.energy / (8 * math.pi):.6f}, the prolate's): left out of the gallery")
+                  f"(E/8π = {s.energy / (8 * math.pi):.6f}, the prolate's): "
+                  "left out of the gallery")
             continue
         shapes.append(s)
     max_angle = 0.06 if args.quick else 0.02

@@ -27,7 +27,8 @@ from _common import parse_args, progress, save_figure, wrote
 from matplotlib.figure import Figure
 
 from vesfem.core.model import Model
-from vesfem.io.meshes import resample_contour, write_contour
+from vesfem.io.files import write_contour
+from vesfem.io.surface import resample_contour
 from vesfem.phases.sequence import energy_crossing
 from vesfem.solver.branches import solve_shape
 from vesfem.solver.collocation import solve

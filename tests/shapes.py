@@ -5,6 +5,8 @@ closed-form contours so that nothing depends on the solver.  R_A = 1 units.
 """
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 
 from vesfem.core.contour import Contour
@@ -27,13 +29,15 @@ def analytic_shape(s, r, z, psi, cm, cp, area, volume, c0=0.0, branch="test"):
 def _scaled(s, r, z, psi, cm, cp, area, volume, **kw):
     """Rescale lengths so that A = 4π (R_A = 1)."""
     k = np.sqrt(4 * np.pi / area)
-    return analytic_shape(k * s, k * r, k * z, psi, cm / k, cp / k, area * k * k, volume * k ** 3, **kw)
+    return analytic_shape(k * s, k * r, k * z, psi, cm / k, cp / k, area * k * k, volume * k**3,
+                          **kw)
 
 
 def sphere_shape(n=21, c0=0.0):
     t = np.linspace(0.0, np.pi, n)
     one = np.ones(n)
-    return analytic_shape(t, np.sin(t), np.cos(t), t, one, one, 4 * np.pi, 4 * np.pi / 3, c0=c0, branch="S")
+    return analytic_shape(t, np.sin(t), np.cos(t), t, one, one, 4 * np.pi, 4 * np.pi / 3, c0=c0,
+                          branch="S")
 
 
 def prolate_shape(n=41, a=0.8, c=1.5):
@@ -42,7 +46,7 @@ def prolate_shape(n=41, a=0.8, c=1.5):
     speed = lambda u: np.sqrt(a * a * np.cos(u) ** 2 + c * c * np.sin(u) ** 2)  # noqa: E731
     x, w = np.polynomial.legendre.leggauss(40)
     seg = [0.5 * (t1 - t0) * np.sum(w * speed(0.5 * (t1 - t0) * x + 0.5 * (t1 + t0)))
-           for t0, t1 in zip(t[:-1], t[1:])]
+           for t0, t1 in itertools.pairwise(t)]
     s = np.concatenate([[0.0], np.cumsum(seg)])
     e = np.sqrt(1 - a * a / (c * c))
     area = 2 * np.pi * a * a * (1 + c / (a * e) * np.arcsin(e))
@@ -72,12 +76,14 @@ def neck_geometry(a, R1=1.0, R2=0.6, rho=None):
         m1, m3 = s <= L1, s >= L1 + Ln
         m2 = ~(m1 | m3)
         t = s[m1] / R1
-        r[m1], z[m1], psi[m1], cm[m1], cp[m1] = R1 * np.sin(t), z1 + R1 * np.cos(t), t, 1 / R1, 1 / R1
+        r[m1], z[m1], psi[m1] = R1 * np.sin(t), z1 + R1 * np.cos(t), t
+        cm[m1], cp[m1] = 1 / R1, 1 / R1
         p = th1 - (s[m2] - L1) / rho               # ψ decreases along the neck: C_m = −1/ρ
         r[m2], z[m2], psi[m2], cm[m2] = cn - rho * np.sin(p), -rho * np.cos(p), p, -1 / rho
         cp[m2] = np.sin(p) / r[m2]
         p = th2 + (s[m3] - L1 - Ln) / R2
-        r[m3], z[m3], psi[m3], cm[m3], cp[m3] = R2 * np.sin(p), z2 + R2 * np.cos(p), p, 1 / R2, 1 / R2
+        r[m3], z[m3], psi[m3] = R2 * np.sin(p), z2 + R2 * np.cos(p), p
+        cm[m3], cp[m3] = 1 / R2, 1 / R2
         return r, z, psi, cm, cp
 
     F3 = lambda u: -np.cos(u) + np.cos(u) ** 3 / 3       # ∫ sin³  # noqa: E731
@@ -125,7 +131,7 @@ def necked_kissing_shape(neck_c0=1e-2):
     returned in R_A = 1 units.
     """
     from vesfem.solver.necks import kissing_family
-    from vesfem.theory.analytic import sphere_radii
+    from vesfem.theory.spheres import sphere_radii
 
     p = 0.3
     return list(kissing_family(p, sphere_radii(0.6, p), [neck_c0]))[-1]

@@ -16,7 +16,10 @@ import numpy as np
 import pytest
 from matplotlib.image import imread
 
-from vesfem.io import meshes as mesh
+from vesfem.io import files as mesh
+
+# every example runs once (the fixture below), about a minute in all
+pytestmark = pytest.mark.slow
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 SCRIPTS = sorted(p.name for p in EXAMPLES.glob("fig_*.py"))

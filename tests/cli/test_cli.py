@@ -29,10 +29,11 @@ from typer.testing import CliRunner
 
 from vesfem.cli import main as cli
 from vesfem.core.model import Model
-from vesfem.io import meshes as mesh
+from vesfem.io import files as mesh
+from vesfem.io import surface
 from vesfem.solver.collocation import solve
 from vesfem.solver.guesses import guess_from_contour
-from vesfem.viz import render
+from vesfem.viz import opengl as render
 
 PROLATE = ["--model", "sc", "--v", "0.8", "--c0", "0", "--branch", "prolate"]
 DOCUMENTED_KEYS = {  # README "Command line" and the solve --help epilog
@@ -286,7 +287,7 @@ def test_export_surface_round_trip(tmp_path, ext, prolate_shape):
     # closed surface with the contour's A = 4π and V = 4πv/3 to 1e-3 (issue 6)
     assert abs(d["surface_area_error"]) < 1e-3 and abs(d["surface_volume_error"]) < 1e-3
     back = mesh.read_surface(out)
-    ref = mesh.revolve(prolate_shape)
+    ref = surface.revolve(prolate_shape)
     assert back.n_triangles == ref.n_triangles == d["cells"]
     assert back.area() == pytest.approx(ref.area(), rel=1e-12)
     assert back.volume() == pytest.approx(ref.volume(), rel=1e-12)
@@ -340,14 +341,14 @@ def test_seeded_asymmetric_branch(tmp_path):
 
 
 # --------------------------------------------------------------------------
-# --check-fem and --stability (vesfem.fem.weak_form)
+# --check-fem and --stability (vesfem.fem.cross_check)
 # --------------------------------------------------------------------------
 def test_check_fem_and_stability():
-    from vesfem.fem import weak_form as fem
+    from vesfem.fem import cross_check as fem
 
     r = run("solve", *PROLATE, "--check-fem", "--stability", "--json")
     if not (hasattr(fem, "fem_report") and hasattr(fem, "stability_report")):
-        assert_one_line_error(r, 1, "vesfem.fem.weak_form")
+        assert_one_line_error(r, 1, "vesfem.fem.cross_check")
         return
     assert r.exit_code == 0, r.stderr
     d = json.loads(r.stdout)
@@ -364,7 +365,7 @@ def test_check_fem_and_stability():
 
 def test_fem_hooks_are_merged_into_the_json(monkeypatch):
     """The wiring alone, with stand-ins for fem.fem_report / fem.stability_report."""
-    from vesfem.fem import weak_form as fem
+    from vesfem.fem import cross_check as fem
 
     monkeypatch.setattr(fem, "fem_report", lambda shape: {"fem_energy": np.float64(shape.energy),
                                                           "fem_sigma": shape.sigma},

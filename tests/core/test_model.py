@@ -5,8 +5,7 @@ import pytest
 
 from vesfem.core.errors import ParameterError
 from vesfem.core.model import Model
-from vesfem.core.units import Units
-from vesfem.core.units import from_chapter3, to_chapter3
+from vesfem.core.units import Units, from_chapter3, to_chapter3
 
 
 def test_chapter3_round_trip():
@@ -22,7 +21,8 @@ def test_chapter3_round_trip():
     (dict(name="sc", v=1.5), "v"), (dict(name="sc", v=0.0), "v"),
     (dict(name="sc", v=float("nan")), "v"), (dict(name="sc", v=0.8, c0=float("inf")), "c0"),
     (dict(name="xx", v=0.8), "model"), (dict(name="da", v=0.8), "m"),
-    (dict(name="ade", v=0.8, m0=12.0), "alpha"), (dict(name="ade", v=0.8, m0=12.0, alpha=-1), "alpha"),
+    (dict(name="ade", v=0.8, m0=12.0), "alpha"),
+    (dict(name="ade", v=0.8, m0=12.0, alpha=-1), "alpha"),
 ])
 def test_bad_parameters_are_named(kwargs, word):
     with pytest.raises(ParameterError, match=word):
@@ -39,7 +39,8 @@ def test_bad_chapter3_input():
 def test_sc_energy_expands_to_eq_4_14():
     # E = G − 2 c0 M + ½ c0² A; with A = 4π this is G − 2 c0 m + 2π c0² (4.14)
     m = Model("sc", v=0.9, c0=1.7)
-    assert m.energy(30.0, 13.0, 4 * math.pi) == pytest.approx(30.0 - 2 * 1.7 * 13.0 + 2 * math.pi * 1.7**2)
+    expected = 30.0 - 2 * 1.7 * 13.0 + 2 * math.pi * 1.7**2
+    assert m.energy(30.0, 13.0, 4 * math.pi) == pytest.approx(expected)
 
 
 def test_ade_energy_and_condition_do_not_depend_on_units():
@@ -55,7 +56,8 @@ def test_ade_energy_and_condition_do_not_depend_on_units():
     assert in_c0.energy(g, m * 1.7, 4 * math.pi * 1.7**2) == pytest.approx(w, rel=1e-14)
     q = -2 * 1.7 + 2.0 * (m - 12.0)        # (4.14): q = −2 c0 + α (m − m0)
     assert model.q_condition(q, m, 4 * math.pi) == pytest.approx(0.0, abs=1e-12)
-    assert in_c0.q_condition(q / 1.7, m * 1.7, 4 * math.pi * 1.7**2) == pytest.approx(0.0, abs=1e-12)
+    residual = in_c0.q_condition(q / 1.7, m * 1.7, 4 * math.pi * 1.7**2)
+    assert residual == pytest.approx(0.0, abs=1e-12)
 
 
 def test_c0_units_model_rules():

@@ -9,6 +9,8 @@ import numpy as np
 import pytest
 
 from vesfem.core.model import Model
+from vesfem.fem.cross_check import stability_report
+from vesfem.fem.second_variation import sphere_spectrum
 from vesfem.fem.stability import (
     analyse_point,
     asymmetry,
@@ -19,7 +21,6 @@ from vesfem.fem.stability import (
     pear_seed,
     prolate_branch,
 )
-from vesfem.fem.weak_form import sphere_spectrum, stability_report
 from vesfem.solver.branches import solve_shape
 from vesfem.solver.continuation import follow
 
@@ -130,7 +131,8 @@ def test_prolate_stable_where_it_is_the_ground_state(v):
     assert min(rep["stability_eigenvalues"]) > 0
     assert set(rep["stability_parities"]) == {-1, 1}
     assert rep["stability_lowest_antisymmetric"] == min(
-        l for l, p in zip(rep["stability_eigenvalues"], rep["stability_parities"]) if p == -1)
+        l for l, p in zip(rep["stability_eigenvalues"], rep["stability_parities"],
+                          strict=True) if p == -1)
 
 
 @pytest.mark.parametrize("c0", [0.0, 2.0])
@@ -169,7 +171,7 @@ def test_oblate_branch_loses_stability_where_eigenvalue_crosses():
     assert start.energy < solve_shape(Model("sc", v=v0), "prolate").energy
     assert points[0].stable
     lam = [p.lowest_antisymmetric for p in points]
-    crosses = any(np.sign(a) != np.sign(b) for a, b in zip(lam[:-1], lam[1:]))
+    crosses = any(np.sign(a) != np.sign(b) for a, b in zip(lam[:-1], lam[1:], strict=True))
     if not crosses:       # whatever the eigenvalues say: then no point may be a saddle
         assert all(p.stable for p in points)
     else:

@@ -8,19 +8,21 @@ shape's (σ, p), and C_A (pole mean curvature of the ellipse), C_B = 1/R_s
 are compared with (C.52): C_A + C_B − 1 = −B a ln a, B of (C.53).
 C0 = 1 units.  As for two spheres (tests/solver/test_necks.py) the corrections are
 O(a) against O(a ln a): ratio = 1 − K/ln(1/a) with K settling to a constant
-(there K = 0.21 on σ = 1/2 and 0.24 on σ = p; here K ≈ 0.37).
+(there K = 0.21 on σ = 1/2 and 0.24 on σ = p; here K ≈ 0.37).  The closed forms
+B, α and their two-sphere limits are checked in tests/theory/test_kissing.py.
 """
 import numpy as np
 import pytest
-from scipy.special import gamma, hyp2f1
 
-from vesfem.phases.kissing import ellipse_sphere_family, neck_coefficient, sphere_alpha
-from vesfem.theory.analytic import sphere_radii
+from vesfem.phases.kissing import ellipse_sphere_family
 
 NECKS = [1e-2, 3e-3, 1e-3, 3e-4, 1e-4]
 R_V = 3.0                                 # V = 113.1, between 2 V_H and the N₂ volume
 VOLUME = 4.0 * np.pi * R_V**3 / 3.0
 DELTA = 0.271                             # E+s there has C_E + 1/R_s = 0.993
+
+# the family is solved once for the module (about 5 s, more on a loaded machine)
+pytestmark = pytest.mark.slow
 
 
 @pytest.fixture(scope="module")
@@ -65,7 +67,7 @@ def test_kissing_condition_for_an_ellipse(family):
     print(f"\nellipse + sphere kissing (C.52), V = {VOLUME:.2f}, p = {family[0].p:.6f} (C0 = 1)")
     print(f"{'a':>8} {'sigma':>13} {'C_A':>11} {'C_B':>11} {'C_A+C_B':>11} {'B':>8} "
           f"{'ratio':>8} {'K':>6} {'C_eq':>7} {'nodes':>6}")
-    for k, kv in zip(family, kk):
+    for k, kv in zip(family, kk, strict=True):
         print(f"{k.neck:8.1e} {k.sigma:13.9f} {k.c_a:11.8f} {k.c_b:11.8f} {k.c_a + k.c_b:11.8f} "
               f"{k.coefficient:8.4f} {k.ratio:8.5f} {kv:6.3f} {k.c_equator:7.4f} "
               f"{k.shape.nodes:6d}")
@@ -89,33 +91,8 @@ def test_far_pole_misfits_are_linear_in_a(family):
     sphere = np.array([k.sphere_misfit_ratio for k in family])     # δ_B α_B R_B² / a
     ellipse = np.array([(k.c_north - k.c_a) / k.neck for k in family])
     print("\na, δ_B α_B R_B²/a (C.45), δ_A/a:")
-    for row in zip(a, sphere, ellipse):
+    for row in zip(a, sphere, ellipse, strict=True):
         print("{:8.1e} {:9.6f} {:9.5f}".format(*row))
     assert np.all(np.abs(sphere - 1.0) < a * np.log(1.0 / a))
     assert np.all(np.diff(np.abs(sphere - 1.0)) < 0)
     assert np.ptp(ellipse[-3:]) < 0.02 * abs(ellipse[-1])
-
-
-def test_neck_coefficient_reduces_to_two_spheres():
-    """At coexistence of R± (σ, p) B of (C.53) is [(1 + 2σ)² − 4p]/4, so (C.52) is (C.16)."""
-    for sigma, p in [(0.6, 0.3), (0.9, 0.1), (0.5, 0.45)]:
-        r1, r2 = sphere_radii(sigma, p)
-        assert 1 / r1 + 1 / r2 - 1 == pytest.approx(sigma - 0.5)
-        assert neck_coefficient(sigma, 1 / r1, 1 / r2) == pytest.approx(
-            ((1 + 2 * sigma) ** 2 - 4 * p) / 4)
-
-
-@pytest.mark.parametrize("radius, p", [(2.3594, -0.3522), (1.06, 0.3), (2.5, 0.1)])
-def test_sphere_alpha_matches_the_connection_formula(radius, p):
-    """α of (C.39) is lim z ε_II(z) as z → 0 of the continued solution (C.37), δ = 1.
-
-    This fixes the sign of (C.40): sin(πA) sin(πB) = +½ cos[(π/2)(1 + 4R − 2pR³)^½].
-    """
-    ab = radius * (p * radius**2 - 2) / 8                              # (C.34)
-    d = np.sqrt(0.25 - 4 * ab)
-    a_, b_ = (0.5 + d) / 2, (0.5 - d) / 2
-    z = 1e-8
-    eps = np.sqrt(np.pi) / 2 * (
-        hyp2f1(a_, b_, -0.5, 1 - z) / (gamma(2 - a_) * gamma(2 - b_))
-        - 8 / 3 * (1 - z) ** 1.5 * hyp2f1(2 - a_, 2 - b_, 2.5, 1 - z) / (gamma(a_) * gamma(b_)))
-    assert z * eps == pytest.approx(sphere_alpha(radius, p), rel=1e-5)

@@ -8,7 +8,8 @@ values are computed here, not typed in; the numerical ones are checked
 against the thesis within the precision it prints and against physics
 relations that hold on every branch: the Legendre relation ∂E/∂A = −σ at
 fixed V (3.22), and the stability of small necks on the near side of a
-kissing line (C.14)–(C.19).
+kissing line (C.14)–(C.19).  The sweep (tests/conftest.py, about 30 s) is
+shared with test_store.py; the tests that use it are marked slow.
 """
 from __future__ import annotations
 
@@ -18,12 +19,13 @@ import pytest
 from vesfem.core.units import area_of, excess_area_of
 from vesfem.phases import candidates as landscape
 from vesfem.phases import sequence as phase
-from vesfem.theory import analytic
+from vesfem.theory.multiplets import multiplet, multiplet_special_points
 
 VOLUME = 272.0
 SEQUENCE = ["S", "E", "N", "S+s", "E+s", "S+d2", "S+2s"]
 
 
+@pytest.mark.slow
 def test_sequence_and_orders(sweep272):
     result, _ = sweep272
     tr = result["transitions"]
@@ -37,6 +39,7 @@ def test_sequence_and_orders(sweep272):
     assert np.all(np.diff(deltas) > 0)
 
 
+@pytest.mark.slow
 def test_budding_transition_matches_thesis(sweep272):
     result, _ = sweep272
     t = result["transitions"][1]
@@ -46,11 +49,12 @@ def test_budding_transition_matches_thesis(sweep272):
     assert t.sigma_after - t.sigma_before > 0.5               # a first-order jump
 
 
+@pytest.mark.slow
 def test_vesiculations_on_the_kissing_lines(sweep272):
     result, _ = sweep272
     by_pair = {(t.before, t.after): t for t in result["transitions"]}
-    half = analytic.multiplet_special_points(VOLUME, 1)["sigma_half"][0]
-    eqp = analytic.multiplet_special_points(VOLUME, 2)["sigma_eq_p"][0]
+    half = multiplet_special_points(VOLUME, 1)["sigma_half"][0]
+    eqp = multiplet_special_points(VOLUME, 2)["sigma_eq_p"][0]
     ves = by_pair[("N", "S+s")]
     assert ves.delta == pytest.approx(half.excess_area, abs=1e-9)
     assert half.excess_area == pytest.approx(0.086, abs=5e-4)  # thesis: Δ = 0.086
@@ -63,6 +67,7 @@ def test_vesiculations_on_the_kissing_lines(sweep272):
     assert equal.delta == pytest.approx(2 ** (1 / 3) - 1, abs=1e-9)
 
 
+@pytest.mark.slow
 def test_ellipse_plus_sphere_to_dumbbell(sweep272):
     result, _ = sweep272
     t = {(t.before, t.after): t for t in result["transitions"]}[("E+s", "S+d2")]
@@ -76,21 +81,23 @@ def test_ellipse_plus_sphere_to_dumbbell(sweep272):
     assert t.delta < crossing < t.delta + 0.003
 
 
+@pytest.mark.slow
 def test_small_necks_lie_below_their_multiplet(sweep272):
     """Near σ = 1/2 (N) and σ = p (S+d2), on the side where the bracket of
     (C.13) is negative, the necked shape has lower energy than the multiplet
     it closes onto, and the gap shrinks with the neck."""
     result, _ = sweep272
     refs = phase.energy_references(VOLUME)
-    for label, multiplet in (("N", "S+s"), ("S+d2", "S+2s")):
+    for label, closes_onto in (("N", "S+s"), ("S+d2", "S+2s")):
         pts = [q for q in result["candidates"][label] if q.neck_radius and q.neck_radius < 0.02]
-        gaps = np.array([q.energy - refs[multiplet](q.excess_area) for q in pts])
+        gaps = np.array([q.energy - refs[closes_onto](q.excess_area) for q in pts])
         necks = np.array([q.neck_radius for q in pts])
-        print(label, list(zip(necks.round(5), gaps)))
+        print(label, list(zip(necks.round(5), gaps, strict=True)))
         assert np.all(gaps < 0)
         assert np.all(np.diff(np.abs(gaps)[np.argsort(necks)]) > 0)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("label", ["E", "N", "E+s", "S+d2"])
 def test_legendre_relation_at_fixed_volume(sweep272, label):
     """dE/dA = −σ (3.22) along each numerical branch, total energy of all
@@ -111,12 +118,13 @@ def test_legendre_relation_at_fixed_volume(sweep272, label):
     assert np.all(np.abs(slope + mid) <= bound)
 
 
+@pytest.mark.slow
 def test_ellipse_plus_sphere_starts_at_equal_spheres(sweep272):
     """E+s leaves S+s continuously in energy at Δ = 2^(1/3) − 1 (Fig. 3.9)."""
     result, _ = sweep272
     pts = result["candidates"]["E+s"]
     onset, first = pts[0], pts[1]
-    m = analytic.multiplet(VOLUME, onset.excess_area, 1)
+    m = multiplet(VOLUME, onset.excess_area, 1)
     assert onset.energy == pytest.approx(m.energy, rel=1e-12)
     # the first numerical sample continues from the onset with the slope −σ 4π R_V²
     slope = (first.energy - onset.energy) / (
@@ -124,33 +132,12 @@ def test_ellipse_plus_sphere_starts_at_equal_spheres(sweep272):
     assert slope == pytest.approx(-0.5 * (onset.sigma + first.sigma), abs=0.05)
 
 
-def test_checkpoint_resumes_without_solving(sweep272, monkeypatch):
-    result, path = sweep272
-
-    def refuse(*a, **k):
-        raise AssertionError("a finished candidate was recomputed")
-
-    for name in ("ellipse_branch", "necked_branch", "ellipse_plus_spheres",
-                 "dumbbell_plus_sphere"):
-        monkeypatch.setattr(landscape, name, refuse)
-    again = phase.fixed_volume_sequence(VOLUME, 0.35, checkpoint=path, step=0.01,
-                                        necks=np.geomspace(0.3, 1e-3, 8))
-    assert [t.summary()["delta"] for t in again["transitions"]] == pytest.approx(
-        [t.delta for t in result["transitions"]], abs=1e-12)
-
-
 def test_bad_volume_is_refused():
     with pytest.raises(ValueError, match="volume"):
         landscape.sphere_point(-1.0)
 
 
-def test_checkpoint_of_other_settings_is_not_reused(sweep272):
-    _, path = sweep272
-    assert phase.load_candidates(path, VOLUME, {"delta_max": 0.35, "step": 0.005, "necks": None}) == {}
-    assert phase.load_candidates(path, 2723.0) == {}
-    assert set(phase.load_candidates(path, VOLUME)) >= set(SEQUENCE) - {"S+2s"}
-
-
+@pytest.mark.slow
 def test_necked_shape_at_a_state(sweep272):
     """--branch necked: the N shape at exactly (V, Δ), between its family neighbours."""
     result, _ = sweep272

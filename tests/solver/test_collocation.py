@@ -100,7 +100,8 @@ def test_sphere_energy_and_multipliers():
         s = solve_shape(Model("sc", v=1.0, c0=c0), "sphere")
         # solved at fixed (σ, p), the sphere's R_A (hence c0) is a result, close to the request
         assert s.c0 == pytest.approx(c0, rel=1e-7, abs=1e-12)
-        assert s.energy == pytest.approx(2 * math.pi * (2 - s.c0) ** 2, rel=1e-9, abs=1e-9)  # (3.32)
+        # (3.32)
+        assert s.energy == pytest.approx(2 * math.pi * (2 - s.c0) ** 2, rel=1e-9, abs=1e-9)
         assert np.allclose(s.r**2 + (s.z + 1) ** 2, 1.0, atol=1e-8)
         # its multipliers lie on the sphere line (3.28), here in C0 = 1 units (R = c0)
         if c0:

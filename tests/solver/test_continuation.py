@@ -36,9 +36,11 @@ def test_branches_leave_the_sphere_at_the_l2_point(branches):
         s = branches[name][0]   # v = 0.99
         assert s.sigma == pytest.approx(-6.0, abs=0.4)
         assert s.pressure == pytest.approx(-12.0, abs=0.8)
-        assert (s.energy - 8 * math.pi) / (2 * math.pi * s.excess_area) == pytest.approx(12, rel=0.1)
+        slope = (s.energy - 8 * math.pi) / (2 * math.pi * s.excess_area)
+        assert slope == pytest.approx(12, rel=0.1)
     # the prolate has Δa > 1 growing as v drops, the oblate stays close to 1 (Fig. 4.1 of ch. 4)
-    assert branches["prolate"][-1].reduced_area_difference > branches["oblate"][-1].reduced_area_difference
+    prolate, oblate = branches["prolate"][-1], branches["oblate"][-1]
+    assert prolate.reduced_area_difference > oblate.reduced_area_difference
 
 
 def test_energy_along_branch_obeys_legendre(branches):
@@ -58,5 +60,6 @@ def test_prolate_oblate_crossing(branches):
     vc = energy_crossing(branches["prolate"], branches["oblate"], Model("sc", v=0.9))
     # above the crossing the prolate is the lower branch, below it the oblate
     assert 0.6 < vc < 0.7
-    for s_p, s_o in zip(branches["prolate"], branches["oblate"]):
+    # the oblate branch ends first (at its fold); compare where both exist
+    for s_p, s_o in zip(branches["prolate"], branches["oblate"], strict=False):
         assert (s_p.energy < s_o.energy) == (s_p.v > vc)

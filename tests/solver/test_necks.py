@@ -9,13 +9,18 @@ import numpy as np
 import pytest
 
 from vesfem.solver.necks import kissing_family
-from vesfem.theory.analytic import sphere_radii, two_sphere_partition
+from vesfem.theory.multiplets import two_sphere_partition
+from vesfem.theory.spheres import sphere_radii
 
 NECKS = [1e-2, 3e-3, 1e-3, 3e-4, 1e-4, 3e-5, 1e-5]
 
 
 def sigma_of(shape):
     return shape.sigma_c0
+
+
+# the two neck families are followed to a = 1e-5 (about 15 s)
+pytestmark = pytest.mark.slow
 
 
 @pytest.fixture(scope="module")
@@ -59,7 +64,8 @@ def test_sigma_half_kissing_line(unequal):
     sigma = np.array([sigma_of(s) for s in shapes])
     ratios = ((1 + 2 * sigma) ** 2 - 4 * p) * (-necks * np.log(necks)) / (4 * (sigma - 0.5))
     report("sigma = 1/2 kissing (C.16)", [(a, s_, p, r, sh.nodes)
-                                          for a, s_, r, sh in zip(necks, sigma, ratios, shapes)])
+                                          for a, s_, r, sh in zip(necks, sigma, ratios, shapes,
+                                                                  strict=True)])
     assert np.all(sigma > 0.5) and np.all(np.diff(sigma) < 0)   # necks live right of σ = 1/2
     assert np.all(np.diff(ratios) > 0) and ratios[-1] < 1       # monotone approach from below
     assert abs(1 - ratios[-1]) < 0.03
@@ -74,9 +80,11 @@ def test_sigma_equals_p_kissing_line(dumbbells):
     sigma = np.array([sigma_of(s) for s in shapes])
     pressures = np.array([s.pressure_c0 for s in shapes])
     np.testing.assert_allclose(pressures, p, rtol=1e-9)
-    ratios = p * (-necks * np.log(necks)) / (sigma - 0.5 - np.sqrt((1 + 2 * sigma) ** 2 / 4 - 2 * p))
+    distance = sigma - 0.5 - np.sqrt((1 + 2 * sigma) ** 2 / 4 - 2 * p)
+    ratios = p * (-necks * np.log(necks)) / distance
     report("sigma = p kissing (C.17)", [(a, s_, p, r, sh.nodes)
-                                        for a, s_, r, sh in zip(necks, sigma, ratios, shapes)])
+                                        for a, s_, r, sh in zip(necks, sigma, ratios, shapes,
+                                                                  strict=True)])
     assert np.all(sigma < p) and np.all(np.diff(sigma) > 0)     # necks live left of σ = p
     assert np.all(np.diff(ratios) > 0) and ratios[-1] < 1
     assert_tends_to_one(necks, ratios)

@@ -55,7 +55,7 @@ except ImportError:  # pragma: no cover - older typer on top of click
 from vesfem.core.errors import ConvergenceError, ParameterError
 from vesfem.core.model import Model
 from vesfem.core.units import from_chapter3
-from vesfem.io.meshes import DEFAULT_MAX_ANGLE
+from vesfem.io.surface import DEFAULT_MAX_ANGLE
 from vesfem.solver.branches import BRANCHES, SYMMETRIC, solve_shape
 from vesfem.solver.collocation import DEFAULT_TOL
 
@@ -255,7 +255,7 @@ class SolveRequest:
     def seed_contour(self):
         if self.seed is None:
             return None
-        from vesfem.io.meshes import read_contour
+        from vesfem.io.files import read_contour
 
         chatter = io.StringIO()   # meshio prints to stdout/stderr when it fails
         try:
@@ -438,7 +438,7 @@ def _prepare(path: Path) -> Path:
 
 
 def _gl_or_fail():
-    from vesfem.viz.render import check_gl
+    from vesfem.viz.opengl import check_gl
 
     try:
         check_gl()
@@ -447,14 +447,14 @@ def _gl_or_fail():
 
 
 def _fem_function(name: str, flag: str):
-    """``vesfem.fem.weak_form.<name>`` (fem_report / stability_report), or exit 1 saying it is missing."""
+    """``vesfem.fem.cross_check.<name>`` (fem_report / stability_report), or exit 1 saying it is missing."""
     try:
-        from vesfem.fem import weak_form as fem
+        from vesfem.fem import cross_check as fem
     except ImportError as e:
-        raise _Failure(1, f"{flag} needs vesfem.fem.weak_form, which does not import: {e}") from None
+        raise _Failure(1, f"{flag} needs vesfem.fem.cross_check, which does not import: {e}") from None
     fn = getattr(fem, name, None)
     if fn is None:
-        raise _Failure(1, f"{flag} needs vesfem.fem.weak_form.{name}, which this vesfem lacks")
+        raise _Failure(1, f"{flag} needs vesfem.fem.cross_check.{name}, which this vesfem lacks")
     return fn
 
 
@@ -474,7 +474,9 @@ def _run_report(fn, shape, what: str) -> dict:
 
 def _picture(shape, path: Path) -> str:
     """PNG of the revolved surface when OpenGL works, else the matplotlib r–z contour."""
-    from vesfem.viz.render import check_gl, plot_contour, render_shape
+    from vesfem.viz.opengl import check_gl
+    from vesfem.viz.plots import plot_contour
+    from vesfem.viz.scene import render_shape
 
     try:
         check_gl()
@@ -600,7 +602,7 @@ def render(
     if not 64 <= size <= 4096:
         raise ParameterError(f"size must lie in [64, 4096] pixels, got {size}")
     _mesh_options(refine, max_angle)
-    from vesfem.viz import render as rd
+    from vesfem.viz import scene as rd
 
     req.build_model(req.seed_contour())   # bad input fails before the OpenGL probe
     with _Steps("render", 3 + (html is not None)) as st:
@@ -641,7 +643,7 @@ def _mesh_options(refine: int, max_angle: float):
 
 
 def _revolve(shape, refine: int, max_angle: float):
-    from vesfem.io.meshes import revolve
+    from vesfem.io.surface import revolve
 
     try:
         return revolve(shape, refine=refine, max_angle=max_angle)
@@ -679,7 +681,7 @@ def export(
     as_json: bool = typer.Option(False, "--json", help="print the shape summary and mesh facts as JSON"),
 ):
     """Write the revolved surface (or, with --contour, the 1D contour mesh) with meshio."""
-    from vesfem.io.meshes import CONTOUR_FORMATS, SURFACE_FORMATS, write_contour, write_surface
+    from vesfem.io.files import CONTOUR_FORMATS, SURFACE_FORMATS, write_contour, write_surface
 
     _check_output(output, CONTOUR_FORMATS if contour else SURFACE_FORMATS,
                   "contour mesh" if contour else "surface mesh")
@@ -750,7 +752,7 @@ def gallery(
     """Several shapes side by side at one scale: a phase sequence or a branch at several v."""
     from tqdm import tqdm
 
-    from vesfem.viz.render import render_gallery
+    from vesfem.viz.scene import render_gallery
 
     _check_output(output, IMAGE_FORMATS, "image")
     if not 96 <= height <= 4096:
@@ -916,7 +918,7 @@ def phases(
            "excess_area": [lo, hi], "transitions": transitions, "points": points,
            "complete": not result["failed"], "failed": result["failed"]}
     if picture is not None:
-        from vesfem.viz.render import plot_phase_sequence
+        from vesfem.viz.plots import plot_phase_sequence
 
         plot_phase_sequence(result, _prepare(picture), excess_area=(lo, hi))
         out["picture"] = str(picture)

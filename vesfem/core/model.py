@@ -132,7 +132,8 @@ class Model:
         if self.name == "da":
             return mean_curvature_integral - self.m
         if self.name == "ade":
-            return q + 2.0 * self.c0 - FOUR_PI * self.alpha * (mean_curvature_integral - self.m0) / area
+            excess = mean_curvature_integral - self.m0
+            return q + 2.0 * self.c0 - FOUR_PI * self.alpha * excess / area
         raise AssertionError("SC fixes q")
 
     def energy(self, bending: float, mean_curvature_integral: float, area: float) -> float:

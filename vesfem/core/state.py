@@ -43,7 +43,7 @@ class Guess:
     def symmetric(self) -> bool:
         return self.y.shape[0] == NSTATE
 
-    def scaled(self, factor: float) -> "Guess":
+    def scaled(self, factor: float) -> Guess:
         """The same shape with all lengths multiplied by ``factor`` (units change)."""
         y = self.y.copy()
         for k in range(y.shape[0] // NSTATE):

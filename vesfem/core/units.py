@@ -18,6 +18,8 @@ from __future__ import annotations
 import math
 from enum import Enum
 
+import numpy as np
+
 from vesfem.core.errors import ParameterError, finite
 
 FOUR_PI = 4.0 * math.pi
@@ -48,9 +50,10 @@ def area_of(volume: float, excess_area: float) -> float:
     return FOUR_PI * radius_of_volume(volume) ** 2 * (1.0 + excess_area)
 
 
-def excess_area_of(volume: float, area: float) -> float:
-    """Δ = A / (4π R_V²) − 1 (C0 = 1 units)."""
-    return float(area / (FOUR_PI * radius_of_volume(volume) ** 2) - 1.0)
+def excess_area_of(volume, area):
+    """Δ = A / (4π R_V²) − 1 (C0 = 1 units): a float, or an array for array arguments."""
+    delta = area / (FOUR_PI * radius_of_volume(volume) ** 2) - 1.0
+    return float(delta) if np.ndim(delta) == 0 else delta
 
 
 def excess_area_of_v(v: float) -> float:
@@ -74,15 +77,6 @@ def to_chapter3(v: float, c0: float) -> tuple[float, float]:
     if not c0 > 0.0:
         raise ParameterError(f"c0 must be > 0 to use C0 = 1 units, got {c0}")
     return FOUR_PI * v * c0**3 / 3.0, excess_area_of_v(v)
-
-
-def length_of_r_a(units: Units, c0: float) -> float:
-    """R_A measured in ``units``: 1 in R_A = 1 units, c0 = C0 R_A in C0 = 1 units."""
-    if units is Units.R_A:
-        return 1.0
-    if not c0 > 0.0:
-        raise ParameterError(f"c0 must be > 0 to use C0 = 1 units, got {c0}")
-    return c0
 
 
 def convert(value: float | None, dimension: int, length: float) -> float | None:

@@ -2,8 +2,8 @@
 
 Every point of a branch (a list of :class:`~vesfem.core.shape.Shape`) is classified
 from the constrained second variation of the independent FEM discretisation
-(:func:`vesfem.fem.weak_form.second_variation`, axisymmetric perturbations at fixed A, V
-and, for ΔA, M): **stable** when every eigenvalue is positive, a **saddle**
+(:func:`vesfem.fem.second_variation.second_variation`, axisymmetric perturbations at
+fixed A, V and, for ΔA, M): **stable** when every eigenvalue is positive, a **saddle**
 otherwise (its index is the number of negative eigenvalues).  The thesis did not
 analyse stability in general (section 3.2.2, footnote 7); C^pear (ch. 4) is the
 line where the up/down-symmetric shapes become unstable to a mode that breaks
@@ -22,13 +22,13 @@ Two independent ways to locate that loss of stability (issue 5):
   c(a) = c* + k a² + O(a⁴), so c is fitted as a polynomial in a² and the fit is
   evaluated at a² = 0.
 
-Units: R_A = 1 (CONVENTIONS.md); eigenvalues are normalised by ∫δn² dA / R_A⁴,
+Units: R_A = 1 (``docs/CONVENTIONS.md``); eigenvalues are normalised by ∫δn² dA / R_A⁴,
 so a sphere gives C_l^(2) of (3.37).
 """
 from __future__ import annotations
 
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field, replace
-from typing import Iterable, Sequence
 
 import numpy as np
 from scipy.integrate import simpson
@@ -38,7 +38,8 @@ from vesfem.core.errors import ConvergenceError
 from vesfem.core.model import Model
 from vesfem.core.shape import Shape
 from vesfem.core.state import Guess
-from vesfem.fem.weak_form import fem_asymmetry, mode_parities, shape_points, shape_second_variation
+from vesfem.fem.mesh import shape_points
+from vesfem.fem.second_variation import fem_asymmetry, mode_parities, shape_second_variation
 from vesfem.solver.continuation import follow
 
 #: Largest max|ψ(t) + ψ(1 − t) − π| of an FEM solution still treated as symmetric.
@@ -56,7 +57,11 @@ __all__ = [
 # ---------------------------------------------------------------------------
 @dataclass
 class PointStability:
-    """Stability of one stationary shape (``value``: the branch parameter)."""
+    """Stability of one stationary shape (``value``: the branch parameter).
+
+    ``elements`` is the number of P2 elements of the FEM solve and ``constraints``
+    those the second variation kept (:class:`~vesfem.fem.second_variation.SecondVariation`).
+    """
 
     value: float
     eigenvalues: np.ndarray
@@ -66,6 +71,8 @@ class PointStability:
     lowest_antisymmetric: float | None
     lowest_symmetric: float | None
     shape: Shape = field(repr=False)
+    elements: int = 0
+    constraints: tuple = ()
 
     @property
     def label(self) -> str:
@@ -88,16 +95,17 @@ def analyse_point(shape: Shape, parameter: str = "c0", n_modes: int = 4,
     negative eigenvalues among those computed.  Parities (±1) are given for
     up/down-symmetric shapes only (``None`` otherwise).
     """
-    _, sv = shape_second_variation(shape, n_modes=n_modes, n_elements=n_elements,
-                                   points=points)
+    res, sv = shape_second_variation(shape, n_modes=n_modes, n_elements=n_elements,
+                                     points=points)
     lam = np.asarray(sv.eigenvalues, float)
     par = mode_parities(sv)
-    anti = [l for l, p in zip(lam, par) if p == -1]
-    sym = [l for l, p in zip(lam, par) if p == 1]
+    anti = [l for l, p in zip(lam, par, strict=True) if p == -1]
+    sym = [l for l, p in zip(lam, par, strict=True) if p == 1]
     return PointStability(value=_value(shape, parameter), eigenvalues=lam, parities=par,
                           stable=bool(lam[0] > tol), index=int(np.sum(lam < 0.0)),
                           lowest_antisymmetric=float(anti[0]) if anti else None,
-                          lowest_symmetric=float(sym[0]) if sym else None, shape=shape)
+                          lowest_symmetric=float(sym[0]) if sym else None, shape=shape,
+                          elements=int(res.n_elements), constraints=tuple(sv.constraints))
 
 
 def classify_branch(shapes: Sequence[Shape], parameter: str = "c0", n_modes: int = 4,
@@ -129,7 +137,7 @@ def lowest_eigenvalue(shape: Shape, parity: int | None = -1,
             raise ValueError("the FEM solution of the shape is not up/down symmetric "
                              f"(asymmetry {fem_asymmetry(res):.1e})")
         par = mode_parities(sv, tol=1e-3, assume_symmetric=True)
-        hits = [l for l, p in zip(sv.eigenvalues, par) if p == parity]
+        hits = [l for l, p in zip(sv.eigenvalues, par, strict=True) if p == parity]
         if hits:
             return float(hits[0])
         if k >= max_modes:

@@ -1,0 +1,12 @@
+"""Phases of the SC model at fixed volume and the phase diagram (thesis Secs. 3.4, 3.5).
+
+* :mod:`~vesfem.phases.candidates`: the candidate phases S, E, N, S+ns, E+ns, S+d2;
+* :mod:`~vesfem.phases.sequence`: the lowest-energy sequence and its transitions;
+* :mod:`~vesfem.phases.store`: JSON checkpoints of the candidates;
+* :mod:`~vesfem.phases.kissing`: necked ellipse + sphere shapes near kissing (C.52);
+* :mod:`~vesfem.phases.quasi_analytic`: the boundaries and special points of Fig. 3.11;
+* :mod:`~vesfem.phases.numeric`: numerical sweeps as dots of the diagram;
+* :mod:`~vesfem.phases.diagram`: the phase diagram of Fig. 3.11.
+
+C0 = 1 units (``docs/CONVENTIONS.md``).
+"""

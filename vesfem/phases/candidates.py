@@ -19,8 +19,9 @@ records of the Euler bodies are in their own R_A = 1 units as everywhere.
 """
 from __future__ import annotations
 
+from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, replace
-from typing import Iterable, Iterator
+from itertools import pairwise
 
 import numpy as np
 from scipy.optimize import brentq
@@ -34,7 +35,16 @@ from vesfem.solver.branches import solve_shape
 from vesfem.solver.collocation import DEFAULT_TOL, solve
 from vesfem.solver.continuation import follow_path
 from vesfem.solver.necks import follow_necks, kissing_family
-from vesfem.theory import analytic
+from vesfem.theory.boundaries import necking_boundary
+from vesfem.theory.multiplets import (
+    Multiplet,
+    max_multiplet_excess_area,
+    multiplet,
+    multiplet_energies,
+    multiplet_special_points,
+)
+from vesfem.theory.perturbation import bifurcation_line
+from vesfem.theory.spheres import sphere_energy
 
 
 @dataclass(frozen=True)
@@ -70,7 +80,7 @@ class PhasePoint:
         return out
 
     @classmethod
-    def from_summary(cls, d: dict) -> "PhasePoint":
+    def from_summary(cls, d: dict) -> PhasePoint:
         """The inverse of :meth:`summary` (the outline if stored, no shape)."""
         outline = (np.array(d["r"]), np.array(d["z"])) if "r" in d else None
         return cls(d["phase"], d["volume"], d["delta"], d["energy"], d["sigma"], d["p"],
@@ -112,7 +122,7 @@ def from_shape(phase: str, volume: float, shape: Shape) -> PhasePoint:
     c0 = shape.c0  # R_A of the body in C0 = 1 units
     area = 4.0 * np.pi * c0**2 + companions.area
     radii = (float(radius),) * n if n else ()
-    energy = shape.energy + sum(float(analytic.sphere_energy(r)) for r in radii)
+    energy = shape.energy + sum(float(sphere_energy(r)) for r in radii)
     return PhasePoint(phase, volume, excess_area_of(volume, area), float(energy),
                       float(shape.sigma_c0), float(shape.pressure_c0), radii,
                       shape.neck_radius_c0, shape, outline_of(shape))
@@ -126,8 +136,8 @@ def sphere_point(volume: float) -> PhasePoint:
     """
     volume = _check_volume(volume)
     radius = radius_of_volume(volume)
-    sigma, p = analytic.bifurcation_line(2, radius)
-    return PhasePoint("S", volume, 0.0, float(analytic.sphere_energy(radius)), float(sigma),
+    sigma, p = bifurcation_line(2, radius)
+    return PhasePoint("S", volume, 0.0, float(sphere_energy(radius)), float(sigma),
                       float(p), (radius,))
 
 
@@ -135,14 +145,14 @@ def multiplet_points(volume: float, deltas: Iterable[float], n: int = 1) -> list
     """S+ns: one large and n small spheres (analytic, (3.25)–(3.34))."""
     volume = _check_volume(volume)
     label = phase_label(n)
-    d_equal = analytic.max_multiplet_excess_area(n)
+    d_equal = max_multiplet_excess_area(n)
     deltas = [float(d) for d in deltas]
     if deltas and max(deltas) > d_equal:  # include the end, where all radii are equal
         deltas = sorted([d for d in deltas if d < d_equal] + [d_equal])
     out = []
     for d in deltas:
         if 0 < d <= d_equal:
-            m = analytic.multiplet(volume, d, n)
+            m = multiplet(volume, d, n)
             out.append(PhasePoint(label, volume, float(d), m.energy, m.sigma, m.p,
                                   (m.R1,) + (m.R2,) * n))
     return out
@@ -203,7 +213,7 @@ def necked_branch(volume: float, necks: Iterable[float], *, start: float = 0.07
     (volumes without an S+s point on σ = 1/2 have nothing to close onto).
     """
     volume = _check_volume(volume)
-    if not analytic.multiplet_special_points(volume, 1)["sigma_half"]:
+    if not multiplet_special_points(volume, 1)["sigma_half"]:
         return _necked_branch_from_pear(volume, necks, start)  # nothing to close onto
     kiss = kissing_point(volume, 1)
     try:
@@ -225,10 +235,10 @@ def _necked_branch_from_pear(volume: float, necks: Iterable[float], start: float
     return [from_shape("N", volume, s) for s in family]
 
 
-def kissing_point(volume: float, n: int) -> analytic.Multiplet:
+def kissing_point(volume: float, n: int) -> Multiplet:
     """Where the necked family of S+ns closes: S+s on σ = 1/2, S+2s on σ = p."""
     key = "sigma_half" if n == 1 else "sigma_eq_p"
-    points = analytic.multiplet_special_points(volume, n)[key]
+    points = multiplet_special_points(volume, n)[key]
     if not points:
         line = "sigma = 1/2" if n == 1 else "sigma = p"
         raise ParameterError(f"volume {volume:g} has no {phase_label(n)} point on the line {line}")
@@ -240,7 +250,7 @@ def kissing_point(volume: float, n: int) -> analytic.Multiplet:
 CLOSING_NECK, CLOSING_ENERGY, CLOSING_SIGMA = 0.01, 0.01, 0.05
 
 
-def closes_onto(points: list[PhasePoint], kiss: analytic.Multiplet) -> None:
+def closes_onto(points: list[PhasePoint], kiss: Multiplet) -> None:
     """Raise ConvergenceError unless a necked family ends at its kissing point.
 
     The narrowest computed neck must be small, its energy close to the
@@ -252,7 +262,7 @@ def closes_onto(points: list[PhasePoint], kiss: analytic.Multiplet) -> None:
     if not necked:
         raise ConvergenceError("the necked family has no shape with a neck")
     last = min(necked, key=lambda q: q.neck_radius)
-    gap = last.energy - float(analytic.multiplet_energies(kiss.volume, last.excess_area, kiss.n))
+    gap = last.energy - float(multiplet_energies(kiss.volume, last.excess_area, kiss.n))
     if (last.neck_radius > CLOSING_NECK or abs(gap) > CLOSING_ENERGY
             or abs(last.sigma - kiss.sigma) > CLOSING_SIGMA):
         raise ConvergenceError(
@@ -308,7 +318,7 @@ def ellipse_plus_spheres(volume: float, deltas: Iterable[float], n: int = 1, *,
     """
     volume = _check_volume(volume)
     deltas = sorted(float(d) for d in deltas)
-    d_equal = analytic.max_multiplet_excess_area(n)
+    d_equal = max_multiplet_excess_area(n)
     first = d_equal + start_offset
     radius = 0.95 * radius_of_volume(volume) * (n + 1) ** (-1.0 / 3.0)
     area = area_of(volume, first) - n * 4.0 * np.pi * radius**2
@@ -329,9 +339,9 @@ def ellipse_plus_spheres(volume: float, deltas: Iterable[float], n: int = 1, *,
 def _ellipse_onset(volume: float, n: int, label: str) -> PhasePoint:
     """The Δ = (n+1)^(1/3) − 1 end of E+ns: n + 1 equal spheres, one of them on
     its l = 2 threshold (3.38), where the ellipse grows out of it."""
-    d_equal = analytic.max_multiplet_excess_area(n)
-    m = analytic.multiplet(volume, d_equal, n)
-    sigma, p = analytic.bifurcation_line(2, m.R1)
+    d_equal = max_multiplet_excess_area(n)
+    m = multiplet(volume, d_equal, n)
+    sigma, p = bifurcation_line(2, m.R1)
     return PhasePoint(label, volume, d_equal, m.energy, float(sigma), float(p), (m.R2,) * n)
 
 
@@ -381,6 +391,28 @@ def dumbbell_plus_sphere(volume: float, necks: Iterable[float], *, start_neck: f
     return out
 
 
+def _necked_between(volume: float, excess_area: float, q0: PhasePoint, q1: PhasePoint
+                    ) -> Shape | None:
+    """The N shape of Δ = ``excess_area`` between the family neighbours q0, q1 (Brent's
+    method on Δ(ln a) − Δ at fixed V), or None where the solves fail."""
+    solved = {}
+
+    def mismatch(log_a: float) -> float:
+        warm = min((q0, q1), key=lambda q: abs(np.log(q.neck_radius) - log_a))
+        shape = solve(SC_C0_UNITS, warm.shape.state.warm, branch="necked", junction="neck",
+                      tol=1e-6, max_nodes=20000,
+                      ensemble=Ensemble("neck_V", neck_radius=float(np.exp(log_a)),
+                                        volume=volume))
+        solved[log_a] = shape
+        return from_shape("N", volume, shape).excess_area - excess_area
+
+    try:
+        root = brentq(mismatch, np.log(q0.neck_radius), np.log(q1.neck_radius), xtol=1e-10)
+    except (ConvergenceError, ValueError):
+        return None
+    return solved[root] if root in solved else solved[min(solved, key=lambda x: abs(x - root))]
+
+
 def necked_shape(volume: float, excess_area: float, *, neck_guess: float | None = None,
                  family: list[PhasePoint] | None = None) -> Shape:
     """The necked (N) shape of the state (V, Δ), C0 = 1 units (section 3.4).
@@ -395,32 +427,16 @@ def necked_shape(volume: float, excess_area: float, *, neck_guess: float | None 
     """
     volume = _check_volume(volume)
     if family is None:
-        start = float(analytic.necking_boundary(analytic.volume_radius(volume)))
+        start = float(necking_boundary(radius_of_volume(volume)))
         family = necked_branch(volume, np.geomspace(0.3, 1e-3, 15), start=start)
     family = [q for q in family if q.shape is not None and q.neck_radius]
-    model = SC_C0_UNITS
     found = []
-    for q0, q1 in zip(family, family[1:]):
+    for q0, q1 in pairwise(family):
         lo, hi = sorted((q0.excess_area, q1.excess_area))
-        if not lo <= excess_area <= hi:
-            continue
-        solved = {}
-
-        def mismatch(log_a: float) -> float:
-            warm = min((q0, q1), key=lambda q: abs(np.log(q.neck_radius) - log_a))
-            shape = solve(model, warm.shape.state.warm, branch="necked", junction="neck",
-                          tol=1e-6, max_nodes=20000,
-                          ensemble=Ensemble("neck_V", neck_radius=float(np.exp(log_a)),
-                                            volume=volume))
-            solved[log_a] = shape
-            return from_shape("N", volume, shape).excess_area - excess_area
-
-        try:
-            root = brentq(mismatch, np.log(q0.neck_radius), np.log(q1.neck_radius), xtol=1e-10)
-        except (ConvergenceError, ValueError):
-            continue
-        found.append(solved[root] if root in solved else solved[min(
-            solved, key=lambda x: abs(x - root))])
+        if lo <= excess_area <= hi:
+            shape = _necked_between(volume, excess_area, q0, q1)
+            if shape is not None:
+                found.append(shape)
     if not found:
         span = [q.excess_area for q in family]
         where = f"; the necked family spans Δ in [{min(span):.5g}, {max(span):.5g}]" if span else ""

@@ -1,34 +1,22 @@
-"""Kissing of non-spherical Euler bodies: C_A + C_B → 1 (thesis (C.1), (C.46)–(C.53)).
+"""Necked ellipse + sphere shapes near the E+s kissing boundary (thesis (C.1), (C.46)–(C.53)).
 
 A narrow neck of radius a between two axisymmetric Euler bodies A and B that
-touch on the symmetry axis is stationary when (C.52)
+touch on the symmetry axis is stationary when B (a ln a) = 1 − (C_A + C_B) (C.52),
+B of (C.53), with C_A, C_B the pole mean curvatures of the two closed bodies at
+the (σ, p) of the necked shape; as a → 0 this is C_A + C_B = 1 (C.1).  The
+closed forms, and the sign correction of (C.40), are in
+:mod:`vesfem.theory.kissing`; two spheres are :mod:`vesfem.solver.necks`.
 
-    B (a ln a) = 1 − (C_A + C_B),   B = σ + (C_A − ½)² + (C_B − ½)²   (C.53),
-
-with C_A, C_B the mean curvatures ½(C1 + C2) of the two closed bodies at their
-osculating poles, both at the (σ, p) of the necked shape, in C0 = 1 units.
-As a → 0 this is the general kissing condition C_A + C_B = 1 (C.1): only the
-local curvature at the contact point enters, not the global shape (footnote 14
-of section 3.2.3).  For two spheres it is 1/R_A + 1/R_B = 1 (C.15), the line σ = ½
-(C.16); see :mod:`vesfem.solver.necks`.
-
-Here body A is the prolate "ellipse" of an E+s multiplet (section 3.5 (c)) and
-B its companion sphere.  The necked family is followed at fixed p in the neck
+Here body A is the prolate "ellipse" of an E+s multiplet (Sec. 3.5 (c)) and B
+its companion sphere.  The necked family is followed at fixed p in the neck
 radius a; for every a the two limit bodies are solved at the same (σ, p): the
-closed ellipse in the (σ, p) ensemble (its pole curvature is C_A = J(0)/2) and
-the sphere root R_B of p R² = (1 + 2σ) R − 2 (3.28), C_B = 1/R_B.  The
-corrections to (C.52) are O(a) against O(a ln a), i.e. relatively O(1/ln a),
-as for spheres.
-
-The poles of the necked shape's far ends carry the misfits δ = C − C_limit of
-the perturbed bodies, linear in a (C.43), (C.45); for the sphere
-δ_B α_B R_B² / a → 1 with α of (C.39).  (C.40) as printed has the wrong sign:
-with A + B = ½ (C.34), sin(πA) sin(πB) = ½ cos π(A − B) =
-+½ cos[(π/2)(1 + 4R − 2pR³)^½]; the printed −½ would give δ_B α_B R_B²/a → −1
-instead of the measured +1 (and disagrees with the connection formula (C.37)).
+closed ellipse in the (σ, p) ensemble (C_A = J(0)/2) and the sphere root R_B of
+p R² = (1 + 2σ) R − 2 (3.28), C_B = 1/R_B.  The corrections to (C.52) are O(a)
+against O(a ln a), i.e. relatively O(1/ln a), as for spheres.  The far poles
+carry the misfits δ = C − C_limit, linear in a (C.43), (C.45).
 
 Lengths, σ̂ = σ + ½ and p are in C0 = 1 units throughout (the solver runs with
-c0 = 1, ``vesfem.solver.necks.SC_C0_UNITS``).
+c0 = 1, ``vesfem.core.model.SC_C0_UNITS``).
 """
 from __future__ import annotations
 
@@ -46,39 +34,9 @@ from vesfem.phases.candidates import ellipse_plus_spheres
 from vesfem.solver.collocation import solve
 from vesfem.solver.guesses import guess_from_contour
 from vesfem.solver.necks import follow_necks, prepared, solve_staged
+from vesfem.theory.kissing import kissing_defect_prediction, neck_coefficient, sphere_alpha
 
 Q_C0 = -2.0   # q = −2 c0 with c0 = 1 (SC model in C0 = 1 units)
-
-
-# --- the asymptotic results -------------------------------------------------
-
-def neck_coefficient(sigma, c_a, c_b):
-    """B = σ + (C_A − ½)² + (C_B − ½)² of (C.53) (C0 = 1 units).
-
-    For two spheres at coexistence it is (1 + 2σ)²/4 − p, a quarter of the
-    bracket of (C.16), and D/2 of (C.12).
-    """
-    return sigma + (c_a - 0.5) ** 2 + (c_b - 0.5) ** 2
-
-
-def kissing_defect_prediction(neck, sigma, c_a, c_b):
-    """C_A + C_B − 1 = −B a ln a, the stationary-neck condition (C.52) to order a ln a."""
-    return -neck_coefficient(sigma, c_a, c_b) * neck * np.log(neck)
-
-
-def sphere_alpha(radius, p):
-    """α of (C.39) for an Euler sphere of radius R at pressure p (C0 = 1 units).
-
-    α = −2 sin(πA) sin(πB) / [π (1 − A)(1 − B)] with A + B = ½,
-    AB = R(pR² − 2)/8 (C.34), so (1 − A)(1 − B) = (pR³ − 2R + 4)/8 and
-    sin(πA) sin(πB) = +½ cos[(π/2)(1 + 4R − 2pR³)^½] ((C.40) with its sign
-    corrected; for 1 + 4R − 2pR³ < 0 the cosine becomes a cosh).  The misfit
-    of the sphere's far pole on a necked shape is δ = a / (α R²) (C.45).
-    """
-    arg = 1.0 + 4.0 * radius - 2.0 * p * radius**3
-    half = 0.5 * np.pi * np.sqrt(abs(arg))
-    sin_sin = 0.5 * (np.cos(half) if arg >= 0 else np.cosh(half))
-    return -2.0 * sin_sin / (np.pi * (p * radius**3 - 2.0 * radius + 4.0) / 8.0)
 
 
 # --- guesses ------------------------------------------------------------------

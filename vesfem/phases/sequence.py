@@ -2,14 +2,15 @@
 
 :func:`lowest_sequence` turns the candidate phases of :mod:`vesfem.phases.candidates`
 at one volume into the lowest-energy curve E(Δ) and its transitions
-(Figs. 3.7–3.9).
+(Figs. 3.7–3.9); :func:`fixed_volume_sequence` computes the candidates of one
+volume (Sec. 3.4), checkpointed with :mod:`vesfem.phases.store`.  C0 = 1 units
+(``docs/CONVENTIONS.md``).
 """
 from __future__ import annotations
 
-import json
-import os
 from dataclasses import dataclass, replace
-from pathlib import Path
+from functools import partial
+from itertools import pairwise
 
 import numpy as np
 from scipy.interpolate import PchipInterpolator
@@ -18,10 +19,18 @@ from scipy.optimize import brentq
 from vesfem.core.errors import ConvergenceError
 from vesfem.core.model import Model
 from vesfem.core.shape import Shape
+from vesfem.core.units import radius_of_volume
 from vesfem.phases import candidates as landscape
 from vesfem.phases.candidates import PhasePoint
+from vesfem.phases.store import load_candidates, save_candidates
 from vesfem.solver.collocation import solve
-from vesfem.theory import analytic
+from vesfem.theory.boundaries import necking_boundary
+from vesfem.theory.multiplets import (
+    max_multiplet_excess_area,
+    multiplet,
+    multiplet_energies,
+    multiplet_special_points,
+)
 
 
 def lowest(shapes: list[Shape]) -> Shape:
@@ -121,14 +130,17 @@ class _Piece:
         """Energy, σ, p and neck radius (nan without a neck) at Δ = ``d``."""
         d = np.clip(d, self.lo, self.hi)
         energy, sigma, p = np.moveaxis(self._f(d), -1, 0)
-        neck = np.full_like(d, np.nan) if self._necks is None else np.interp(d, self._d, self._necks)
+        if self._necks is None:
+            neck = np.full_like(d, np.nan)
+        else:
+            neck = np.interp(d, self._d, self._necks)
         return np.array([energy + self.reference(d), sigma, p, neck])
 
 
 def _pieces(points: list[PhasePoint], reference=None) -> list[_Piece]:
     """Split a branch (ordered along itself) where Δ turns back (folds)."""
     out, run = [], points[:1]
-    for prev, q in zip(points, points[1:]):
+    for prev, q in pairwise(points):
         if len(run) > 1 and np.sign(q.excess_area - prev.excess_area) != np.sign(
                 run[-1].excess_area - run[-2].excess_area):
             out.append(run)
@@ -188,14 +200,14 @@ def _neck(values) -> float | None:
     return None if np.isnan(values[3]) else float(values[3])
 
 
-def _join(sphere: PhasePoint, first: "_Piece", delta: float) -> Transition:
+def _join(sphere: PhasePoint, first: _Piece, delta: float) -> Transition:
     """S → the first phase at Δ = 0: second order when σ joins the l = 2 line."""
     sigma = _sigma_at_zero(first)
     order = 1 if abs(sigma - sphere.sigma) > SIGMA_JUMP else 2
     return Transition(delta, "S", first.phase, order, sphere.energy, sphere.sigma, float(sigma))
 
 
-def _sigma_at_zero(piece: "_Piece") -> float:
+def _sigma_at_zero(piece: _Piece) -> float:
     """σ(Δ → 0) of a branch, extrapolated as a + b Δ^½ + c Δ from its first samples
     (the quasi-spherical expansion, (3.40))."""
     d = np.array([q.excess_area for q in piece.points[:4]])
@@ -204,10 +216,12 @@ def _sigma_at_zero(piece: "_Piece") -> float:
     return float(coef[0])
 
 
-def _locate(a: "_Piece", b: "_Piece", lo: float, hi: float) -> float:
+def _locate(a: _Piece, b: _Piece, lo: float, hi: float) -> float:
     """Where the phase changes from ``a`` to ``b`` between grid nodes lo < hi."""
     if a.covers(lo) and a.covers(hi) and b.covers(lo) and b.covers(hi):
-        diff = lambda x: a(x)[0] - b(x)[0]  # noqa: E731
+        def diff(x):
+            return a(x)[0] - b(x)[0]
+
         if diff(lo) * diff(hi) <= 0:
             return float(brentq(diff, lo, hi, xtol=1e-12))
     if not a.covers(hi):
@@ -231,7 +245,7 @@ def fixed_volume_candidates(volume: float, delta_max: float, *, step: float = 0.
     families N and S+d₂ end at their kissing limits, the S+s point on σ = 1/2
     and the S+2s point on σ = p.  ``progress(label, points)`` is called as
     each candidate is done; candidates already in ``known`` (a checkpoint,
-    :func:`load_candidates`) are taken from there instead of recomputed.  A
+    :func:`vesfem.phases.store.load_candidates`) are taken from there instead of recomputed.  A
     candidate that does not converge raises ConvergenceError, or, given a
     ``failures`` dict, is left out and its message recorded there.
     """
@@ -255,13 +269,14 @@ def fixed_volume_candidates(volume: float, delta_max: float, *, step: float = 0.
 
     done("S", lambda: [landscape.sphere_point(volume)])
     n_max = 1
-    while analytic.max_multiplet_excess_area(n_max) < delta_max:
+    while max_multiplet_excess_area(n_max) < delta_max:
         n_max += 1
     for n in range(1, n_max + 1):
-        done(landscape.phase_label(n), lambda: landscape.multiplet_points(volume, grid, n))
-    floor = lambda d: min(analytic.multiplet(volume, d, n).energy  # noqa: E731
-                          for n in range(1, n_max + 1)
-                          if d <= analytic.max_multiplet_excess_area(n))
+        done(landscape.phase_label(n), partial(landscape.multiplet_points, volume, grid, n))
+
+    def floor(d):
+        return min(multiplet(volume, d, n).energy for n in range(1, n_max + 1)
+                   if d <= max_multiplet_excess_area(n))
 
     def ellipse():
         out = []
@@ -274,13 +289,13 @@ def fixed_volume_candidates(volume: float, delta_max: float, *, step: float = 0.
 
     done("E", ellipse)
 
-    half = analytic.multiplet_special_points(volume, 1)["sigma_half"]
-    eqp = analytic.multiplet_special_points(volume, 2)["sigma_eq_p"]
+    half = multiplet_special_points(volume, 1)["sigma_half"]
+    eqp = multiplet_special_points(volume, 2)["sigma_eq_p"]
 
     def necked():
         if not half:
             raise ConvergenceError(f"no S+s point on sigma = 1/2 at V = {volume:g}")
-        start = float(analytic.necking_boundary(analytic.volume_radius(volume)))
+        start = float(necking_boundary(radius_of_volume(volume)))
         return landscape.necked_branch(volume, necks, start=start) + [kissing_limit("N", half[0])]
 
     def dumbbell():
@@ -288,41 +303,12 @@ def fixed_volume_candidates(volume: float, delta_max: float, *, step: float = 0.
 
     done("N", necked)
     for n in range(1, n_max):
-        if analytic.max_multiplet_excess_area(n) < delta_max:
+        if max_multiplet_excess_area(n) < delta_max:
             done(landscape.phase_label(n, "E"),
-                 lambda: landscape.ellipse_plus_spheres(volume, grid, n))
+                 partial(landscape.ellipse_plus_spheres, volume, grid, n))
     if eqp and eqp[0].excess_area < delta_max + 0.1:
         done("S+d2", dumbbell)
     return out
-
-
-def save_candidates(path, volume: float, candidates: dict[str, list[PhasePoint]],
-                    settings: dict | None = None) -> None:
-    """Write candidates (with outlines) to a JSON checkpoint, atomically;
-    ``settings`` (plain numbers) record how they were computed."""
-    path = Path(path)
-    data = {"volume": float(volume), "settings": settings or {},
-            "candidates": {label: [q.summary(contour=True) for q in points]
-                           for label, points in candidates.items()}}
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(json.dumps(data))
-    os.replace(tmp, path)
-
-
-def load_candidates(path, volume: float | None = None, settings: dict | None = None
-                    ) -> dict[str, list[PhasePoint]]:
-    """Candidates from a checkpoint of :func:`save_candidates`; empty when
-    the file is missing or was computed for another volume or settings."""
-    path = Path(path)
-    if not path.exists():
-        return {}
-    data = json.loads(path.read_text())
-    if volume is not None and abs(data["volume"] - volume) > 1e-12 * volume:
-        return {}
-    if settings is not None and data.get("settings") != settings:
-        return {}
-    return {label: [PhasePoint.from_summary(d) for d in points]
-            for label, points in data["candidates"].items()}
 
 
 # The ellipse branch is followed until it lies this far above the lowest multiplet.
@@ -337,7 +323,7 @@ def energy_references(volume: float, n_max: int = 4) -> dict:
     multiplets they close onto, S+s and S+2s.
     """
     def curve(n):
-        return lambda d: analytic.multiplet_energies(volume, d, n)
+        return lambda d: multiplet_energies(volume, d, n)
 
     out = {landscape.phase_label(n): curve(n) for n in range(1, n_max + 1)}
     out.update({"N": out["S+s"], "S+d2": out["S+2s"]})
@@ -372,6 +358,6 @@ def fixed_volume_sequence(volume: float, delta_max: float, *, step: float = 0.00
     candidates = fixed_volume_candidates(volume, delta_max, step=step, necks=necks,
                                          progress=done, known=known, failures=failures)
     points, transitions = lowest_sequence(candidates, delta_max, energy_references(volume))
-    return {"volume": float(volume), "radius_v": float(analytic.volume_radius(volume)),
+    return {"volume": float(volume), "radius_v": float(radius_of_volume(volume)),
             "transitions": transitions, "points": points, "candidates": candidates,
             "failed": failures}

@@ -25,8 +25,13 @@ from vesfem.core.shape import Shape
 from vesfem.core.state import Ensemble, Guess
 from vesfem.solver.collocation import solve
 from vesfem.solver.continuation import follow
-from vesfem.solver.guesses import (budded_contour, guess_from_contour, sphere_guess,
-                                   spheroid_with_volume, stomatocyte_contour)
+from vesfem.solver.guesses import (
+    budded_contour,
+    guess_from_contour,
+    sphere_guess,
+    spheroid_with_volume,
+    stomatocyte_contour,
+)
 from vesfem.solver.mesh_adaptation import adapted
 
 BRANCHES = ("prolate", "oblate", "pear", "stomatocyte", "sphere")

@@ -49,7 +49,7 @@ DEFAULT_TOL = 1e-7
 DEFAULT_MAX_NODES = 20000
 
 
-class _Problem:
+class _BoundaryValueProblem:
     """Packs unknown parameters and boundary conditions for one solve.
 
     Only the states that enter boundary conditions are collocated: ψ, J, γ, r, D,
@@ -115,7 +115,7 @@ class _Problem:
             rates = eq.core_rates(x, psi, j, gamma, r, d, sigma_hat, p, q)
             if nr > 5:
                 integral = dict(zip((Z, AREA, VOLUME, MEANCURV, BENDING),
-                                    eq.integral_rates(psi, j, r, d)))
+                                    eq.integral_rates(psi, j, r, d), strict=True))
                 rates += tuple(integral[row] for row in self.rows[5:])
             out[k * nr:(k + 1) * nr] = rates
             out[k * nr:(k + 1) * nr] *= lengths[k]
@@ -183,7 +183,7 @@ class _Problem:
             core = (PSI, J, R, DIFF)
             ends = eq.integral_rates(*(seg[self._at[row]] for row in core))
             mids = eq.integral_rates(*(segm[self._at[row]] for row in core))
-            for row, fe, fm in zip((Z, AREA, VOLUME, MEANCURV, BENDING), ends, mids):
+            for row, fe, fm in zip((Z, AREA, VOLUME, MEANCURV, BENDING), ends, mids, strict=True):
                 if row in self._at:
                     full[row] = seg[self._at[row]]
                     continue
@@ -192,7 +192,10 @@ class _Problem:
         return out
 
 
-def solve(model: Model, guess: Guess, *, branch: str = "", ensemble: Ensemble = Ensemble(),
+AREA_AND_VOLUME = Ensemble()
+
+
+def solve(model: Model, guess: Guess, *, branch: str = "", ensemble: Ensemble = AREA_AND_VOLUME,
           junction: float | str = 0.5, tol: float = DEFAULT_TOL,
           max_nodes: int = DEFAULT_MAX_NODES,
           hamiltonian_tol: float | None = None) -> Shape:
@@ -204,7 +207,7 @@ def solve(model: Model, guess: Guess, *, branch: str = "", ensemble: Ensemble = 
     segments meet on a full contour: a fraction of the total arclength, or ``"neck"``
     for the point where ψ = π/2 that the guess places there (an equator or a neck).
     """
-    prob = _Problem(model, ensemble, guess.symmetric, junction)
+    prob = _BoundaryValueProblem(model, ensemble, guess.symmetric, junction)
     sol = solve_bvp(prob.fun, prob.bc, guess.x, prob.active(guess.y), p=prob.pack(guess),
                     tol=tol, max_nodes=max_nodes)
     if sol.status != 0:
@@ -246,7 +249,7 @@ def _check_neck(shape: Shape) -> None:
                                "the kissing boundary)")
 
 
-def _to_shape(model: Model, prob: _Problem, sol, warm: Guess, branch: str) -> Shape:
+def _to_shape(model: Model, prob: _BoundaryValueProblem, sol, warm: Guess, branch: str) -> Shape:
     x, y = warm.x, warm.y
     lengths, sigma_hat, p, q = warm.lengths, warm.sigma_hat, warm.p, warm.q
     north = y[:NSTATE]

@@ -6,8 +6,8 @@ two shapes; a failed step is retried with half the step, down to ``min_step``.
 """
 from __future__ import annotations
 
+from collections.abc import Callable, Iterable, Iterator
 from dataclasses import replace
-from typing import Callable, Iterable, Iterator
 
 import numpy as np
 from scipy.interpolate import interp1d
@@ -28,7 +28,8 @@ def secant_guess(prev: Guess, last: Guess, ratio: float) -> Guess:
     """Extrapolate ``last + ratio (last − prev)`` on the mesh of ``last``."""
     y = last.y + ratio * (last.y - _on_mesh(prev, last.x))
     lerp = lambda a, b: b + ratio * (b - a)  # noqa: E731
-    return Guess(last.x, y, tuple(lerp(a, b) for a, b in zip(prev.lengths, last.lengths)),
+    return Guess(last.x, y, tuple(lerp(a, b) for a, b in zip(prev.lengths, last.lengths,
+                                                                strict=True)),
                  lerp(prev.sigma_hat, last.sigma_hat), lerp(prev.p, last.p),
                  lerp(prev.q, last.q))
 

@@ -180,7 +180,8 @@ def guess_from_contour(c: Contour, *, symmetric: bool, q: float | None,
 
 def fit_multipliers_gamma(c: Contour, q, sigma_hat, p):
     cp = c.c_parallel
-    dg = 0.5 * c.c_meridional**2 - 0.5 * cp**2 + 0.5 * q * c.c_meridional + sigma_hat - p * c.r * np.sin(c.psi)
+    cm = c.c_meridional
+    dg = 0.5 * cm**2 - 0.5 * cp**2 + 0.5 * q * cm + sigma_hat - p * c.r * np.sin(c.psi)
     return cumulative_trapezoid(dg, c.s, initial=0.0)
 
 

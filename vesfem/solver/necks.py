@@ -11,7 +11,7 @@ the kissing boundary, (C.14)–(C.18).
 """
 from __future__ import annotations
 
-from typing import Callable, Iterator
+from collections.abc import Callable, Iterator
 
 import numpy as np
 
@@ -88,8 +88,8 @@ def follow_necks(start: Shape, ensemble_at: Callable[[float], Ensemble], neck_va
     ``start`` is a solved necked shape (solver in C0 = 1 units, junction at
     the neck or a symmetric waist), re-solved first in ``ensemble_at(a)``,
     the ensemble of the family that pins the neck radius to a, unless it was
-    solved in that family already.  Steps in ln a start at ln 1.3, are halved on failure and grown by
-    1.3 on success (capped at ln 3); the values may increase or decrease.
+    solved in that family already.  Steps in ln a start at ln 1.3, are halved on failure and
+    grown by 1.3 on success (capped at ln 3); the values may increase or decrease.
     ``jumped(old, new)`` rejects a converged step that left the branch.
     Each shape is yielded when its neck value is reached; the sweep ends
     early when a step ratio would drop below ``min_factor``.

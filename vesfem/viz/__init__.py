@@ -1,0 +1,7 @@
+"""Pictures of solved shapes.
+
+* :mod:`vesfem.viz.opengl`: ``check_gl``, whether off-screen OpenGL works (no vtk import).
+* :mod:`vesfem.viz.scene`: pyvista renderings of the revolved surface (imports pyvista
+  lazily).
+* :mod:`vesfem.viz.plots`: matplotlib plots of contours, curves and phase sequences.
+"""

@@ -1,12 +1,14 @@
-"""Tests of vesfem.io.meshes: contour files, the revolved surface, its accuracy and quality.
+"""Tests of vesfem.io.surface: resampling the contour and the revolved surface, its
+accuracy, quality and point data.
 
-The analytic shapes of tests/shapes.py (sphere, prolate spheroid, two spheres
-joined by a toroidal neck) have exact area and volume, so nothing depends on
-the solver.  R_A = 1 units throughout.
+The analytic shapes of tests/shapes.py (sphere, prolate spheroid, two spheres joined
+by a toroidal neck) have exact area and volume, so nothing depends on the solver.
+R_A = 1 units throughout.
 """
 from __future__ import annotations
 
 from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -18,7 +20,7 @@ from tests.shapes import (
     prolate_shape,
     sphere_shape,
 )
-from vesfem.io import meshes as vm
+from vesfem.io.surface import Surface, resample_contour, revolve, surface_mesh
 
 
 @pytest.fixture(scope="module", params=list(SHAPES))
@@ -28,9 +30,12 @@ def shape(request):
 
 @pytest.fixture(scope="module")
 def surface(shape):
-    return vm.revolve(shape)
+    return revolve(shape)
 
 
+# --------------------------------------------------------------------------
+# the analytic test shapes the references come from
+# --------------------------------------------------------------------------
 def test_neck_geometry_exact_area_volume_match_quadrature():
     """The closed-form A and V used as references agree with direct quadrature of the contour."""
     from scipy.integrate import quad
@@ -38,10 +43,11 @@ def test_neck_geometry_exact_area_volume_match_quadrature():
     evaluate, L, _, area, volume = neck_geometry(1e-3)
     one = lambda f: (lambda x: f(*[q[0] for q in evaluate(np.array([x]))]))  # noqa: E731
     breaks = [0.0, *np.sort(np.unique(np.r_[_breaks(1e-3)])), L]
+    pieces = list(zip(breaks[:-1], breaks[1:], strict=True))
     A = sum(quad(one(lambda r, z, p, cm, cp: 2 * np.pi * r), lo, hi, epsabs=1e-14, epsrel=1e-13)[0]
-            for lo, hi in zip(breaks[:-1], breaks[1:]))
+            for lo, hi in pieces)
     V = sum(quad(one(lambda r, z, p, cm, cp: np.pi * r * r * np.sin(p)), lo, hi,
-                 epsabs=1e-14, epsrel=1e-13)[0] for lo, hi in zip(breaks[:-1], breaks[1:]))
+                 epsabs=1e-14, epsrel=1e-13)[0] for lo, hi in pieces)
     assert A == pytest.approx(area, rel=1e-11)
     assert V == pytest.approx(volume, rel=1e-11)
 
@@ -55,7 +61,7 @@ def _breaks(a, R1=1.0, R2=0.6):
 
 
 def test_analytic_contours_are_consistent(shape):
-    """dr/ds = cos ψ, dz/ds = −sin ψ, C_p = sin ψ / r on the test contours (sanity of the fixtures)."""
+    """dr/ds = cos ψ, dz/ds = −sin ψ, C_p = sin ψ / r on the test contours (fixture sanity)."""
     s, r, z, psi = shape.s, shape.r, shape.z, shape.psi
     mid = 0.5 * (psi[1:] + psi[:-1])
     chord = np.arctan2(-np.diff(z), np.diff(r))   # direction of each chord
@@ -72,46 +78,35 @@ def test_analytic_contours_are_consistent(shape):
 
 
 # --------------------------------------------------------------------------
-# contour mesh and files
+# resampling the contour
 # --------------------------------------------------------------------------
-def test_contour_mesh_layout():
+def test_nested_refinement():
     sh = neck_shape(1e-3)
-    m = vm.contour_mesh(sh)
-    n = len(sh.s)
-    assert m.points.shape == (n, 3)
-    assert np.array_equal(m.points[:, 0], sh.r) and np.array_equal(m.points[:, 2], sh.z)
-    assert np.all(m.points[:, 1] == 0.0)
-    assert m.cells[0].type == "line" and m.cells[0].data.shape == (n - 1, 2)
-    assert set(m.point_data) == {"s", "r", "z", "psi", "C_m", "C_p"}
-    assert np.array_equal(m.point_data["C_m"], sh.c_meridional)
+    s1 = resample_contour(sh, 1)["s"]
+    s2 = resample_contour(sh, 2)["s"]
+    assert len(s2) == 2 * len(s1) - 1
+    assert np.allclose(s2[::2], s1, rtol=0, atol=1e-12)
 
 
-@pytest.mark.parametrize("ext", vm.CONTOUR_FORMATS)
-def test_contour_round_trip(tmp_path, ext):
-    sh = neck_shape(1e-4)
-    path = tmp_path / f"contour{ext}"
-    vm.write_contour(sh, path)
-    c, scalars = vm.read_contour(path)
-    for name in ("s", "r", "z", "psi", "c_meridional", "c_parallel"):
-        assert np.array_equal(getattr(c, name), getattr(sh, name)), name
-    for name in ("sigma", "pressure", "v", "c0", "area", "volume", "energy"):
-        assert scalars[name] == getattr(sh, name), name
+def test_resample_keeps_the_poles_and_interpolates_curvatures(shape):
+    c = resample_contour(shape)
+    assert set(c) == {"s", "r", "z", "psi", "C_m", "C_p", "H"}
+    assert c["s"][0] == shape.s[0] and c["s"][-1] == shape.s[-1]
+    assert c["r"][0] == 0.0 and c["r"][-1] == 0.0 and np.all(c["r"][1:-1] > 0)
+    for key, nodal in (("C_m", shape.c_meridional), ("C_p", shape.c_parallel),
+                       ("H", shape.mean_curvature)):
+        assert c[key][0] == nodal[0] and c[key][-1] == nodal[-1], key   # nodes kept exact
+        scale = np.max(np.abs(nodal))
+        np.testing.assert_allclose(c[key], np.interp(c["s"], shape.s, nodal),
+                                   rtol=1e-12, atol=1e-12 * scale, err_msg=key)
 
 
-def test_contour_bad_inputs(tmp_path):
+def test_resample_bad_arguments():
     sh = sphere_shape()
-    with pytest.raises(ValueError, match="unsupported contour format"):
-        vm.write_contour(sh, tmp_path / "c.ply")
-    bad = tmp_path / "broken.vtu"
-    bad.write_text("this is not a vtu file")
-    with pytest.raises(ValueError, match="broken.vtu"):   # meshio would sys.exit here
-        vm.read_contour(bad)
-    with pytest.raises(FileNotFoundError):
-        vm.read_contour(tmp_path / "missing.vtu")
-    # a triangle surface is not a contour
-    vm.write_surface(sh, tmp_path / "surf.vtu")
-    with pytest.raises(ValueError, match="not a vesfem contour"):
-        vm.read_contour(tmp_path / "surf.vtu")
+    with pytest.raises(ValueError, match="refine"):
+        resample_contour(sh, 0)
+    with pytest.raises(ValueError, match="positive"):
+        resample_contour(sh, max_angle=0.0)
 
 
 # --------------------------------------------------------------------------
@@ -141,18 +136,19 @@ def test_surface_consistently_oriented_outward(surface):
     p = surface.points[t]
     nrm = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
     cen = p.mean(axis=1)
-    equator = np.abs(cen[:, 2] - surface.points[np.argmax(np.hypot(*surface.points[:, :2].T)), 2]) < 0.05
+    z_equator = surface.points[np.argmax(np.hypot(*surface.points[:, :2].T)), 2]
+    equator = np.abs(cen[:, 2] - z_equator) < 0.05
     radial = np.column_stack([cen[:, 0], cen[:, 1], np.zeros(len(cen))])
     assert np.all(np.einsum("ij,ij->i", nrm[equator], radial[equator]) > 0)
 
 
 def test_vertices_lie_on_the_surface():
     sh = sphere_shape(n=11)
-    surf = vm.revolve(sh)
+    surf = revolve(sh)
     assert np.allclose(np.linalg.norm(surf.points, axis=1), 1.0, atol=1e-7)
     ev, L, _, _, _ = neck_geometry(1e-4)
     sh = neck_shape(1e-4)
-    surf = vm.revolve(sh)
+    surf = revolve(sh)
     k = np.sqrt(4 * np.pi / neck_geometry(1e-4)[3])
     s = surf.point_data["s"] / k
     r, z, *_ = ev(s)
@@ -173,20 +169,12 @@ def test_second_order_convergence(name):
     refs = (1, 2, 4)
     eA, eV = [], []
     for k in refs:
-        surf = vm.revolve(sh, refine=k)
+        surf = revolve(sh, refine=k)
         eA.append(abs(surf.area() / sh.area - 1))
         eV.append(abs(surf.volume() / sh.volume - 1))
     for err in (eA, eV):
         orders = np.log(np.array(err[:-1]) / np.array(err[1:])) / np.log(2.0)
         assert np.all((orders > 1.7) & (orders < 2.5)), (name, err, orders)
-
-
-def test_nested_refinement():
-    sh = neck_shape(1e-3)
-    s1 = vm.resample_contour(sh, 1)["s"]
-    s2 = vm.resample_contour(sh, 2)["s"]
-    assert len(s2) == 2 * len(s1) - 1
-    assert np.allclose(s2[::2], s1, rtol=0, atol=1e-12)
 
 
 @pytest.mark.parametrize("a", [1e-3, 1e-4])
@@ -201,7 +189,7 @@ def test_no_slivers_at_narrow_neck(a):
     grading of h.  Revolving with a fixed number of points per ring fails it.
     """
     sh = neck_shape(a)
-    surf = vm.revolve(sh)
+    surf = revolve(sh)
     worst = np.degrees(surf.min_angles().min())
     assert worst > 15.0
     # near the waist (|z − z_waist| < 10 a) the triangles are there and fine too
@@ -210,30 +198,32 @@ def test_no_slivers_at_narrow_neck(a):
     assert near.sum() > 100
     assert np.degrees(surf.min_angles()[near].min()) > 15.0
     # the classic fixed-count revolution makes slivers at such a neck
-    fixed = vm.revolve(sh, n_azimuth=256)
+    fixed = revolve(sh, n_azimuth=256)
     assert np.degrees(fixed.min_angles().min()) < 15.0
 
 
 def test_fixed_azimuth_count_closed():
     sh = prolate_shape()
-    surf = vm.revolve(sh, n_azimuth=48)
+    surf = revolve(sh, n_azimuth=48)
     rings = (surf.points[1:-1, 2])
     _, counts = np.unique(rings, return_counts=True)
     assert np.all(counts == 48)
     assert surf.to_pyvista().n_open_edges == 0
     assert abs(surf.volume() / sh.volume - 1) < 1e-2
+    with pytest.raises(ValueError, match="n_azimuth"):
+        revolve(sh, n_azimuth=2)
 
 
 def test_point_data():
     c0 = 0.7
     sh = sphere_shape(c0=c0)
-    surf = vm.revolve(sh)
+    surf = revolve(sh)
     pd = surf.point_data
     assert set(pd) >= {"mean_curvature", "c_meridional", "c_parallel", "bending_energy_density"}
     assert np.allclose(pd["mean_curvature"], 1.0)
     assert np.allclose(pd["bending_energy_density"], 0.5 * (2.0 - c0) ** 2)
     nk = neck_shape(1e-3)
-    s = vm.revolve(nk)
+    s = revolve(nk)
     pd = s.point_data
     assert np.allclose(pd["mean_curvature"], 0.5 * (pd["c_meridional"] + pd["c_parallel"]))
     assert pd["c_meridional"].min() < -100   # the saddle at the waist, C_m ≈ −1/ρ
@@ -245,14 +235,37 @@ def test_point_data():
     assert E == pytest.approx(2 * np.pi * (2 - c0) ** 2, rel=1e-3)
 
 
+def test_mean_curvature_field_is_the_shapes_mean_curvature(shape, surface):
+    """The surface field is Shape.mean_curvature = H = (C_m + C_p)/2 (not C_m + C_p),
+    linearly interpolated at each vertex's arclength, and equal to it at the poles."""
+    pd = surface.point_data
+    h = shape.mean_curvature
+    assert np.array_equal(h, 0.5 * (shape.c_meridional + shape.c_parallel))
+    np.testing.assert_allclose(pd["mean_curvature"], np.interp(pd["s"], shape.s, h),
+                               rtol=1e-12, atol=1e-12 * np.max(np.abs(h)))
+    north, south = 0, surface.n_points - 1
+    assert pd["s"][north] == shape.s[0] and pd["s"][south] == shape.s[-1]
+    assert pd["mean_curvature"][north] == h[0]
+    assert pd["mean_curvature"][south] == h[-1]
+    # and the energy density is the SC integrand ½(2H − c0)²
+    np.testing.assert_allclose(pd["bending_energy_density"],
+                               0.5 * (2 * pd["mean_curvature"] - shape.c0) ** 2,
+                               rtol=1e-12, atol=1e-12 * np.max(h) ** 2)
+
+
 def test_surface_unpacks_and_meshio():
     sh = sphere_shape()
-    points, triangles = vm.revolve(sh)
+    surf = revolve(sh)
+    assert isinstance(surf, Surface)
+    points, triangles = surf
     assert points.shape[1] == 3 and triangles.shape[1] == 3
-    m = vm.surface_mesh(sh)
+    m = surface_mesh(sh)
     assert m.cells[0].type == "triangle"
     assert np.array_equal(m.cells[0].data, triangles)
     assert "mean_curvature" in m.point_data
+    assert np.array_equal(m.points, points)
+    for k, v in surf.point_data.items():
+        assert np.array_equal(m.point_data[k], v), k
 
 
 def test_rejects_bad_contours():
@@ -260,64 +273,9 @@ def test_rejects_bad_contours():
     pinched = analytic_shape(sh.s, np.where(np.arange(len(sh.s)) == 10, 0.0, sh.r), sh.z,
                              sh.psi, sh.c_meridional, sh.c_parallel, sh.area, sh.volume)
     with pytest.raises(ValueError, match="axis"):
-        vm.revolve(pinched)
+        revolve(pinched)
     open_ = analytic_shape(sh.s[:-3], sh.r[:-3], sh.z[:-3], sh.psi[:-3], sh.c_meridional[:-3],
                            sh.c_parallel[:-3], sh.area, sh.volume)
-    open_ = replace(open_, contour=replace(open_.contour, r=np.r_[sh.r[:-4], 0.5]))  # off the axis
+    open_ = replace(open_, contour=replace(open_.contour, r=np.r_[sh.r[:-4], 0.5]))  # off axis
     with pytest.raises(ValueError, match="poles"):
-        vm.revolve(open_)
-
-
-# --------------------------------------------------------------------------
-# surface files
-# --------------------------------------------------------------------------
-def _match_points(a, b):
-    """Permutation p with b[p] == a (within 0), for formats that reorder vertices."""
-    ia = np.lexsort(a.T[::-1])
-    ib = np.lexsort(b.T[::-1])
-    perm = np.empty(len(a), dtype=np.int64)
-    perm[ia] = ib
-    return perm
-
-
-@pytest.mark.parametrize("ext", vm.SURFACE_FORMATS)
-def test_surface_round_trip(tmp_path, ext):
-    sh = neck_shape(1e-3)
-    surf = vm.revolve(sh)
-    path = tmp_path / f"surface{ext}"
-    vm.write_surface(surf, path)
-    back = vm.read_surface(path)
-    assert back.points.shape == surf.points.shape
-    assert back.triangles.shape == surf.triangles.shape
-    perm = _match_points(surf.points, back.points)
-    assert np.array_equal(back.points[perm], surf.points)          # all formats keep doubles exactly
-    inv = np.empty_like(perm)
-    inv[perm] = np.arange(len(perm))
-    tri_back = np.sort(inv[back.triangles], axis=1)
-    assert np.array_equal(np.unique(tri_back, axis=0), np.unique(np.sort(surf.triangles, axis=1), axis=0))
-    assert back.volume() == pytest.approx(surf.volume(), rel=1e-12)  # orientation kept
-    if ext in (".vtu", ".xdmf", ".ply"):
-        assert set(back.point_data) == set(surf.point_data)
-        for k, v in surf.point_data.items():
-            assert np.array_equal(np.asarray(back.point_data[k]).reshape(-1)[perm], v), k
-    else:   # .stl and .obj carry geometry only
-        assert not (set(back.point_data) & set(surf.point_data))
-
-
-def test_write_surface_from_shape_and_bad_files(tmp_path):
-    sh = sphere_shape()
-    vm.write_surface(sh, tmp_path / "s.ply")
-    assert vm.read_surface(tmp_path / "s.ply").n_triangles == vm.revolve(sh).n_triangles
-    with pytest.raises(ValueError, match="unsupported surface format"):
-        vm.write_surface(sh, tmp_path / "s.off3")
-    bad = tmp_path / "trunc.ply"
-    bad.write_text("ply\nformat ascii 1.0\nelement vertex 3\n")   # meshio would hang here
-    with pytest.raises(ValueError, match="trunc.ply"):
-        vm.read_surface(bad)
-    bad = tmp_path / "junk.vtu"
-    bad.write_bytes(b"\x00\x01junk")
-    with pytest.raises(ValueError, match="junk.vtu"):
-        vm.read_surface(bad)
-    vm.write_contour(sh, tmp_path / "c.vtu")
-    with pytest.raises(ValueError, match="no triangle"):
-        vm.read_surface(tmp_path / "c.vtu")
+        revolve(open_)

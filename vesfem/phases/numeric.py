@@ -1,0 +1,155 @@
+"""Numerical transition points of the phase diagram: fixed-volume sweeps as dots (Fig. 3.11).
+
+Each volume asked for is swept with
+:func:`vesfem.phases.sequence.fixed_volume_sequence`; its transitions become
+:class:`NumericTransition` dots and the outcome a :class:`NumericVolume`.  A
+volume whose sweep fails is recorded as failed with the error message, never
+replaced by an estimate.  C0 = 1 units (``docs/CONVENTIONS.md``).
+"""
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from vesfem.core.errors import ConvergenceError
+from vesfem.core.units import radius_of_volume
+from vesfem.phases.candidates import closes_onto, kissing_point
+from vesfem.phases.sequence import fixed_volume_sequence
+
+__all__ = ["NumericTransition", "NumericVolume", "closure_warnings", "numeric_volumes"]
+
+
+@dataclass(frozen=True)
+class NumericTransition:
+    """A transition of a numerical fixed-volume sweep, a dot in the (Δ, R_V) plane."""
+
+    radius_v: float
+    volume: float
+    delta: float
+    before: str
+    after: str
+    order: int
+    energy: float
+
+    def summary(self) -> dict:
+        return {"radius_v": self.radius_v, "volume": self.volume, "delta": self.delta,
+                "from": self.before, "to": self.after, "order": self.order,
+                "energy": self.energy}
+
+
+@dataclass
+class NumericVolume:
+    """The outcome of :func:`vesfem.phases.sequence.fixed_volume_sequence` at one volume.
+
+    ``status`` is "ok", "partial" (some candidate phases did not converge,
+    ``message`` names them and ``warnings`` gives their errors; the
+    transitions are those among the remaining candidates, so a missing phase
+    can make them wrong) or "failed" (the sweep raised: ``message`` holds the
+    error and ``transitions`` is empty).  Transitions at Δ = 0 (S → E) and those
+    within half a sweep step of the sweep's upper end (artefacts of a
+    candidate's samples ending there) are not kept as dots; the latter are
+    listed in ``dropped``.  ``warnings`` also lists necked candidates that do
+    not close onto their kissing limits (:func:`closure_warnings`); the
+    transitions are kept as computed, but those next to such a phase are suspect.
+    """
+
+    volume: float
+    radius_v: float
+    delta_max: float
+    status: str
+    message: str = ""
+    transitions: list[NumericTransition] = field(default_factory=list)
+    dropped: list[NumericTransition] = field(default_factory=list)
+    seconds: float = 0.0
+    warnings: list[str] = field(default_factory=list)
+
+    def summary(self) -> dict:
+        def finite(x):
+            return x if math.isfinite(x) else None
+
+        return {"volume": finite(self.volume), "radius_v": finite(self.radius_v),
+                "delta_max": self.delta_max,
+                "status": self.status, "message": self.message, "seconds": self.seconds,
+                "transitions": [t.summary() for t in self.transitions],
+                "dropped": [t.summary() for t in self.dropped], "warnings": list(self.warnings)}
+
+
+def closure_warnings(candidates: dict) -> list[str]:
+    """Necked candidates (N, S+d2) that do not close onto the multiplet at their
+    kissing point (:func:`vesfem.phases.candidates.closes_onto`): a sign that the
+    continuation followed another family, so the phase sequence next to it is
+    suspect.  Fresh sweeps refuse such families; a checkpoint may still hold one.
+    """
+    out = []
+    for label, n in (("N", 1), ("S+d2", 2)):
+        necked = [q for q in candidates.get(label, []) if q.neck_radius]
+        if not necked:
+            continue
+        try:
+            closes_onto(necked, kissing_point(necked[0].volume, n))
+        except ConvergenceError as e:
+            out.append(f"{label}: {e}")
+    return out
+
+
+def _checkpoint(item, volume: float, dmax: float, sweep_options: dict, checkpoint_dir):
+    if isinstance(item, (tuple, list)) and len(item) > 2 and item[2] is not None:
+        return Path(item[2])
+    if checkpoint_dir is None:
+        return None
+    Path(checkpoint_dir).mkdir(parents=True, exist_ok=True)
+    step, necks = float(sweep_options.get("step", 0.005)), sweep_options.get("necks")
+    tag = f"s{step:.4g}" + ("" if necks is None else f"_n{len(necks)}")
+    return Path(checkpoint_dir) / f"phase_diagram_V{volume:.6g}_d{dmax:.4g}_{tag}.json"
+
+
+def numeric_volumes(volumes: Iterable, delta_max: float, sweep_options: dict,
+                    progress: Callable[[str], None] | None = None,
+                    checkpoint_dir=None) -> list[NumericVolume]:
+    """Sweep each volume (V, or (V, Δ_max[, checkpoint path])) up to its Δ_max
+    (default ``delta_max``); see :func:`vesfem.phases.diagram.phase_diagram`."""
+    out = []
+    step = float(sweep_options.get("step", 0.005))
+    for item in volumes:
+        if isinstance(item, (tuple, list)):
+            V, dmax = float(item[0]), float(item[1])
+        else:
+            V, dmax = float(item), delta_max
+        R = float(radius_of_volume(V)) if math.isfinite(V) and V > 0 else math.nan
+        ck = _checkpoint(item, V, dmax, sweep_options, checkpoint_dir)
+        where = f"V = {V:g} (R_V = {R:.3f})"
+        t0 = time.perf_counter()
+        say = None
+        if progress is not None:
+            def say(label, pts, where=where, t0=t0):
+                progress(f"{where}: {label} done, {len(pts)} points, "
+                         f"{time.perf_counter() - t0:.1f} s")
+        try:
+            res = fixed_volume_sequence(V, dmax, progress=say, checkpoint=ck, **sweep_options)
+        except Exception as exc:  # noqa: BLE001 -- any failure of a sweep is recorded, not hidden
+            out.append(NumericVolume(V, R, dmax, "failed", f"{type(exc).__name__}: {exc}",
+                                     seconds=time.perf_counter() - t0))
+            if progress is not None:
+                progress(f"{where}: failed: {type(exc).__name__}: {exc}")
+            continue
+        missing = dict(res.get("failed") or {})
+        notes = [f"{label} did not converge: {msg}" for label, msg in missing.items()]
+        notes += closure_warnings(res.get("candidates", {}))
+        if progress is not None:
+            for w in notes:
+                progress(f"{where}: warning: {w}")
+        keep, dropped = [], []
+        for t in res["transitions"]:
+            if t.delta <= 0.0:
+                continue
+            nt = NumericTransition(R, V, float(t.delta), t.before, t.after, int(t.order),
+                                   float(t.energy))
+            (dropped if t.delta > dmax - 0.5 * step else keep).append(nt)
+        status = "partial" if missing else "ok"
+        message = f"candidates not computed: {', '.join(missing)}" if missing else ""
+        out.append(NumericVolume(V, R, dmax, status, message, keep, dropped,
+                                 time.perf_counter() - t0, notes))
+    return out

@@ -1,0 +1,165 @@
+"""matplotlib line plots: r–z contours, generic curves, the E(Δ) phase sequence.
+
+Lengths in R_A = 1 units unless the data say otherwise (``docs/CONVENTIONS.md``).
+Figures are drawn on an Agg canvas (no global backend switch) and saved as files.
+"""
+from __future__ import annotations
+
+import os
+from collections.abc import Sequence
+
+import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+
+from vesfem.core.shape import Shape
+from vesfem.io.surface import resample_contour
+
+__all__ = ["plot_contour", "plot_curve", "plot_phase_sequence"]
+
+
+def _save(fig: Figure, path) -> str:
+    FigureCanvasAgg(fig)
+    fig.savefig(os.fspath(path), dpi=fig.dpi)
+    return os.fspath(path)
+
+
+def plot_contour(
+    shapes: Shape | Sequence[Shape],
+    path,
+    labels: Sequence[str] | None = None,
+    *,
+    title: str | None = None,
+    mirror: bool = True,
+    figsize: tuple[float, float] = (5.0, 6.0),
+    dpi: int = 120,
+) -> str:
+    """r–z contours (R_A units), equal aspect, mirrored to r < 0 to show the full cross-section.
+
+    Curves are drawn through the shape's Hermite interpolant
+    (:func:`vesfem.io.surface.resample_contour`), so coarse node sets look smooth.
+    """
+    if isinstance(shapes, Shape):
+        shapes = [shapes]
+    if labels is not None and len(labels) != len(shapes):
+        raise ValueError("plot_contour needs one label per shape")
+    fig = Figure(figsize=figsize, dpi=dpi)
+    ax = fig.add_subplot()
+    for k, sh in enumerate(shapes):
+        try:   # smooth curve through the nodes (Hermite, curvature-adapted; keeps necks)
+            c = resample_contour(sh, max_angle=0.01)
+            r, z = c["r"], c["z"]
+        except (ValueError, AttributeError, TypeError):
+            r, z = np.asarray(sh.r), np.asarray(sh.z)
+        lab = labels[k] if labels is not None else (
+            sh.branch if isinstance(sh, Shape) else None)
+        (line,) = ax.plot(r, z, "-", lw=1.5, label=lab)
+        if mirror:
+            ax.plot(-r, z, "-", lw=1.5, color=line.get_color())
+    ax.axvline(0.0, color="0.7", lw=0.6, ls=":")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("r / R_A")
+    ax.set_ylabel("z / R_A")
+    if title:
+        ax.set_title(title)
+    if any(l.get_label() and not l.get_label().startswith("_") for l in ax.get_lines()):
+        ax.legend(loc="best", fontsize=8)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def plot_curve(
+    x,
+    y,
+    labels: Sequence[str] | str | None = None,
+    path=None,
+    *,
+    xlabel: str = "",
+    ylabel: str = "",
+    title: str | None = None,
+    styles: Sequence[str] | str | None = None,
+    logx: bool = False,
+    logy: bool = False,
+    marks: Sequence[tuple[float, float, str]] | None = None,
+    figsize: tuple[float, float] = (6.0, 4.5),
+    dpi: int = 120,
+) -> str:
+    """Generic line plot: one curve (1-D x, y) or several (sequences of arrays).
+
+    For E(Δ) curves, (σ, p) trajectories, phase diagrams.  ``styles`` are
+    matplotlib format strings per curve; ``marks`` are labelled points
+    (x, y, text), e.g. phase boundaries.  Returns the path.
+    """
+    if path is None:
+        raise ValueError("plot_curve needs an output path")
+
+    def _curves(a):
+        if isinstance(a, np.ndarray) and a.ndim == 1:
+            return [a]
+        if len(a) and np.ndim(a[0]) == 0:
+            return [np.asarray(a, float)]
+        return [np.asarray(c, float) for c in a]
+
+    xs, ys = _curves(x), _curves(y)
+    if len(xs) == 1 and len(ys) > 1:
+        xs = xs * len(ys)
+    if len(xs) != len(ys):
+        raise ValueError(f"plot_curve: {len(xs)} x arrays for {len(ys)} y arrays")
+    if isinstance(labels, str):
+        labels = [labels]
+    if isinstance(styles, str):
+        styles = [styles] * len(ys)
+    fig = Figure(figsize=figsize, dpi=dpi)
+    ax = fig.add_subplot()
+    for k, (xx, yy) in enumerate(zip(xs, ys, strict=True)):
+        if len(xx) != len(yy):
+            raise ValueError(f"plot_curve: curve {k} has {len(xx)} x and {len(yy)} y values")
+        lab = labels[k] if labels is not None and k < len(labels) else None
+        ax.plot(xx, yy, styles[k] if styles else "-", label=lab)
+    for mx, my, text in marks or ():
+        ax.plot([mx], [my], "ko", ms=4)
+        ax.annotate(text, (mx, my), textcoords="offset points", xytext=(4, 4), fontsize=8)
+    if logx:
+        ax.set_xscale("log")
+    if logy:
+        ax.set_yscale("log")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    if title:
+        ax.set_title(title)
+    if labels:
+        ax.legend(loc="best", fontsize=8)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def plot_phase_sequence(result: dict, path, *, excess_area: tuple[float, float] | None = None,
+                        figsize: tuple[float, float] = (7.0, 5.0), dpi: int = 120) -> str:
+    """E(Δ) at fixed V (Fig. 3.7): every candidate thin, the lowest curve thick,
+    first-order transitions as open circles and second-order ones filled.
+
+    ``result`` is what :func:`vesfem.phases.sequence.fixed_volume_sequence` returns.
+    """
+    fig = Figure(figsize=figsize, dpi=dpi)
+    ax = fig.add_subplot()
+    for label, points in result["candidates"].items():
+        if len(points) > 1:
+            ax.plot([q.excess_area for q in points], [q.energy for q in points], lw=0.8,
+                    alpha=0.6, label=label)
+    low = result["points"]
+    ax.plot([q.excess_area for q in low], [q.energy for q in low], "k-", lw=2.0,
+            label="lowest")
+    for t in result["transitions"]:
+        ax.plot([t.delta], [t.energy], "o", ms=7, mec="k",
+                mfc="white" if t.order == 1 else "k", zorder=5)
+        ax.annotate(f"{t.before}→{t.after}", (t.delta, t.energy), textcoords="offset points",
+                    xytext=(4, 6), fontsize=7)
+    if excess_area is not None:
+        ax.set_xlim(*excess_area)
+    ax.set_xlabel("excess area Δ")
+    ax.set_ylabel("E (κ)")
+    ax.set_title(f"V = {result['volume']:g} (R_V = {result['radius_v']:.3f}), C0 = 1 units")
+    ax.legend(fontsize=7, ncol=2)
+    fig.tight_layout()
+    return _save(fig, path)

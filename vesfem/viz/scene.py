@@ -1,0 +1,233 @@
+"""pyvista renderings of the revolved surface: PNGs, a gallery, HTML, a window.
+
+Lengths in R_A = 1 units, curvatures in 1/R_A (``docs/CONVENTIONS.md``).  The surface
+comes from :func:`vesfem.io.surface.revolve`.  pyvista is imported inside the functions
+that render, after :func:`vesfem.viz.opengl.check_gl` has made sure vtk will not crash.
+"""
+from __future__ import annotations
+
+import os
+from collections.abc import Sequence
+
+import numpy as np
+
+from vesfem.core.shape import Shape
+from vesfem.io.surface import Surface, revolve
+from vesfem.viz import opengl
+
+__all__ = ["render_shape", "render_gallery", "export_html", "show", "FIELD_LABELS"]
+
+# scalar-bar titles (vtk's default font has no Greek letters)
+FIELD_LABELS = {
+    "mean_curvature": "H (1/R_A)",
+    "c_meridional": "C_m (1/R_A)",
+    "c_parallel": "C_p (1/R_A)",
+    "bending_energy_density": "e_b (kappa/R_A^2)",
+    "s": "s (R_A)",
+}
+_SIGNED_FIELDS = ("mean_curvature", "c_meridional", "c_parallel")
+
+
+def _surface(shape: Shape | Surface, **mesh_kw) -> Surface:
+    return shape if isinstance(shape, Surface) else revolve(shape, **mesh_kw)
+
+
+def _field(surf: Surface, field: str) -> np.ndarray:
+    if field not in surf.point_data:
+        raise ValueError(f"unknown field {field!r}; available: {sorted(surf.point_data)}")
+    return np.asarray(surf.point_data[field], float)
+
+
+def _vertex_areas(surf: Surface) -> np.ndarray:
+    w = np.zeros(surf.n_points)
+    a = surf.triangle_areas() / 3.0
+    for k in range(3):
+        np.add.at(w, surf.triangles[:, k], a)
+    return w
+
+
+def _robust_clim(values: Sequence[np.ndarray], weights: Sequence[np.ndarray], signed: bool):
+    """Area-weighted 1 %–99 % range (vertices crowd at necks; area weighting ignores that)."""
+    v = np.concatenate(values)
+    w = np.concatenate(weights)
+    o = np.argsort(v)
+    cw = np.cumsum(w[o]) / w.sum()
+    lo = float(v[o][np.searchsorted(cw, 0.01)])
+    hi = float(v[o][min(np.searchsorted(cw, 0.99), len(v) - 1)])
+    if signed and lo < 0 < hi:
+        m = max(-lo, hi)
+        lo, hi = -m, m
+    if hi <= lo:
+        d = max(abs(hi), 1.0) * 1e-6
+        lo, hi = lo - d, hi + d
+    return lo, hi
+
+
+def _default_cmap(field: str, clim) -> str:
+    return "coolwarm" if field in _SIGNED_FIELDS and clim[0] < 0 < clim[1] else "viridis"
+
+
+def _default_title(shape) -> str:
+    """"<model> <branch>  v = …  c0 = …" for a Shape, "" for a Surface (the CLI uses it too)."""
+    if isinstance(shape, Shape):
+        t = f"{shape.model.name} {shape.branch}  v = {shape.v:.4g}"
+        if shape.c0:
+            t += f"  c0 = {shape.c0:.4g}"
+        return t
+    return ""
+
+
+def _poly(surf: Surface, field: str):
+    poly = surf.to_pyvista()
+    poly.set_active_scalars(field)
+    return poly
+
+
+def render_shape(
+    shape: Shape | Surface,
+    path,
+    field: str = "mean_curvature",
+    *,
+    title: str | None = None,
+    cmap: str | None = None,
+    clim: tuple[float, float] | None = None,
+    window_size: tuple[int, int] = (900, 900),
+    show_edges: bool = False,
+    background: str = "white",
+    elevation: float = 15.0,
+    **mesh_kw,
+) -> str:
+    """Render the revolved surface to a PNG, coloured by a point-data field.
+
+    ``field`` is one of the surface fields of :mod:`vesfem.io.surface`
+    (mean_curvature H = (C_m+C_p)/2, c_meridional, c_parallel,
+    bending_energy_density, s).  The colour range defaults to the area-weighted
+    1–99 % range, symmetric about 0 for signed curvatures.  Side view (z up),
+    tilted by ``elevation`` degrees.  Extra keywords go to
+    :func:`vesfem.io.surface.revolve`.  Returns the path.
+    """
+    opengl.check_gl()
+    import pyvista as pv
+
+    surf = _surface(shape, **mesh_kw)
+    vals = _field(surf, field)
+    if clim is None:
+        clim = _robust_clim([vals], [_vertex_areas(surf)], field in _SIGNED_FIELDS)
+    pl = pv.Plotter(off_screen=True, window_size=list(window_size))
+    try:
+        pl.set_background(background)
+        pl.add_mesh(_poly(surf, field), scalars=field, cmap=cmap or _default_cmap(field, clim),
+                    clim=clim, show_edges=show_edges, smooth_shading=True,
+                    scalar_bar_args={"title": FIELD_LABELS.get(field, field), "color": "black",
+                                     "vertical": True, "position_x": 0.84, "position_y": 0.12,
+                                     "height": 0.7, "width": 0.08, "title_font_size": 16,
+                                     "label_font_size": 14, "fmt": "%.3g"})
+        pl.add_title(_default_title(shape) if title is None else title, font_size=12, color="black")
+        pl.view_xz()
+        pl.camera.Elevation(float(elevation))
+        pl.camera.OrthogonalizeViewUp()
+        pl.reset_camera()
+        pl.screenshot(os.fspath(path))
+    finally:
+        pl.close()
+    return os.fspath(path)
+
+
+def render_gallery(
+    shapes: Sequence[Shape | Surface],
+    labels: Sequence[str],
+    path,
+    field: str = "mean_curvature",
+    *,
+    title: str | None = None,
+    cmap: str | None = None,
+    clim: tuple[float, float] | None = None,
+    panel_size: tuple[int, int] = (320, 480),
+    background: str = "white",
+    **mesh_kw,
+) -> str:
+    """Several shapes side by side at one common scale and colour range (cf. thesis Fig. 3.8).
+
+    Each panel is a side view (z up, parallel projection) labelled with its
+    entry of ``labels``; one shared scalar bar.  Returns the path.
+    """
+    if len(shapes) == 0 or len(shapes) != len(labels):
+        raise ValueError("render_gallery needs as many labels as shapes (and at least one)")
+    opengl.check_gl()
+    import pyvista as pv
+
+    surfs = [_surface(sh, **mesh_kw) for sh in shapes]
+    vals = [_field(sf, field) for sf in surfs]
+    if clim is None:
+        clim = _robust_clim(vals, [_vertex_areas(sf) for sf in surfs], field in _SIGNED_FIELDS)
+    cmap = cmap or _default_cmap(field, clim)
+    half = max(max(0.5 * np.ptp(sf.points[:, 2]), np.abs(sf.points[:, :2]).max()) for sf in surfs)
+    n = len(surfs)
+    bar_w = 0.45  # relative width of the scalar-bar column
+    pl = pv.Plotter(off_screen=True, shape=(1, n + 1), border=False,
+                    col_weights=[1.0] * n + [bar_w],
+                    window_size=[int(panel_size[0] * (n + bar_w)), panel_size[1]])
+    try:
+        actor = None
+        for k, (sf, lab) in enumerate(zip(surfs, labels, strict=True)):
+            pl.subplot(0, k)
+            pl.set_background(background)
+            actor = pl.add_mesh(_poly(sf, field), scalars=field, cmap=cmap, clim=clim,
+                                smooth_shading=True, show_scalar_bar=False)
+            pl.add_text(str(lab), position="lower_edge", font_size=12, color="black")
+            if k == 0 and title:
+                pl.add_text(title, position="upper_left", font_size=10, color="black")
+            pl.view_xz()
+            pl.enable_parallel_projection()
+            centre = 0.5 * (sf.points.min(axis=0) + sf.points.max(axis=0))
+            cam = pl.camera
+            cam.focal_point = tuple(centre)
+            cam.position = (centre[0], centre[1] - 10.0 * half, centre[2])
+            cam.up = (0.0, 0.0, 1.0)
+            cam.parallel_scale = 1.15 * half * max(1.0, panel_size[1] / panel_size[0])
+        pl.subplot(0, n)
+        pl.set_background(background)
+        pl.add_scalar_bar(title=FIELD_LABELS.get(field, field), mapper=actor.mapper, fmt="%.3g",
+                          color="black", vertical=True, position_x=0.25, position_y=0.15,
+                          height=0.7, width=0.35, title_font_size=14, label_font_size=12)
+        pl.screenshot(os.fspath(path))
+    finally:
+        pl.close()
+    return os.fspath(path)
+
+
+def export_html(shape: Shape | Surface, path, field: str = "mean_curvature", **mesh_kw) -> str:
+    """Write an interactive, self-contained HTML view (needs trame-pyvista)."""
+    import pyvista as pv
+
+    pl = pv.Plotter(off_screen=True)
+    try:
+        if getattr(pl, "trame", None) is None:
+            raise ImportError(
+                "export_html needs the trame plotter component of pyvista: "
+                "pip install trame-pyvista nest_asyncio2")
+        opengl.check_gl()
+        surf = _surface(shape, **mesh_kw)
+        pl.add_mesh(_poly(surf, field), scalars=field,
+                    scalar_bar_args={"title": FIELD_LABELS.get(field, field)})
+        pl.trame.export_html(os.fspath(path))
+    finally:
+        pl.close()
+    return os.fspath(path)
+
+
+def show(shape: Shape | Surface, field: str = "mean_curvature", **mesh_kw) -> None:
+    """Open an interactive pyvista window; RuntimeError when there is no display."""
+    if not opengl.has_display():
+        raise RuntimeError("no display (DISPLAY/WAYLAND_DISPLAY unset): use render_shape(shape, "
+                           "'shape.png') or export_html(shape, 'shape.html') instead")
+    opengl.check_gl()
+    import pyvista as pv
+
+    surf = _surface(shape, **mesh_kw)
+    pl = pv.Plotter()
+    pl.add_mesh(_poly(surf, field), scalars=field, smooth_shading=True,
+                scalar_bar_args={"title": FIELD_LABELS.get(field, field)})
+    pl.add_title(_default_title(shape), font_size=12)
+    pl.view_xz()
+    pl.show()
