@@ -7,7 +7,7 @@ import pytest
 from vesfem.core.model import Model
 from vesfem.phases.sequence import energy_crossing
 from vesfem.solver.branches import solve_shape
-from vesfem.solver.continuation import branch
+from vesfem.solver.continuation import branch, follow
 
 
 @pytest.fixture(scope="module")
@@ -63,3 +63,17 @@ def test_prolate_oblate_crossing(branches):
     # the oblate branch ends first (at its fold); compare where both exist
     for s_p, s_o in zip(branches["prolate"], branches["oblate"], strict=False):
         assert (s_p.energy < s_o.energy) == (s_p.v > vc)
+
+
+@pytest.mark.parametrize("error", [ValueError, KeyError, TypeError])
+def test_a_bug_surfaces_instead_of_ending_the_branch(prolate08, monkeypatch, error):
+    """Only ConvergenceError ends a continuation step; any other exception inside a
+    solve is a bug and must reach the caller (not be reported as "not converged")."""
+    from vesfem.solver import collocation
+
+    def broken(*args, **kwargs):
+        raise error("injected bug")
+
+    monkeypatch.setattr(collocation.eq, "core_rates", broken)
+    with pytest.raises(error, match="injected bug"):
+        list(follow(prolate08, Model("sc", v=0.8), "v", [0.79, 0.78]))

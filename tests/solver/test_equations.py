@@ -5,11 +5,12 @@ from scipy.integrate import solve_ivp
 
 from vesfem.core import state as st
 from vesfem.solver import equations as eq
+from vesfem.theory.spheres import sphere_line_pressure, sphere_pressure
 
 
 def sphere_state(s, radius, sigma_hat, q):
     """Exact sphere of radius R (ψ = s/R) with γ from the u' equation."""
-    p = eq.sphere_pressure(radius, sigma_hat, q)
+    p = sphere_line_pressure(radius, sigma_hat, q)
     psi = s / radius
     y = np.zeros((st.NSTATE, s.size))
     y[st.PSI], y[st.J], y[st.R] = psi, 2 / radius, radius * np.sin(psi)
@@ -37,7 +38,13 @@ def test_sphere_pressure_is_eq_3_28():
     # C0 = 1 units: σ̂ = σ + 1/2, q = −2  ⇒  p = (1 + 2σ)/R − 2/R²  (3.28)
     for sigma, radius in [(0.5, 2.0), (-0.2, 4.02), (1.3, 0.8)]:
         expected = (1 + 2 * sigma) / radius - 2 / radius**2
-        assert eq.sphere_pressure(radius, sigma + 0.5, -2.0) == pytest.approx(expected, rel=1e-14)
+        assert sphere_line_pressure(radius, sigma + 0.5, -2.0) == pytest.approx(expected,
+                                                                               rel=1e-14)
+        assert sphere_pressure(sigma, radius) == pytest.approx(expected, rel=1e-14)
+    # R_A = 1 units, R = 1: σ̂ = σ + c0²/2, q = −2 c0  ⇒  P = 2σ + c0² − 2 c0
+    for sigma, c0 in [(0.3, 1.5), (-2.0, 0.0), (1.0, -1.0)]:
+        assert sphere_line_pressure(1.0, sigma + c0**2 / 2, -2 * c0) == pytest.approx(
+            2 * sigma + c0**2 - 2 * c0, rel=1e-14, abs=1e-14)
 
 
 @pytest.mark.parametrize("curvature,sigma_hat,p,q", [(1.3, -2.0, 1.5, 0.0), (0.4, 0.7, -0.3, -2.0)])

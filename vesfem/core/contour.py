@@ -11,7 +11,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.interpolate import CubicSpline
 
 
 @dataclass(frozen=True)
@@ -53,6 +52,8 @@ class Contour:
 
 def contour_from_curve(r, z, n: int = 401) -> Contour:
     """Resample a polyline (north pole → south pole) by arclength with splines."""
+    from scipy.interpolate import CubicSpline
+
     r, z = np.asarray(r, float), np.asarray(z, float)
     seg = np.hypot(np.diff(r), np.diff(z))
     keep = np.concatenate([[True], seg > 0])

@@ -14,19 +14,15 @@ from vesfem.core.errors import ParameterError
 from vesfem.core.model import Model
 from vesfem.core.shape import Shape
 from vesfem.solver.guesses import spheroid, spheroid_with_volume
+from vesfem.theory.spheres import sphere_line_pressure
 
 __all__ = ["sphere_shape", "spheroid_shape"]
-
-
-def _sphere_line_pressure(sigma: float, c0: float) -> float:
-    """P = 2Σ + c0² − 2c0: p = (1 + 2σ)/R − 2/R² of (3.28) for R = R_A = 1."""
-    return 2.0 * sigma + c0 ** 2 - 2.0 * c0
 
 
 def _guess(contour: Contour, model: Model, sigma: float, pressure: float | None,
            branch: str) -> Shape:
     if pressure is None:
-        pressure = _sphere_line_pressure(sigma, model.c0)
+        pressure = sphere_line_pressure(1.0, model.sigma_hat(sigma), model.q_fixed)
     ii = integrals(contour)
     G, M, A = ii["bending"], ii["mean_curvature_integral"], ii["area"]
     return Shape(model=model, branch=branch, contour=contour, sigma=float(sigma),

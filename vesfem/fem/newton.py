@@ -165,7 +165,7 @@ def _newton(prob: _Problem, x, tol, maxiter):
         try:
             with np.errstate(all="ignore"):
                 dx = spla.spsolve(Jf, -R[free])
-        except Exception as exc:      # pragma: no cover - singular factorisation
+        except RuntimeError as exc:   # pragma: no cover - SuperLU: factor exactly singular
             raise FEMConvergenceError(
                 f"singular Newton matrix at iteration {it}: {exc}") from exc
         if not np.all(np.isfinite(dx)):

@@ -34,6 +34,7 @@ import numpy as np
 from scipy.integrate import simpson
 from scipy.optimize import brentq
 
+from vesfem.core.budget import BudgetExceeded
 from vesfem.core.errors import ConvergenceError
 from vesfem.core.model import Model
 from vesfem.core.shape import Shape
@@ -324,7 +325,9 @@ def locate_bifurcation_by_continuation(start: Shape, parameter: str = "c0", *,
             got = list(follow(_coarse_warm(shapes[-1], warm_nodes), cur_model, parameter,
                               [target], on_failure="raise",
                               min_step=min_step, solve_kwargs=solve_kwargs))
-        except (ConvergenceError, ValueError, FloatingPointError):
+        except BudgetExceeded:
+            raise
+        except ConvergenceError:
             return None
         return got[-1] if got else None
 

@@ -15,11 +15,14 @@ Surface point data (per vertex, from the vertex's meridional node):
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
-import meshio
 import numpy as np
 
 from vesfem.core.shape import Shape
+
+if TYPE_CHECKING:  # meshio is imported where a mesh is made
+    import meshio
 
 __all__ = [
     "Surface",
@@ -226,6 +229,8 @@ class Surface:
         return np.min(ang, axis=0)
 
     def to_meshio(self) -> meshio.Mesh:
+        import meshio
+
         return meshio.Mesh(self.points, [("triangle", self.triangles)],
                            point_data=dict(self.point_data))
 

@@ -26,6 +26,7 @@ from itertools import pairwise
 import numpy as np
 from scipy.optimize import brentq
 
+from vesfem.core.budget import BudgetExceeded
 from vesfem.core.errors import ConvergenceError, ParameterError
 from vesfem.core.model import SC_C0_UNITS, Model
 from vesfem.core.shape import Shape
@@ -219,6 +220,8 @@ def necked_branch(volume: float, necks: Iterable[float], *, start: float = 0.07
     try:
         points = _necked_branch_from_pear(volume, necks, start)
         closes_onto(points, kiss)
+    except BudgetExceeded:
+        raise
     except ConvergenceError:
         points = necked_branch_near_kissing(volume, start)
         closes_onto(points, kiss)
@@ -355,6 +358,8 @@ def _open_dumbbell(p: float, start_neck: float) -> Shape:
             try:
                 shape = next(kissing_family(p, (2.0, 2.0), [neck], sigma_kiss=p,
                                             start_neck=neck, sigma_guess=p + offset))
+            except BudgetExceeded:
+                raise
             except (ConvergenceError, StopIteration) as e:
                 message = str(e)
                 continue
@@ -398,6 +403,8 @@ def _necked_between(volume: float, excess_area: float, q0: PhasePoint, q1: Phase
     solved = {}
 
     def mismatch(log_a: float) -> float:
+        if log_a in solved:
+            return from_shape("N", volume, solved[log_a]).excess_area - excess_area
         warm = min((q0, q1), key=lambda q: abs(np.log(q.neck_radius) - log_a))
         shape = solve(SC_C0_UNITS, warm.shape.state.warm, branch="necked", junction="neck",
                       tol=1e-6, max_nodes=20000,
@@ -406,9 +413,14 @@ def _necked_between(volume: float, excess_area: float, q0: PhasePoint, q1: Phase
         solved[log_a] = shape
         return from_shape("N", volume, shape).excess_area - excess_area
 
+    lo, hi = np.log(q0.neck_radius), np.log(q1.neck_radius)
     try:
-        root = brentq(mismatch, np.log(q0.neck_radius), np.log(q1.neck_radius), xtol=1e-10)
-    except (ConvergenceError, ValueError):
+        if np.sign(mismatch(lo)) == np.sign(mismatch(hi)):
+            return None   # the family does not pass this Δ between these members
+        root = brentq(mismatch, lo, hi, xtol=1e-10)
+    except BudgetExceeded:
+        raise
+    except ConvergenceError:
         return None
     return solved[root] if root in solved else solved[min(solved, key=lambda x: abs(x - root))]
 

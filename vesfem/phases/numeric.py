@@ -14,7 +14,8 @@ from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from vesfem.core.errors import ConvergenceError
+from vesfem.core.budget import BudgetExceeded
+from vesfem.core.errors import ConvergenceError, ParameterError
 from vesfem.core.units import radius_of_volume
 from vesfem.phases.candidates import closes_onto, kissing_point
 from vesfem.phases.sequence import fixed_volume_sequence
@@ -90,6 +91,8 @@ def closure_warnings(candidates: dict) -> list[str]:
             continue
         try:
             closes_onto(necked, kissing_point(necked[0].volume, n))
+        except BudgetExceeded:
+            raise
         except ConvergenceError as e:
             out.append(f"{label}: {e}")
     return out
@@ -129,7 +132,9 @@ def numeric_volumes(volumes: Iterable, delta_max: float, sweep_options: dict,
                          f"{time.perf_counter() - t0:.1f} s")
         try:
             res = fixed_volume_sequence(V, dmax, progress=say, checkpoint=ck, **sweep_options)
-        except Exception as exc:  # noqa: BLE001 -- any failure of a sweep is recorded, not hidden
+        except BudgetExceeded:
+            raise
+        except (ConvergenceError, ParameterError) as exc:  # recorded; any other error is a bug
             out.append(NumericVolume(V, R, dmax, "failed", f"{type(exc).__name__}: {exc}",
                                      seconds=time.perf_counter() - t0))
             if progress is not None:

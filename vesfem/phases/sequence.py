@@ -16,6 +16,7 @@ import numpy as np
 from scipy.interpolate import PchipInterpolator
 from scipy.optimize import brentq
 
+from vesfem.core.budget import BudgetExceeded
 from vesfem.core.errors import ConvergenceError
 from vesfem.core.model import Model
 from vesfem.core.shape import Shape
@@ -259,6 +260,8 @@ def fixed_volume_candidates(volume: float, delta_max: float, *, step: float = 0.
     def done(label, compute):
         try:
             out[label] = known[label] if label in known else compute()
+        except BudgetExceeded:
+            raise
         except ConvergenceError as e:
             if failures is None:
                 raise
@@ -338,9 +341,11 @@ def fixed_volume_sequence(volume: float, delta_max: float, *, step: float = 0.00
     "failed"}`` with the transitions and points of :func:`lowest_sequence`,
     the samples of every candidate (Figs. 3.7–3.9) and the messages of the
     candidates that did not converge (the sequence is then incomplete).  With ``checkpoint`` (a JSON
-    path) every finished candidate is saved at once and a rerun resumes from
-    it, so an interrupted sweep loses nothing computed; a checkpoint made
-    with other ``delta_max``, ``step`` or ``necks`` is not reused.
+    path) every newly computed candidate is saved at once and a rerun resumes
+    from it, so an interrupted sweep loses nothing computed; a rerun that
+    computes nothing leaves the file untouched.  A checkpoint made with other
+    ``delta_max``, ``step`` or ``necks``, or a stale or corrupt one
+    (:mod:`vesfem.phases.store`), is ignored with a warning and overwritten.
     """
     settings = {"delta_max": float(delta_max), "step": float(step),
                 "necks": None if necks is None else [float(a) for a in necks]}
@@ -349,7 +354,7 @@ def fixed_volume_sequence(volume: float, delta_max: float, *, step: float = 0.00
 
     def done(label, points):
         saved[label] = points
-        if checkpoint is not None:
+        if checkpoint is not None and known.get(label) is not points:
             save_candidates(checkpoint, volume, saved, settings)
         if progress is not None:
             progress(label, points)

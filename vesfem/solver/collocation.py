@@ -19,8 +19,8 @@ multipliers and leaves A, V free (the sheets Φ_n(σ, p), (3.16)).
 from __future__ import annotations
 
 import numpy as np
-from scipy.integrate import solve_bvp
 
+from vesfem.core.budget import check_budget
 from vesfem.core.contour import Contour, self_intersects
 from vesfem.core.errors import ConvergenceError
 from vesfem.core.model import Model
@@ -107,6 +107,7 @@ class _BoundaryValueProblem:
         return lengths, sigma_hat, p, q
 
     def fun(self, x, y, params):
+        check_budget()
         lengths, sigma_hat, p, q = self.unpack(params)
         out = np.empty_like(y)
         nr = self.nrow
@@ -207,15 +208,33 @@ def solve(model: Model, guess: Guess, *, branch: str = "", ensemble: Ensemble = 
     segments meet on a full contour: a fraction of the total arclength, or ``"neck"``
     for the point where ψ = π/2 that the guess places there (an equator or a neck).
     """
+    from scipy.integrate import solve_bvp
+
     prob = _BoundaryValueProblem(model, ensemble, guess.symmetric, junction)
     sol = solve_bvp(prob.fun, prob.bc, guess.x, prob.active(guess.y), p=prob.pack(guess),
                     tol=tol, max_nodes=max_nodes)
     if sol.status != 0:
         raise ConvergenceError(f"solve_bvp did not converge ({branch or 'shape'}): {sol.message}")
+    return shape_from_solution(model, prob, sol, branch=branch, tol=tol,
+                               hamiltonian_tol=hamiltonian_tol)
+
+
+def shape_from_solution(model: Model, prob: _BoundaryValueProblem, sol, *, branch: str = "",
+                        tol: float = DEFAULT_TOL,
+                        hamiltonian_tol: float | None = None) -> Shape:
+    """The checked Shape of a converged solve of ``prob`` (``sol``: x, y, p and
+    rms_residuals of ``solve_bvp``, with exactly ``prob``'s rows and parameters).
+
+    Raises ConvergenceError for a non-physical contour (r < 0, a neck the mesh does not
+    resolve, a self-intersection), companion spheres that do not exist, or a failed
+    Hamiltonian check.  Bordered solves (:mod:`vesfem.solver.arclength`) strip their
+    extra row and parameter and come through here too.
+    """
+    ensemble = prob.ensemble
     lengths, sigma_hat, p, q = prob.unpack(sol.p)
     y = prob.full_state(sol)
     if np.any(lengths <= 0) or np.any(y[R] < -1e-12) or (
-            not guess.symmetric and np.any(y[NSTATE + R] < -1e-12)):
+            not prob.symmetric and np.any(y[NSTATE + R] < -1e-12)):
         raise ConvergenceError("solve_bvp converged to a non-physical contour (r < 0)")
     if ensemble.companions:
         disc = sigma_hat**2 + p * q

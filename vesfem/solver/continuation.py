@@ -10,8 +10,8 @@ from collections.abc import Callable, Iterable, Iterator
 from dataclasses import replace
 
 import numpy as np
-from scipy.interpolate import interp1d
 
+from vesfem.core.budget import BudgetExceeded
 from vesfem.core.errors import ConvergenceError
 from vesfem.core.model import Model
 from vesfem.core.shape import Shape
@@ -21,6 +21,8 @@ from vesfem.solver.mesh_adaptation import adapted
 
 
 def _on_mesh(g: Guess, x: np.ndarray) -> np.ndarray:
+    from scipy.interpolate import interp1d
+
     return interp1d(g.x, g.y, kind="cubic", assume_sorted=True)(x)
 
 
@@ -71,7 +73,11 @@ def follow_path(start: Shape, solve_at: Callable[[float, Guess], Shape], start_v
         failures = 0
         while abs(target - current) > 1e-15:
             nxt = current + step if abs(step) < abs(target - current) else target
-            shape = _try_step(history, solve_at, nxt, start_nodes)
+            try:
+                shape = _try_step(history, solve_at, nxt, start_nodes)
+            except BudgetExceeded as e:
+                raise BudgetExceeded(f"{e}: continuation in {name} went from {start_value:.6g} "
+                                     f"to {current:.6g} (target {target:.6g})") from None
             if shape is None:
                 step /= 2.0
                 failures += 1
@@ -79,7 +85,9 @@ def follow_path(start: Shape, solve_at: Callable[[float, Guess], Shape], start_v
                     if on_failure == "raise":
                         raise ConvergenceError(
                             f"continuation in {name} stalled at {current:.6g} "
-                            f"(step below {min_step:g})")
+                            f"(step below {min_step:g}): the branch was followed from "
+                            f"{start_value:.6g} to {current:.6g} and could not be continued "
+                            f"towards {target:.6g}")
                     return
                 continue
             history = history[-1:] + [(nxt, shape.state.warm)]
@@ -89,6 +97,17 @@ def follow_path(start: Shape, solve_at: Callable[[float, Guess], Shape], start_v
             step = min(abs(step) * 1.5, abs(target - current) or abs(step)) * np.sign(step)
 
 
+def remeshed(guess: Guess, start_nodes: int) -> Guess:
+    """``guess`` re-meshed by curvature once it has twice ``start_nodes`` mesh nodes.
+
+    solve_bvp only ever adds nodes, so warm starts pile them up along a branch; every
+    continuation (natural or pseudo-arclength) re-meshes its predictors through here.
+    """
+    if guess.x.size > 2 * start_nodes:
+        return adapted(guess, nodes_per_radian=40.0)
+    return guess
+
+
 def _try_step(history, solve_at, value, start_nodes: int) -> Shape | None:
     (v_last, g_last) = history[-1]
     if len(history) > 1:
@@ -96,12 +115,12 @@ def _try_step(history, solve_at, value, start_nodes: int) -> Shape | None:
         guess = secant_guess(g_prev, g_last, (value - v_last) / (v_last - v_prev))
     else:
         guess = g_last
-    # solve_bvp only ever adds nodes: re-mesh once warm starts have piled them up.
-    if guess.x.size > 2 * start_nodes:
-        guess = adapted(guess, nodes_per_radian=40.0)
+    guess = remeshed(guess, start_nodes)
     try:
         return solve_at(value, guess)
-    except (ConvergenceError, ValueError, FloatingPointError):
+    except BudgetExceeded:
+        raise
+    except ConvergenceError:
         return None
 
 

@@ -97,8 +97,3 @@ def meridional_curvature(y):
 def parallel_curvature(y):
     """C_p = sin ψ / r = (J + D)/2 of a state array (regular at the poles)."""
     return 0.5 * (y[J] + y[DIFF])
-
-
-def sphere_pressure(radius, sigma_hat, q):
-    """p on the sphere line, p R² = 2 σ̂ R + q ((3.28) in general units)."""
-    return (2.0 * sigma_hat * radius + q) / radius**2

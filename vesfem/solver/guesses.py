@@ -8,8 +8,6 @@ trial contours are in R_A = 1 units unless said otherwise.
 from __future__ import annotations
 
 import numpy as np
-from scipy.integrate import cumulative_trapezoid
-from scipy.optimize import brentq
 
 from vesfem.core.contour import (
     Contour,
@@ -57,6 +55,8 @@ def budded_contour(v: float, neck_fraction: float = 0.6, n: int = 4001):
     ``neck_fraction`` · R2 is the junction of the two segments.  Returns the
     contour (unit area) and the arclength of the neck.
     """
+    from scipy.optimize import brentq
+
     r2 = brentq(lambda x: (1 - x * x) ** 1.5 + x**3 - v, 1e-4, np.sqrt(0.5))
     c, waist = two_sphere_neck_contour(np.sqrt(1 - r2 * r2), r2, neck_fraction * r2, n)
     f = np.sqrt(4 * np.pi / integrals(c)["area"])
@@ -71,6 +71,8 @@ def stomatocyte_contour(v: float, opening: float = 0.5, n: int = 2001) -> Contou
     The contour closes at the south pole exactly when ρ = (R1 − R2)/2;
     R1² + R2² = 1 and R1³ − R2³ = v fix the radii.
     """
+    from scipy.optimize import brentq
+
     r2 = brentq(lambda x: (1 - x * x) ** 1.5 - x**3 - v, 1e-6, np.sqrt(0.5))
     r1 = np.sqrt(1 - r2 * r2)
     rho = 0.5 * (r1 - r2)
@@ -102,6 +104,8 @@ def spheroid(aspect: float, n: int = 401) -> Contour:
 
 def spheroid_with_volume(v: float, prolate: bool, n: int = 401) -> Contour:
     """Prolate (aspect > 1) or oblate (aspect < 1) spheroid of reduced volume v."""
+    from scipy.optimize import brentq
+
     if v >= 1.0:
         return spheroid(1.0, n)
 
@@ -132,6 +136,8 @@ def fit_multipliers(c: Contour, q: float | None):
     γ(s) = ∫₀ˢ γ' ds is linear in the multipliers, so the residual of the u'
     equation is too; returns (σ̂, p, q, γ(s)).
     """
+    from scipy.integrate import cumulative_trapezoid
+
     s, psi, u, r = c.s, c.psi, c.c_meridional, c.r
     cp = c.c_parallel
     sin, cos = np.sin(psi), np.cos(psi)
@@ -179,6 +185,8 @@ def guess_from_contour(c: Contour, *, symmetric: bool, q: float | None,
 
 
 def fit_multipliers_gamma(c: Contour, q, sigma_hat, p):
+    from scipy.integrate import cumulative_trapezoid
+
     cp = c.c_parallel
     cm = c.c_meridional
     dg = 0.5 * cm**2 - 0.5 * cp**2 + 0.5 * q * cm + sigma_hat - p * c.r * np.sin(c.psi)

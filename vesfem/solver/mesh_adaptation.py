@@ -13,7 +13,6 @@ from __future__ import annotations
 from dataclasses import replace
 
 import numpy as np
-from scipy.interpolate import interp1d
 
 from vesfem.core.state import NSTATE, Guess
 from vesfem.solver.equations import meridional_curvature, parallel_curvature
@@ -32,6 +31,8 @@ def curvature_density(g: Guess) -> np.ndarray:
 
 def adapted(g: Guess, nodes_per_radian: float = 12.0, min_nodes: int = 30) -> Guess:
     """Re-mesh ``g`` by equidistributing :func:`curvature_density`."""
+    from scipy.interpolate import interp1d
+
     d = curvature_density(g)
     cum = np.concatenate([[0.0], np.cumsum(0.5 * (d[1:] + d[:-1]) * np.diff(g.x))])
     n = max(min_nodes, int(np.ceil(nodes_per_radian * cum[-1])) + 1)

@@ -15,6 +15,7 @@ from collections.abc import Callable, Iterator
 
 import numpy as np
 
+from vesfem.core.budget import BudgetExceeded
 from vesfem.core.errors import ConvergenceError
 from vesfem.core.model import SC_C0_UNITS, Model
 from vesfem.core.shape import Shape
@@ -118,6 +119,8 @@ def follow_necks(start: Shape, ensemble_at: Callable[[float], Ensemble], neck_va
                 shape = solve_at(float(np.exp(nxt)), warm)
                 if jumped is not None and jumped(last, shape):
                     raise ConvergenceError("jumped to another branch")
+            except BudgetExceeded:
+                raise
             except ConvergenceError:
                 step /= 2
                 if step < np.log(min_factor):

@@ -18,20 +18,31 @@ from vesfem.core.errors import ParameterError, finite_array
 from vesfem.core.units import FOUR_PI
 from vesfem.theory._arrays import scalar_or_array
 
-__all__ = ["HELFRICH_RADIUS", "sphere_pressure", "sphere_radii", "sphere_energy",
-           "sphere_free_energy"]
+__all__ = ["HELFRICH_RADIUS", "sphere_line_pressure", "sphere_pressure", "sphere_radii",
+           "sphere_energy", "sphere_free_energy"]
 
 HELFRICH_RADIUS = 2.0  # R0 = 2/C0, the sphere of zero bending energy (3.32)
+
+
+def sphere_line_pressure(radius, sigma_hat, q):
+    """The sphere line in any units and for any model: p R² = 2 σ̂ R + q.
+
+    A sphere of radius R solves the shape equations (:mod:`vesfem.solver.equations`,
+    tension σ̂, M-multiplier q) at this pressure; (3.28) is the case σ̂ = σ + 1/2,
+    q = −2 of C0 = 1 units, and R = R_A = 1 with σ̂ = σ + c0²/2, q = −2 c0 gives the
+    R_A = 1 form P = 2Σ + c0² − 2 c0.
+    """
+    return (2.0 * sigma_hat * radius + q) / radius**2
 
 
 def sphere_pressure(sigma, R):
     """Pressure at which a sphere of radius R is stationary, p = (1+2σ)/R − 2/R² (3.28).
 
-    The sphere line: dΦ0/dR = 0 with Φ0 of (3.33).  R > 0.
+    The sphere line in C0 = 1 units: dΦ0/dR = 0 with Φ0 of (3.33).  R > 0.
     """
     s = finite_array("sigma", sigma)
     r = finite_array("R", R, minimum=0.0, strict=True)
-    return scalar_or_array((1.0 + 2.0 * s) / r - 2.0 / r**2)
+    return scalar_or_array(sphere_line_pressure(r, s + 0.5, -2.0))
 
 
 def sphere_radii(sigma, p):

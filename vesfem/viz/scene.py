@@ -7,6 +7,8 @@ that render, after :func:`vesfem.viz.opengl.check_gl` has made sure vtk will not
 from __future__ import annotations
 
 import os
+import sys
+import warnings
 from collections.abc import Sequence
 
 import numpy as np
@@ -15,7 +17,7 @@ from vesfem.core.shape import Shape
 from vesfem.io.surface import Surface, revolve
 from vesfem.viz import opengl
 
-__all__ = ["render_shape", "render_gallery", "export_html", "show", "FIELD_LABELS"]
+__all__ = ["render_shape", "render_gallery", "export_html", "show", "default_title", "FIELD_LABELS"]
 
 # scalar-bar titles (vtk's default font has no Greek letters)
 FIELD_LABELS = {
@@ -67,7 +69,7 @@ def _default_cmap(field: str, clim) -> str:
     return "coolwarm" if field in _SIGNED_FIELDS and clim[0] < 0 < clim[1] else "viridis"
 
 
-def _default_title(shape) -> str:
+def default_title(shape) -> str:
     """"<model> <branch>  v = …  c0 = …" for a Shape, "" for a Surface (the CLI uses it too)."""
     if isinstance(shape, Shape):
         t = f"{shape.model.name} {shape.branch}  v = {shape.v:.4g}"
@@ -122,7 +124,7 @@ def render_shape(
                                      "vertical": True, "position_x": 0.84, "position_y": 0.12,
                                      "height": 0.7, "width": 0.08, "title_font_size": 16,
                                      "label_font_size": 14, "fmt": "%.3g"})
-        pl.add_title(_default_title(shape) if title is None else title, font_size=12, color="black")
+        pl.add_title(default_title(shape) if title is None else title, font_size=12, color="black")
         pl.view_xz()
         pl.camera.Elevation(float(elevation))
         pl.camera.OrthogonalizeViewUp()
@@ -197,20 +199,45 @@ def render_gallery(
 
 
 def export_html(shape: Shape | Surface, path, field: str = "mean_curvature", **mesh_kw) -> str:
-    """Write an interactive, self-contained HTML view (needs trame-pyvista)."""
+    """Write an interactive, self-contained HTML view (vtk.js) of the revolved surface.
+
+    Uses pyvista's trame component (``plotter.trame``) when it is registered, else
+    ``Plotter.export_html``.  Needs ``pip install "vesfem[html]"`` (that is,
+    ``pyvista[jupyter]``); without it, ImportError says what to install.
+    """
+    opengl.check_gl()
     import pyvista as pv
 
     pl = pv.Plotter(off_screen=True)
     try:
-        if getattr(pl, "trame", None) is None:
-            raise ImportError(
-                "export_html needs the trame plotter component of pyvista: "
-                "pip install trame-pyvista nest_asyncio2")
-        opengl.check_gl()
         surf = _surface(shape, **mesh_kw)
         pl.add_mesh(_poly(surf, field), scalars=field,
                     scalar_bar_args={"title": FIELD_LABELS.get(field, field)})
-        pl.trame.export_html(os.fspath(path))
+        component = getattr(pl, "trame", None)
+        # The page is vtk.js (trame-vtk).  The trame server that pyvista launches for the
+        # export also loads trame-vtklocal when it imports, which starts a background download
+        # of VTK.wasm (and, offline, prints its failure at exit): keep it unimported here.
+        hidden = "trame.widgets.vtklocal" not in sys.modules
+        if hidden:
+            sys.modules["trame.widgets.vtklocal"] = None
+        try:
+            if component is not None:
+                component.export_html(os.fspath(path))
+            else:
+                with warnings.catch_warnings():   # pyvista >= 0.49: "use plotter.trame"
+                    warnings.filterwarnings(
+                        "ignore", message=r"Plotter\.export_html is deprecated",
+                        category=getattr(pv, "PyVistaDeprecationWarning", Warning))
+                    pl.export_html(os.fspath(path))
+        except ImportError as e:
+            first = (str(e).splitlines() or [type(e).__name__])[0]
+            raise ImportError(
+                'export_html needs the HTML export of pyvista: pip install "vesfem[html]" '
+                '(or pip install "pyvista[jupyter]", or pip install trame-pyvista nest_asyncio2)'
+                f" [{first}]") from None
+        finally:
+            if hidden:
+                sys.modules.pop("trame.widgets.vtklocal", None)
     finally:
         pl.close()
     return os.fspath(path)
@@ -228,6 +255,6 @@ def show(shape: Shape | Surface, field: str = "mean_curvature", **mesh_kw) -> No
     pl = pv.Plotter()
     pl.add_mesh(_poly(surf, field), scalars=field, smooth_shading=True,
                 scalar_bar_args={"title": FIELD_LABELS.get(field, field)})
-    pl.add_title(_default_title(shape), font_size=12)
+    pl.add_title(default_title(shape), font_size=12)
     pl.view_xz()
     pl.show()

@@ -1,0 +1,68 @@
+"""vesfem.cli.phases: the fixed-volume phase sequence and the phase diagram (C0 = 1 units)."""
+from __future__ import annotations
+
+import json
+import math
+import shutil
+
+import pytest
+
+from tests.cli.helpers import assert_one_line_error, run
+
+
+@pytest.mark.slow   # the V = 272 sweep of tests/conftest.py takes about half a minute
+def test_phases_json_from_checkpoint(sweep272, tmp_path):
+    """vesfem phases resumes from a checkpoint and prints the documented keys."""
+    _, path = sweep272
+    copy = tmp_path / "phases.json"   # the command rewrites its checkpoint
+    shutil.copy(path, copy)
+    res = run("phases", "--model", "sc", "--volume", "272", "--excess-area", "0:0.35",
+              "--step", "0.01", "--necks", "8", "--checkpoint", copy, "--json")
+    assert res.exit_code == 0, res.output
+    out = json.loads(res.stdout)
+    assert {"model", "volume", "radius_v", "excess_area", "transitions", "points",
+            "complete", "failed"} <= set(out)
+    assert out["complete"]
+    assert out["radius_v"] == pytest.approx((3 * 272 / (4 * math.pi)) ** (1 / 3))  # V = 4πR_V³/3
+    pairs = [(t["from"], t["to"]) for t in out["transitions"]]
+    assert pairs == [("S", "E"), ("E", "N"), ("N", "S+s"), ("S+s", "E+s"), ("E+s", "S+d2"),
+                     ("S+d2", "S+2s")]
+    assert {"delta", "from", "to", "order"} <= set(out["transitions"][0])
+    assert {"phase", "delta", "energy", "sigma", "p"} <= set(out["points"][0])
+    deltas = [q["delta"] for q in out["points"]]
+    assert deltas == sorted(deltas)
+
+
+@pytest.mark.parametrize("args, word", [
+    (["--volume", "272", "--excess-area", "0.3:0.1"], "excess-area"),
+    (["--volume", "272", "--excess-area", "0.1"], "excess-area"),
+    (["--volume", "-5"], "volume"),
+    (["--volume", "272", "--model", "da"], "model"),
+    (["--volume", "272", "--step", "0"], "step"),
+    (["--volume", "272", "--necks", "2"], "necks"),
+    (["--volume", "272", "--picture", "e.jpg"], "--picture"),
+    ([], "--volume"),
+])
+def test_phases_bad_input(args, word):
+    assert_one_line_error(run("phases", *args), 2, word)
+
+
+def test_phase_diagram_json():
+    """vesfem phase-diagram: the documented keys and H_2 = (2^(1/3) − 1, 2·2^(1/3)) (Table 3.1)."""
+    res = run("phase-diagram", "--n-max", "2", "--json")
+    assert res.exit_code == 0, res.output
+    out = json.loads(res.stdout)
+    assert {"units", "radius_v_range", "delta_max", "n_max", "boundaries", "special_points",
+            "grey_region", "numeric"} <= set(out)
+    h2 = next(p for p in out["special_points"] if p["name"] == "H_2")
+    assert (h2["delta"], h2["radius_v"]) == pytest.approx((2 ** (1 / 3) - 1, 2 * 2 ** (1 / 3)))
+    # first- and second-order phase boundaries, and kissing curves (no order)
+    assert all(b["order"] in (1, 2) or b["name"].startswith("kissing") for b in out["boundaries"])
+
+
+@pytest.mark.parametrize("args, word", [
+    (["--radius-v", "3:2"], "radius-v"), (["--radius-v", "3"], "radius-v"),
+    (["--delta-max", "2"], "delta-max"), (["--n-max", "0"], "n-max"),
+    (["--volume", "-1"], "volume")])
+def test_phase_diagram_bad_input(args, word):
+    assert_one_line_error(run("phase-diagram", *args), 2, word)

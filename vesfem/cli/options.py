@@ -1,0 +1,245 @@
+"""The shape options shared by ``solve``, ``render`` and ``export``, and their validation.
+
+``--v``/``--c0`` are in R_A = 1 units, ``--volume``/``--excess-area`` in C0 = 1 units
+(chapter 3); see docs/CONVENTIONS.md.
+"""
+from __future__ import annotations
+
+import contextlib
+import functools
+import inspect
+import io
+import math
+import warnings
+from dataclasses import dataclass
+from enum import Enum
+from pathlib import Path
+from typing import Annotated, Any
+
+import numpy as np
+import typer
+
+from vesfem.cli.common import ModelName
+from vesfem.core.errors import ConvergenceError, ParameterError
+from vesfem.core.model import Model
+from vesfem.core.units import from_chapter3, to_chapter3
+from vesfem.solver.branches import BRANCHES, SYMMETRIC, solve_shape
+from vesfem.solver.collocation import DEFAULT_TOL
+
+__all__ = ["SOLVE_OPTIONS", "SOLVE_NAMES", "SOLVE_BRANCHES", "SolveRequest", "solve_options",
+           "BranchName", "ShapeBranchName"]
+
+# "necked" is solved at fixed volume in C0 = 1 units (vesfem.phases.candidates.necked_shape)
+SOLVE_BRANCHES = BRANCHES + ("necked",)
+BranchName = Enum("BranchName", {b: b for b in SOLVE_BRANCHES}, type=str)
+ShapeBranchName = Enum("ShapeBranchName", {b: b for b in BRANCHES}, type=str)
+
+_PANEL = "Shape (shared by solve, render, export)"
+
+
+def _opt(help_: str, *decls):
+    return typer.Option(*decls, help=help_, rich_help_panel=_PANEL)
+
+
+_KW = inspect.Parameter.KEYWORD_ONLY
+SOLVE_OPTIONS = [
+    inspect.Parameter("model", _KW, default=ModelName.sc, annotation=Annotated[
+        ModelName, _opt("sc (spontaneous curvature), da (ΔA, bilayer couple), ade")]),
+    inspect.Parameter("branch", _KW, default=BranchName.prolate, annotation=Annotated[
+        BranchName, _opt("shape branch; necked: the budded N shape of section 3.4 at "
+                         "--volume/--excess-area (SC)")]),
+    inspect.Parameter("v", _KW, default=None, annotation=Annotated[
+        float | None, _opt("reduced volume v, 0 < v <= 1 (R_A = 1 units)")]),
+    inspect.Parameter("c0", _KW, default=None, annotation=Annotated[
+        float | None, _opt("reduced spontaneous curvature c0 = C0 R_A (default 0)")]),
+    inspect.Parameter("volume", _KW, default=None, annotation=Annotated[
+        float | None, _opt("volume V > 0 in C0 = 1 units (chapter 3); with --excess-area")]),
+    inspect.Parameter("excess_area", _KW, default=None, annotation=Annotated[
+        float | None, _opt("excess area Δ >= 0, A = 4πR_V²(1 + Δ) (chapter 3); with --volume")]),
+    inspect.Parameter("m", _KW, default=None, annotation=Annotated[
+        float | None, _opt("ΔA: reduced area difference m = M/R_A")]),
+    inspect.Parameter("delta_a", _KW, default=None, annotation=Annotated[
+        float | None, _opt("ΔA: Δa = m/4π (1 for a sphere)")]),
+    inspect.Parameter("m0", _KW, default=None, annotation=Annotated[
+        float | None, _opt("ADE: relaxed area difference m0")]),
+    inspect.Parameter("alpha", _KW, default=None, annotation=Annotated[
+        float | None, _opt("ADE: α = κ̄/κ > 0")]),
+    inspect.Parameter("tol", _KW, default=DEFAULT_TOL, annotation=Annotated[
+        float, _opt("collocation tolerance (solve_bvp tol), in (0, 1e-2)")]),
+    inspect.Parameter("neck_guess", _KW, default=None, annotation=Annotated[
+        float | None, _opt("necked branch: a neck radius (C0 = 1 units) that picks the "
+                              "shape where two exist (wide pear-like neck or narrow bud); "
+                              "default the lower energy")]),
+    inspect.Parameter("seed", _KW, default=None, annotation=Annotated[
+        Path | None, _opt("a contour file (vesfem export --contour) that seeds the solve; "
+                             "v and c0 default to the file's")]),
+]
+SOLVE_NAMES = tuple(p.name for p in SOLVE_OPTIONS)
+
+
+@dataclass(frozen=True)
+class SolveRequest:
+    """The shared shape options of a command, before validation."""
+
+    model: Any = "sc"
+    branch: Any = "prolate"
+    v: float | None = None
+    c0: float | None = None
+    volume: float | None = None
+    excess_area: float | None = None
+    m: float | None = None
+    delta_a: float | None = None
+    m0: float | None = None
+    alpha: float | None = None
+    tol: float = DEFAULT_TOL
+    neck_guess: float | None = None
+    seed: Path | None = None
+
+    @property
+    def model_name(self) -> str:
+        return getattr(self.model, "value", self.model)
+
+    @property
+    def branch_name(self) -> str:
+        return getattr(self.branch, "value", self.branch)
+
+    def seed_contour(self):
+        """The (contour, scalars) of ``--seed``, or None; ParameterError when unreadable."""
+        if self.seed is None:
+            return None
+        from vesfem.io.files import read_contour
+
+        chatter = io.StringIO()   # meshio prints to stdout/stderr when it fails
+        try:
+            with contextlib.redirect_stdout(chatter), contextlib.redirect_stderr(chatter):
+                return read_contour(self.seed)
+        except (OSError, ValueError) as e:
+            said = " ".join(chatter.getvalue().split())
+            raise ParameterError(f"seed: {e}" + (f" ({said})" if said else "")) from None
+
+    def build_model(self, seed=None) -> Model:
+        """Validate the options into a :class:`Model`; ParameterError names the culprit."""
+        name = self.model_name
+        v, c0, m = self.v, self.c0, self.m
+        if self.branch_name not in SOLVE_BRANCHES:
+            raise ParameterError(f"branch must be one of {', '.join(SOLVE_BRANCHES)}, "
+                                 f"got {self.branch_name!r}")
+        if self.neck_guess is not None and self.branch_name != "necked":
+            raise ParameterError("--neck-guess belongs to --branch necked")
+        if self.neck_guess is not None and not (math.isfinite(self.neck_guess)
+                                                and self.neck_guess > 0):
+            raise ParameterError(f"neck-guess must be a neck radius > 0, got {self.neck_guess}")
+        if self.branch_name == "necked" and name != "sc":
+            raise ParameterError("the necked branch is an SC shape (--model sc)")
+        if (self.volume is None) != (self.excess_area is None):
+            raise ParameterError("--volume and --excess-area go together "
+                                 "(C0 = 1 units of chapter 3)")
+        if self.volume is not None:
+            if v is not None or c0 is not None:
+                raise ParameterError("give either --v/--c0 (R_A = 1 units) or "
+                                     "--volume/--excess-area, not both")
+            v, c0 = from_chapter3(self.volume, self.excess_area)
+        if seed is not None and self.volume is None:
+            _, scalars = seed
+            if v is None and "v" in scalars:
+                v = min(float(scalars["v"]), 1.0)
+            if c0 is None and "c0" in scalars and name != "da":
+                c0 = float(scalars["c0"])
+        if v is None:
+            raise ParameterError("--v (reduced volume, 0 < v <= 1) or --volume/--excess-area "
+                                 "is required")
+        if name != "da" and (m is not None or self.delta_a is not None):
+            raise ParameterError("--m / --delta-a belong to the ΔA model (--model da)")
+        if name != "ade" and (self.m0 is not None or self.alpha is not None):
+            raise ParameterError("--m0 / --alpha belong to the ADE model (--model ade)")
+        if self.delta_a is not None:
+            if m is not None:
+                raise ParameterError("give either --m or --delta-a, not both")
+            if not math.isfinite(self.delta_a):
+                raise ParameterError(f"delta-a must be finite, got {self.delta_a}")
+            m = 4 * math.pi * self.delta_a
+        if not (math.isfinite(self.tol) and 0 < self.tol < 1e-2):
+            raise ParameterError(f"tol must lie in (0, 1e-2), got {self.tol}")
+        return Model(name, v=v, c0=0.0 if c0 is None else c0, m=m, m0=self.m0, alpha=self.alpha)
+
+    def solve(self):
+        """Validate and solve; returns the Shape (ParameterError / ConvergenceError on failure).
+
+        Floating-point warnings of failed intermediate attempts (continuation
+        retries) are silenced: the outcome is the converged shape or an error.
+        """
+        seed = self.seed_contour()
+        model = self.build_model(seed)
+        with warnings.catch_warnings(), np.errstate(all="ignore"):
+            warnings.simplefilter("ignore", RuntimeWarning)
+            if seed is not None:
+                return _solve_from_seed(model, self.branch_name, seed, self.tol)
+            try:
+                if self.branch_name == "necked":
+                    return self._necked(model)
+                return solve_shape(model, self.branch_name, tol=self.tol)
+            except (ValueError, FloatingPointError, ArithmeticError) as e:
+                if isinstance(e, ParameterError):
+                    raise
+                raise ConvergenceError(f"{type(e).__name__}: {e}") from None
+
+    def _necked(self, model: Model):
+        """The N shape at the user's (V, Δ), C0 = 1 units (from --v/--c0 when given so)."""
+        from vesfem.phases.candidates import necked_shape
+
+        if self.volume is not None:
+            volume, delta = self.volume, self.excess_area
+        else:
+            if model.v >= 1.0:
+                raise ParameterError("the necked branch needs excess area Δ > 0 (v < 1)")
+            volume, delta = to_chapter3(model.v, model.c0)
+        if not delta > 0.0:
+            raise ParameterError("the necked branch needs excess area Δ > 0 (v < 1)")
+        return necked_shape(volume, delta, neck_guess=self.neck_guess)
+
+
+def _seed_is_symmetric(c) -> bool:
+    s, psi = np.asarray(c.s, float), np.asarray(c.psi, float)
+    mirrored = np.interp(s, s[-1] - s[::-1], np.pi - psi[::-1])
+    return bool(np.max(np.abs(psi - mirrored)) < 1e-6)
+
+
+def _solve_from_seed(model: Model, branch: str, seed, tol: float):
+    """Solve from a (contour, scalars) pair read by :func:`vesfem.io.files.read_contour`.
+
+    The contour is rescaled to A = 4π and becomes a :class:`vesfem.core.state.Guess`
+    (half a contour for up/down-symmetric branches whose seed is symmetric).
+    """
+    from vesfem.core.contour import unit_area
+    from vesfem.solver.collocation import solve
+    from vesfem.solver.guesses import guess_from_contour
+
+    if branch == "sphere":
+        raise ParameterError("seed: the sphere branch needs no seed (it is solved exactly)")
+    contour, _ = seed
+    r = np.array(contour.r, float)
+    r[0] = r[-1] = 0.0   # poles exactly on the axis (C_p = sin ψ / r is used off the poles)
+    c = unit_area(contour.with_radius(r))
+    symmetric = SYMMETRIC.get(branch, False) and _seed_is_symmetric(c)
+    n = int(np.clip(len(c.s) // (2 if symmetric else 1), 60, 400))
+    try:
+        guess = guess_from_contour(c, symmetric=symmetric, q=model.q_fixed, n=n)
+        return solve(model, guess, branch=branch, tol=tol)
+    except (ValueError, FloatingPointError, np.linalg.LinAlgError) as e:
+        raise ConvergenceError(f"seeded solve failed: {type(e).__name__}: {e}") from None
+
+
+def solve_options(func):
+    """Decorator: prepend the shared shape options and hand the command a ``req``."""
+    sig = inspect.signature(func, eval_str=True)
+    own = [p.replace(kind=_KW) for name, p in sig.parameters.items() if name != "req"]
+
+    @functools.wraps(func)
+    def wrapper(**kwargs):
+        shared = {name: kwargs.pop(name) for name in SOLVE_NAMES}
+        return func(req=SolveRequest(**shared), **kwargs)
+
+    wrapper.__signature__ = sig.replace(parameters=[*SOLVE_OPTIONS, *own])
+    wrapper.__annotations__ = {}
+    del wrapper.__wrapped__
+    return wrapper

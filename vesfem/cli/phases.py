@@ -1,0 +1,199 @@
+"""``vesfem phases`` and ``vesfem phase-diagram``: the SC phase sequence at fixed volume
+and the large-volume phase diagram, in C0 = 1 units (chapter 3, docs/CONVENTIONS.md).
+"""
+from __future__ import annotations
+
+import json
+import math
+import sys
+import warnings
+from pathlib import Path
+
+import numpy as np
+import typer
+
+from vesfem.cli.common import (
+    Failure,
+    ModelName,
+    Steps,
+    check_output,
+    epilog,
+    guarded,
+    interactive,
+    plain,
+    prepare,
+)
+from vesfem.core.errors import ParameterError
+
+__all__ = ["register", "phases", "phase_diagram_command"]
+
+PHASES_EPILOG = """Examples:
+
+vesfem phases --model sc --volume 272 --excess-area 0:0.35 --json
+
+vesfem phases --volume 272 --excess-area 0:0.35 --checkpoint v272.json --picture v272.png
+
+vesfem phases --volume 2723 --excess-area 0:0.3 --step 0.005
+
+The SC model at fixed volume V in C0 = 1 units (chapter 3): the candidate phases S, E, N,
+S+ns, E+ns and S+d2 are computed, the lowest energy is taken at each Δ (3.23) and the
+transitions between phases are located (first order: σ jumps; second order: it does not).
+JSON keys: model, volume, radius_v, excess_area, transitions (a list of delta, from, to,
+order, energy, sigma_from, sigma_to, neck_radius_from, neck_radius_to), points (the
+lowest-energy curve: phase, delta, energy, sigma, p, radii, neck_radius; C0 = 1 units).
+With --checkpoint every finished candidate is saved at once and a rerun resumes from the
+file.  Exit 0 done; 1 a candidate did not converge: the sequence of the others is still
+printed, with complete = false and the messages under failed; 2 bad input."""
+
+
+def _range(text: str, option: str, example: str) -> tuple[float, float]:
+    try:
+        lo, hi = (float(x) for x in text.split(":"))
+    except ValueError:
+        raise ParameterError(f"{option} must be a range LO:HI such as {example}, "
+                             f"got {text!r}") from None
+    return lo, hi
+
+
+def _delta_range(text: str) -> tuple[float, float]:
+    lo, hi = _range(text, "excess-area", "0:0.35")
+    if not (math.isfinite(lo) and math.isfinite(hi) and 0.0 <= lo < hi <= 1.0):
+        raise ParameterError(f"excess-area range must satisfy 0 <= LO < HI <= 1, got {text!r}")
+    return lo, hi
+
+
+@guarded
+def phases(
+    model: ModelName = typer.Option(ModelName.sc, help="only sc: the chapter-3 sequence"),
+    volume: float = typer.Option(..., help="volume V > 0 in C0 = 1 units (V = 272 is R_V = 4.02)"),
+    excess_area: str = typer.Option("0:0.35", help="range LO:HI of the excess area Δ"),
+    step: float = typer.Option(0.005, help="Δ spacing of the Euler-branch and multiplet samples"),
+    necks: int = typer.Option(15, help="neck radii sampled on each necked family, "
+                              "geometric from 0.3 to 1e-3 (C0 = 1 units), 4..100"),
+    checkpoint: Path | None = typer.Option(None, help="JSON file: save candidates as they "
+                                           "finish, resume from it"),
+    picture: Path | None = typer.Option(None, help="PNG of E(Δ) with the transitions"),
+    as_json: bool = typer.Option(False, "--json", help="print one JSON object"),
+):
+    """The lowest-energy phase sequence at fixed volume as the area grows (Figs. 3.7-3.9)."""
+    from tqdm import tqdm
+
+    from vesfem.phases.sequence import fixed_volume_sequence
+
+    if model.value != "sc":
+        raise ParameterError("model must be sc for the fixed-volume phase sequence, "
+                             f"got {model.value!r}")
+    if not (math.isfinite(volume) and volume > 0):
+        raise ParameterError(f"volume must be > 0 (C0 = 1 units), got {volume}")
+    if not (math.isfinite(step) and 0 < step <= 0.05):
+        raise ParameterError(f"step must lie in (0, 0.05], got {step}")
+    if not 4 <= necks <= 100:
+        raise ParameterError(f"necks must lie in 4..100, got {necks}")
+    lo, hi = _delta_range(excess_area)
+    if picture is not None:
+        check_output(picture, (".png",), "picture", "--picture")
+    bar = tqdm(desc="phases", disable=not interactive(), file=sys.stderr, leave=False,
+               bar_format="{desc}: {n_fmt} candidates{postfix} [{elapsed}]")
+    try:
+        with warnings.catch_warnings(), np.errstate(all="ignore"):
+            warnings.simplefilter("ignore", RuntimeWarning)
+            result = fixed_volume_sequence(
+                volume, hi, step=step, necks=np.geomspace(0.3, 1e-3, necks), checkpoint=checkpoint,
+                progress=lambda label, points: (bar.set_postfix_str(label), bar.update()))
+    finally:
+        bar.close()
+    transitions = [t.summary() for t in result["transitions"] if lo <= t.delta <= hi]
+    points = [q.summary() for q in result["points"] if lo <= q.excess_area <= hi]
+    out = {"model": "sc", "volume": result["volume"], "radius_v": result["radius_v"],
+           "excess_area": [lo, hi], "transitions": transitions, "points": points,
+           "complete": not result["failed"], "failed": result["failed"]}
+    if picture is not None:
+        from vesfem.viz.plots import plot_phase_sequence
+
+        plot_phase_sequence(result, prepare(picture), excess_area=(lo, hi))
+        out["picture"] = str(picture)
+    if as_json:
+        typer.echo(json.dumps(plain(out)))
+    else:
+        typer.echo(f"V = {out['volume']:g} (R_V = {out['radius_v']:.4f}), Δ in [{lo:g}, {hi:g}]")
+        for t in transitions:
+            kind = "first" if t["order"] == 1 else "second"
+            neck = t["neck_radius_to"] if t["neck_radius_to"] is not None else t["neck_radius_from"]
+            extra = f"  neck {neck:.4f}" if neck else ""
+            typer.echo(f"  Δ = {t['delta']:.5f}  {t['from']:>5} -> {t['to']:<5} {kind:>6} order"
+                       f"  E = {t['energy']:.5f}{extra}")
+    if result["failed"]:
+        said = "; ".join(f"{label}: {msg}" for label, msg in result["failed"].items())
+        raise Failure(1, f"incomplete: candidates that did not converge were left out ({said})")
+
+
+DIAGRAM_EPILOG = """Examples:
+
+vesfem phase-diagram --json
+
+vesfem phase-diagram --radius-v 2.52:10 --delta-max 0.7 --n-max 4
+
+vesfem phase-diagram --volume 272 --volume 113.1 --checkpoints sweeps/ --json
+
+The SC phase diagram at large volume (Fig. 3.11, C0 = 1 units): the quasi-analytic
+boundaries of section 3.5 as curves Δ(R_V) with their order, the special points of
+Table 3.1 (H_n exact; E_n, D_n, N_n computed, each beside the thesis's value) and, for
+every --volume, the transitions of a numerical sweep (vesfem phases; about a minute
+each, resumable with --checkpoints).  JSON keys: units, radius_v_range, delta_max,
+n_max, boundaries, special_points, grey_region, numeric.  Exit 0 done, 1 a numerical
+sweep was incomplete or failed (the rest is still printed), 2 bad input."""
+
+
+@guarded
+def phase_diagram_command(
+    radius_v: str = typer.Option("2.5198:10",
+                                 help="range LO:HI of R_V (V = 4πR_V³/3, C0 = 1 units)"),
+    delta_max: float = typer.Option(0.7, help="largest excess area Δ, in (0, 1]"),
+    n_max: int = typer.Option(4, help="boundaries through the n_max-th vesiculation, 1..6"),
+    volume: list[float] | None = typer.Option(None, help="a volume V for a numerical sweep "
+                                              "(repeatable)"),
+    checkpoints: Path | None = typer.Option(None, help="folder for the sweeps' checkpoints"),
+    as_json: bool = typer.Option(False, "--json", help="print one JSON object"),
+):
+    """The large-volume phase diagram of the SC model (Fig. 3.11, Table 3.1)."""
+    from vesfem.phases.diagram import phase_diagram
+
+    lo, hi = _range(radius_v, "radius-v", "2.52:10")
+    if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi):
+        raise ParameterError(f"radius-v range must satisfy 0 < LO < HI, got {radius_v!r}")
+    if not (math.isfinite(delta_max) and 0 < delta_max <= 1):
+        raise ParameterError(f"delta-max must lie in (0, 1], got {delta_max}")
+    if not 1 <= n_max <= 6:
+        raise ParameterError(f"n-max must lie in 1..6, got {n_max}")
+    for v in volume or []:
+        if not (math.isfinite(v) and v > 0):
+            raise ParameterError(f"volume must be > 0 (C0 = 1 units), got {v}")
+    with Steps("phase diagram", 1 + len(volume or [])) as steps, \
+            warnings.catch_warnings(), np.errstate(all="ignore"):
+        warnings.simplefilter("ignore", RuntimeWarning)
+        steps.step("boundaries")
+        diagram = phase_diagram(np.linspace(lo, hi, 200), delta_max, n_max=n_max,
+                                volumes_numeric=list(volume or []),
+                                checkpoint_dir=checkpoints,
+                                progress=lambda line: steps.bar.set_postfix_str(line[-60:]))
+    out = diagram.summary()
+    if as_json:
+        typer.echo(json.dumps(plain(out)))
+    else:
+        typer.echo(f"R_V in [{lo:g}, {hi:g}], Δ <= {delta_max:g} (C0 = 1 units)")
+        for p in out["special_points"]:
+            typer.echo(f"  {p['name']:<8} Δ = {p['delta']:.4f}  R_V = {p['radius_v']:.3f}")
+        for nv in diagram.numeric:
+            for t in nv.transitions:
+                typer.echo(f"  V = {nv.volume:g}: Δ = {t.delta:.5f}  {t.before} -> {t.after}"
+                           f"  (order {t.order})")
+    bad = [nv for nv in diagram.numeric if nv.status != "ok"]
+    if bad:
+        raise Failure(1, "incomplete numerical sweeps: " + "; ".join(
+            f"V = {nv.volume:g} {nv.status}" for nv in bad))
+
+
+def register(app: typer.Typer) -> None:
+    """Add phases and phase-diagram to ``app``."""
+    app.command(epilog=epilog(PHASES_EPILOG))(phases)
+    app.command("phase-diagram", epilog=epilog(DIAGRAM_EPILOG))(phase_diagram_command)
