@@ -36,6 +36,8 @@ _API = {
     "solve_shape": "vesfem.solver.branches",
     "BRANCHES": "vesfem.solver.branches",
     "follow": "vesfem.solver.continuation",
+    "arclength_path": "vesfem.solver.arclength",
+    "trace_branch": "vesfem.solver.arclength",
     # fem: the scikit-fem cross-check and the stability of a shape
     "fem_report": "vesfem.fem.cross_check",
     "stability_report": "vesfem.fem.cross_check",

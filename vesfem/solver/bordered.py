@@ -14,7 +14,9 @@ w' = (y − y₀(t))·τ_y(t), w(0) = 0, with y₀, τ_y cubic interpolants of t
 solution and of the tangent, so N reads w(1); λ is appended to solve_bvp's
 parameters.  One row and one parameter more, two boundary conditions more (w(0) = 0
 and N = 0).  The solution goes through the same checks as an ordinary solve
-(:func:`~vesfem.solver.collocation.shape_from_solution`).
+(:func:`~vesfem.solver.collocation.shape_from_solution`).  The Jacobians are the
+problem's analytic ones bordered by τ_y, θ τ_P and τ_λ; only the λ column is a forward
+difference (λ may move a target or a fixed multiplier).
 """
 from __future__ import annotations
 
@@ -216,6 +218,45 @@ class _BorderedProblem:
         n = c.theta * yb[-1] + c.scalar_part(params[:-1], params[-1]) - self.ds
         return np.concatenate([res, [ya[-1], n]])
 
+    def _moved(self, value: float) -> tuple[float, _BoundaryValueProblem]:
+        """λ's forward-difference step (solve_bvp's own) and the problem at λ + h."""
+        h = float(np.finfo(float).eps ** 0.5 * (1.0 + abs(value)))
+        return (value + h) - value, self.family.problem(value + h)
+
+    def fun_jac(self, x, y, params):
+        """∂fun/∂(y, params): the problem's analytic blocks, τ_y for the w row, and the
+        λ column through the multipliers (σ̂, p, q) that λ moves (a forward difference
+        of ``unpack``; exact, since the shape equations are linear in them)."""
+        prob = self.family.problem(params[-1])
+        n, m = y.shape
+        df_dy, df_dp = np.zeros((n, n, m)), np.zeros((n, params.size, m))
+        df_dy[:-1, :-1], df_dp[:-1, :-1], df_dc = prob.fun_jac(x, y[:-1], params[:-1],
+                                                              multipliers=True)
+        df_dy[-1, :-1] = self.reference(x)[1]
+        h, moved = self._moved(params[-1])
+        rate = (np.array(moved.unpack(params[:-1])[1:], float)
+                - np.array(prob.unpack(params[:-1])[1:], float)) / h
+        df_dp[:-1, -1] = np.einsum("icm,c->im", df_dc, rate)
+        return df_dy, df_dp
+
+    def bc_jac(self, ya, yb, params):
+        """∂bc/∂(ya, yb, params): the problem's analytic blocks, a forward difference
+        in λ (targets and fixed multipliers may depend on it) and the rows w(0), N."""
+        prob, c = self.family.problem(params[-1]), self.cond
+        n, k = ya.size, params.size
+        dya, dyb, dp = np.zeros((n + k, n)), np.zeros((n + k, n)), np.zeros((n + k, k))
+        a, b, d = prob.bc_jac(ya[:-1], yb[:-1], params[:-1])
+        rows = a.shape[0]
+        dya[:rows, :-1], dyb[:rows, :-1], dp[:rows, :-1] = a, b, d
+        h, moved = self._moved(params[-1])
+        dp[:rows, -1] = (moved.bc(ya[:-1], yb[:-1], params[:-1])
+                         - prob.bc(ya[:-1], yb[:-1], params[:-1])) / h
+        dya[rows, -1] = 1.0
+        dyb[rows + 1, -1] = c.theta
+        dp[rows + 1, :-1] = c.theta * c.pack(c.tangent)
+        dp[rows + 1, -1] = c.tangent_value
+        return dya, dyb, dp
+
 
 def correct(family: Family, cond: ArclengthCondition, ds: float, guess: Guess,
              value: float, opts: dict) -> tuple[Shape, float]:
@@ -228,8 +269,8 @@ def correct(family: Family, cond: ArclengthCondition, ds: float, guess: Guess,
     y0, tau = bordered.reference(guess.x)
     w = cumulative_trapezoid(np.sum((y - y0) * tau, axis=0), guess.x, initial=0.0)
     sol = solve_bvp(bordered.fun, bordered.bc, guess.x, np.vstack([y, w]),
-                    p=np.append(prob.pack(guess), value), tol=opts["tol"],
-                    max_nodes=opts["max_nodes"])
+                    p=np.append(prob.pack(guess), value), fun_jac=bordered.fun_jac,
+                    bc_jac=bordered.bc_jac, tol=opts["tol"], max_nodes=opts["max_nodes"])
     if sol.status != 0:
         raise ConvergenceError(f"bordered solve did not converge: {sol.message}")
     value = float(sol.p[-1])

@@ -19,7 +19,7 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-from vesfem.core.errors import ParameterError
+from vesfem.core.errors import ConvergenceError, ParameterError
 from vesfem.core.model import Model
 from vesfem.core.shape import Shape
 from vesfem.core.state import Ensemble, Guess
@@ -92,12 +92,27 @@ def _solve_sc(model: Model, branch: str, solve_kwargs) -> Shape:
         shape = solve(start, initial_guess("pear", *PEAR_START), branch="pear", junction="neck",
                       **solve_kwargs)
         shape = _continue(shape, start, "c0", model.c0, solve_kwargs)
-        return _continue(shape, replace(start, c0=model.c0), "v", model.v, solve_kwargs)
+        shape = _continue(shape, replace(start, c0=model.c0), "v", model.v, solve_kwargs)
+        return _lean(shape, model, solve_kwargs)
     direct = DIRECT_V[branch]
     v0 = min(model.v, direct) if branch == "stomatocyte" else max(model.v, direct)
     start = replace(model, v=v0)
     shape = solve(start, initial_guess(branch, v0, model.c0), branch=branch, **solve_kwargs)
     return _continue(shape, start, "v", model.v, solve_kwargs)
+
+
+def _lean(shape: Shape, model: Model, solve_kwargs) -> Shape:
+    """The shape re-solved on a curvature-adapted mesh when solve_bvp's refinements have
+    left it with more than twice the nodes that mesh needs (later continuation from it
+    is then several times faster); the shape itself where that re-solve fails."""
+    lean = adapted(shape.state.warm, 12.0)
+    if 2 * lean.x.size >= shape.state.warm.x.size:
+        return shape
+    try:
+        return solve(model, lean, branch=shape.branch, junction=shape.state.junction,
+                     **solve_kwargs)
+    except ConvergenceError:
+        return shape
 
 
 def _continue(shape: Shape, model: Model, parameter: str, target: float, solve_kwargs) -> Shape:

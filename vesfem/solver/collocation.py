@@ -15,6 +15,9 @@ follows from the conservation of H and is reported as a diagnostic.
 
 Ensembles: (A, V) fixes A = 4π, V = 4πv/3 with σ, p unknown; (σ, p) fixes the
 multipliers and leaves A, V free (the sheets Φ_n(σ, p), (3.16)).
+
+solve_bvp gets the analytic Jacobians ``fun_jac`` and ``bc_jac``
+(:mod:`vesfem.solver.jacobians`) instead of its own forward differences.
 """
 from __future__ import annotations
 
@@ -44,9 +47,11 @@ from vesfem.core.state import (
 )
 from vesfem.core.units import FOUR_PI, Units
 from vesfem.solver import equations as eq
+from vesfem.solver import jacobians as jac
 
 DEFAULT_TOL = 1e-7
 DEFAULT_MAX_NODES = 20000
+INTEGRALS = (Z, AREA, VOLUME, MEANCURV, BENDING)   # the order of eq.integral_rates
 
 
 class _BoundaryValueProblem:
@@ -77,6 +82,11 @@ class _BoundaryValueProblem:
             [VOLUME] if self.av or self.neck_v else []) + ([MEANCURV] if self.q_free else [])
         self.nrow = len(self.rows)
         self._at = {row: i for i, row in enumerate(self.rows)}
+        self._integrals = [INTEGRALS.index(row) for row in self.rows[5:]]
+        # where σ̂, p and q sit among the unknown parameters (absent: held fixed)
+        free = ["sigma_hat", "p"] if self.av or self.neck_v else ["sigma_hat"] if self.neck else []
+        free += ["q"] if self.q_free else []
+        self._param_at = {name: self.nseg + i for i, name in enumerate(free)}
 
     def active(self, y_full: np.ndarray) -> np.ndarray:
         """The collocated rows of a full (NSTATE per segment) state array."""
@@ -106,21 +116,57 @@ class _BoundaryValueProblem:
         q = params[i] if self.q_free else self.q_fixed
         return lengths, sigma_hat, p, q
 
+    def rates(self, x, y, sigma_hat, p, q) -> np.ndarray:
+        """d/ds of the collocated rows (per unit arclength), shape (nseg, nrow, m): the
+        shape equations of :func:`~vesfem.solver.equations.core_rates` and the
+        running integrals, all segments at once."""
+        ys = y.reshape(self.nseg, self.nrow, -1)
+        psi, j, gamma, r, d = ys[:, 0], ys[:, 1], ys[:, 2], ys[:, 3], ys[:, 4]
+        out = np.empty_like(ys)
+        for i, rate in enumerate(eq.core_rates(x, psi, j, gamma, r, d, sigma_hat, p, q)):
+            out[:, i] = rate
+        if self._integrals:
+            integral = eq.integral_rates(psi, j, r, d)
+            for i, which in enumerate(self._integrals, 5):
+                out[:, i] = integral[which]
+        return out
+
     def fun(self, x, y, params):
+        """d/dt of the collocated rows: ℓ_k times :meth:`rates` on segment k."""
         check_budget()
         lengths, sigma_hat, p, q = self.unpack(params)
-        out = np.empty_like(y)
-        nr = self.nrow
-        for k in range(self.nseg):
-            psi, j, gamma, r, d = y[k * nr:k * nr + 5]
-            rates = eq.core_rates(x, psi, j, gamma, r, d, sigma_hat, p, q)
-            if nr > 5:
-                integral = dict(zip((Z, AREA, VOLUME, MEANCURV, BENDING),
-                                    eq.integral_rates(psi, j, r, d), strict=True))
-                rates += tuple(integral[row] for row in self.rows[5:])
-            out[k * nr:(k + 1) * nr] = rates
-            out[k * nr:(k + 1) * nr] *= lengths[k]
-        return out
+        out = self.rates(x, y, sigma_hat, p, q)
+        out *= lengths[:, None, None]
+        return out.reshape(y.shape)
+
+    def fun_jac(self, x, y, params, multipliers: bool = False):
+        """∂fun/∂y, shape (n, n, m), and ∂fun/∂params, shape (n, k, m)
+        (:mod:`vesfem.solver.jacobians`).  With ``multipliers`` also ∂fun/∂(σ̂, p, q),
+        shape (n, 3, m), whether or not they are unknowns."""
+        check_budget()
+        lengths, sigma_hat, p, q = self.unpack(params)
+        nseg, nr, m = self.nseg, self.nrow, x.size
+        ys = y.reshape(nseg, nr, m)
+        # written in place, segment by segment: large temporaries cost page faults
+        df_dy = np.zeros((nseg, nr, nseg, nr, m))
+        df_dp = np.zeros((nseg, nr, params.size, m))
+        df_dc = np.zeros((nseg, nr, 3, m))
+        rates = self.rates(x, y, sigma_hat, p, q)
+        for k in range(nseg):
+            psi, j, gamma, r, d = ys[k, :5]
+            block = df_dy[k, :, k]
+            jac.core_jacobian(x, psi, j, gamma, r, d, p, q, out=block[:5, :5],
+                              columns=df_dc[k, :5])
+            for i, row in enumerate(self.rows[5:], 5):
+                jac.integral_jacobian(row, psi, j, r, d, out=block[i, :5])
+            block *= lengths[k]
+            df_dc[k] *= lengths[k]
+            df_dp[k, :, k] = rates[k]
+        for i, name in enumerate(("sigma_hat", "p", "q")):
+            if name in self._param_at:
+                df_dp[:, :, self._param_at[name]] = df_dc[:, :, i]
+        out = (df_dy.reshape(nseg * nr, nseg * nr, m), df_dp.reshape(nseg * nr, -1, m))
+        return out + (df_dc.reshape(nseg * nr, 3, m),) if multipliers else out
 
     def bc(self, ya, yb, params):
         lengths, sigma_hat, p, q = self.unpack(params)
@@ -153,6 +199,71 @@ class _BoundaryValueProblem:
             area = total[at[AREA]] + spheres["area"] if AREA in at else None
             res += [self.model.q_condition(q, total[at[MEANCURV]], area)]
         return np.array(res)
+
+    def bc_jac(self, ya, yb, params):
+        """∂bc/∂ya, ∂bc/∂yb, shape (n + k, n), and ∂bc/∂params, shape (n + k, k), row
+        by row as :meth:`bc` builds them (ADE: q-condition through M, A and the
+        companion spheres' area; companions: R(σ̂, p, q) of (3.28))."""
+        lengths, sigma_hat, p, q = self.unpack(params)
+        at, nr, n, k = self._at, self.nrow, ya.size, params.size
+        dya, dyb, dp = np.zeros((n + k, n)), np.zeros((n + k, n)), np.zeros((n + k, k))
+        integrals = [at[row] for row in (AREA, VOLUME, MEANCURV) if row in at]
+        pole = [at[PSI], at[R], at[GAMMA], at[DIFF]] + integrals
+        if not self.symmetric:
+            pole += [nr + i for i in [at[PSI], at[R], at[DIFF]] + integrals]
+        dya[range(len(pole)), pole] = 1.0
+        i = len(pole)
+        if self.symmetric:
+            dyb[i, at[PSI]] = dyb[i + 1, at[GAMMA]] = 1.0
+            i += 2
+            total, weights = 2.0 * yb, ((0, 2.0),)
+        else:
+            for row, sign in ((R, -1.0), (PSI, 1.0), (J, -1.0), (GAMMA, 1.0)):
+                dyb[i, at[row]], dyb[i, nr + at[row]] = 1.0, sign
+                i += 1
+            if self.junction == "neck":
+                dyb[i, at[PSI]] = 1.0
+            else:
+                dp[i, :2] = 1.0 - self.junction, -self.junction
+            i += 1
+            total, weights = yb[:nr] + yb[nr:], ((0, 1.0), (nr, 1.0))
+
+        def add_total(i, row, factor=1.0):
+            for offset, weight in weights:
+                dyb[i, offset + at[row]] += factor * weight
+
+        spheres = self.companion_spheres(sigma_hat, p, q)
+        d_area, d_volume = np.zeros(k), np.zeros(k)
+        if spheres["count"]:
+            grad = jac.companion_radius_gradient(sigma_hat, p, q, self.ensemble.companion_root)
+            radius, count = spheres["radius"], spheres["count"]
+            for name, g in zip(("sigma_hat", "p", "q"), grad, strict=True):
+                if name in self._param_at:
+                    d_area[self._param_at[name]] = count * 8.0 * np.pi * radius * g
+                    d_volume[self._param_at[name]] = count * 4.0 * np.pi * radius**2 * g
+        if self.av:
+            add_total(i, AREA)
+            add_total(i + 1, VOLUME)
+            dp[i], dp[i + 1] = d_area, d_volume
+            i += 2
+        elif self.neck_v:
+            add_total(i, VOLUME)
+            dp[i] = d_volume
+            i += 1
+        if self.neck or self.neck_v:
+            dyb[i, at[R]] = 1.0
+            i += 1
+        if self.q_free:
+            area = total[at[AREA]] + spheres["area"] if AREA in at else None
+            g_q, g_m, g_a = jac.q_condition_gradient(self.model, q, total[at[MEANCURV]], area)
+            dp[i, self._param_at["q"]] = g_q
+            add_total(i, MEANCURV, g_m)
+            if area is not None:
+                add_total(i, AREA, g_a)
+                dp[i] += g_a * d_area
+            i += 1
+        assert i == n + k, (i, n, k)
+        return dya, dyb, dp
 
     def companion_spheres(self, sigma_hat, p, q) -> dict:
         """Radius, total area and volume of the companion spheres (solver units)."""
@@ -212,7 +323,7 @@ def solve(model: Model, guess: Guess, *, branch: str = "", ensemble: Ensemble = 
 
     prob = _BoundaryValueProblem(model, ensemble, guess.symmetric, junction)
     sol = solve_bvp(prob.fun, prob.bc, guess.x, prob.active(guess.y), p=prob.pack(guess),
-                    tol=tol, max_nodes=max_nodes)
+                    fun_jac=prob.fun_jac, bc_jac=prob.bc_jac, tol=tol, max_nodes=max_nodes)
     if sol.status != 0:
         raise ConvergenceError(f"solve_bvp did not converge ({branch or 'shape'}): {sol.message}")
     return shape_from_solution(model, prob, sol, branch=branch, tol=tol,
