@@ -45,6 +45,8 @@ _API = {
     "necked_shape": "vesfem.phases.candidates",
     "fixed_volume_sequence": "vesfem.phases.sequence",
     "phase_diagram": "vesfem.phases.diagram",
+    "sweep": "vesfem.sweeps.runner",            # sweeps: many points into a results db
+    "load_results": "vesfem.sweeps.results",
     # io and viz: meshes and pictures
     "write_contour": "vesfem.io.files",
     "read_contour": "vesfem.io.files",

@@ -62,6 +62,10 @@ BAD = [
     (["--v", "0.8", "--seed", "no/such/file.vtu"], "seed"),
     (["--v", "0.8", "--volume", "272", "--excess-area", "0.1"], "--volume"),
     (["--model", "da", "--v", "0.8", "--m", "13", "--delta-a", "1"], "--delta-a"),
+    (["--model", "da", "--v", "1", "--delta-a", "1.05", "--branch", "sphere"], "Δa"),
+    (["--v", "0.8", "--c0", "1e-200"], "c0"),
+    (["--v", "0.8", "--c0", "1e200"], "c0"),
+    (["--volume", "1e-300", "--excess-area", "0.1"], "c0"),
 ]
 
 
@@ -88,6 +92,7 @@ def test_necked_branch_gets_the_users_volume_and_excess_area(monkeypatch):
     calls = []
     monkeypatch.setattr(candidates, "necked_shape",
                         lambda volume, delta, **kw: calls.append((volume, delta, kw)) or "N")
+    monkeypatch.setattr("vesfem.cli.options.checked", lambda shape, tol, want=None: shape)
     req = SolveRequest(branch="necked", volume=272.1, excess_area=0.0817, neck_guess=0.01)
     assert req.solve() == "N"
     assert calls == [(272.1, 0.0817, {"neck_guess": 0.01})]

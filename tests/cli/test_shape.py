@@ -92,6 +92,9 @@ def test_solve_necked_branch_json():
     ("export", [*PROLATE, "--output", "x.ply", "--contour"], "--output"),
     ("export", ["--v", "nan", "--output", "x.vtu"], "v"),
     ("export", [*PROLATE, "--output", "x.vtu", "--refine", "0"], "refine"),
+    ("export", [*PROLATE, "--output", "x.vtu", "--refine", "1000000"], "refine"),
+    ("export", [*PROLATE, "--output", "x.vtu", "--max-seconds", "-1"], "max-seconds"),
+    ("render", [*PROLATE, "--output", "x.png", "--max-seconds", "nan"], "max-seconds"),
     ("gallery", ["--shape", "prolate", "--output", "g.png"], "--shape"),
     ("gallery", ["--shape", "prolate:1.5", "--output", "g.png"], "v"),
     ("gallery", ["--shape", "prolate:0.8", "--output", "g.html"], "--output"),
@@ -328,8 +331,17 @@ def test_fem_hooks_are_merged_into_the_json(monkeypatch):
     monkeypatch.delattr(fem, "stability_report")
     assert_one_line_error(run("solve", *PROLATE, "--stability"), 1, "stability_report")
 
+    from vesfem.fem.newton import FEMConvergenceError
+
     def broken(shape):
-        raise RuntimeError("Newton did not converge")
+        raise FEMConvergenceError("Newton did not converge")
 
     monkeypatch.setattr(fem, "fem_report", broken)
     assert_one_line_error(run("solve", *PROLATE, "--check-fem", "--json"), 1, "FEM cross-check")
+
+    def buggy(shape):   # not a convergence failure: a bug, exit 3
+        raise RuntimeError("list index out of range")
+
+    monkeypatch.setattr(fem, "fem_report", buggy)
+    assert_one_line_error(run("solve", *PROLATE, "--check-fem", "--json"), 3,
+                          "internal error: RuntimeError", "--debug")

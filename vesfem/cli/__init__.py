@@ -7,8 +7,10 @@ options and examples.  Units: docs/CONVENTIONS.md.
 * :mod:`vesfem.cli.branch`: branch;
 * :mod:`vesfem.cli.phases`: phases, phase-diagram.
 
-Exit status 0 done, 1 not converged / a check failed / cannot render, 2 bad input.
-Heavy libraries (scipy, meshio, pyvista, matplotlib) load inside the commands.
+Exit status (:mod:`vesfem.cli.guard`): 0 done, 1 not converged / a check failed / cannot
+render / the time budget ran out, 2 bad input, 3 internal error (``vesfem --debug ...``
+prints its traceback).  Heavy libraries (scipy, meshio, pyvista, matplotlib) load
+inside the commands.
 """
 from __future__ import annotations
 
@@ -17,12 +19,9 @@ import sys
 import typer
 from typer.core import TyperGroup
 
-try:  # typer >= 0.2x vendors click; its exceptions are the ones raised
-    from typer._click import exceptions as _cx
-except ImportError:  # pragma: no cover - older typer on top of click
-    from click import exceptions as _cx
-
-from vesfem.cli import branch, phases, shape
+from vesfem.cli import branch, phases, shape, sweep
+from vesfem.cli.guard import EXIT_STATUS, report, reset_debug, set_debug
+from vesfem.cli.guard import click_exceptions as _cx
 
 __all__ = ["app", "main"]
 
@@ -30,11 +29,13 @@ _NoArgs = getattr(_cx, "NoArgsIsHelpError", ())
 
 
 class VesfemGroup(TyperGroup):
-    """Typer's group with click's usage errors printed as a single line (exit 2)."""
+    """Typer's group: click's usage errors as a single line (exit 2), and anything a
+    command did not handle through :func:`vesfem.cli.guard.report` (one line)."""
 
     def main(self, args=None, prog_name=None, complete_var=None, standalone_mode=True, **extra):
         if not standalone_mode:
             return super().main(args, prog_name, complete_var, standalone_mode=False, **extra)
+        token = set_debug(False)
         try:
             rv = super().main(args, prog_name, complete_var, standalone_mode=False, **extra)
         except _NoArgs as e:  # the help text (rich prints it while building the error)
@@ -53,6 +54,10 @@ class VesfemGroup(TyperGroup):
         except typer.Abort:
             typer.echo("vesfem: aborted", err=True)
             sys.exit(1)
+        except Exception as e:   # noqa: BLE001 - outside a command: the same mapping (report)
+            sys.exit(report(e))
+        finally:
+            reset_debug(token)
         sys.exit(rv if isinstance(rv, int) else 0)
 
 
@@ -62,10 +67,18 @@ app = typer.Typer(
     help="Equilibrium shapes of fluid lipid-bilayer vesicles (SC, ΔA, ADE): solve, render, "
          "export, gallery, branch, phases, phase-diagram.  Energies in κ, lengths in R_A "
          "(CONVENTIONS.md).",
-    epilog="Exit status: 0 converged, 1 not converged / check failed / cannot render, "
-           "2 bad input.  See 'vesfem COMMAND --help' for examples.")
+    epilog=EXIT_STATUS + "  Every command takes --max-seconds, its time budget.  See "
+                         "'vesfem COMMAND --help' for examples.")
 
-for _module in (shape, branch, phases):
+
+@app.callback()
+def _options(debug: bool = typer.Option(
+        False, "--debug", help="on an internal error (exit 3) print the traceback too")):
+    """Equilibrium shapes of fluid lipid-bilayer vesicles."""
+    set_debug(debug)
+
+
+for _module in (shape, branch, phases, sweep):
     _module.register(app)
 del _module
 

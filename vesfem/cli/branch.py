@@ -3,20 +3,24 @@ docs/CONVENTIONS.md), writing each shape as soon as it is solved.
 """
 from __future__ import annotations
 
-import json
 import math
-import sys
 from pathlib import Path
 
 import numpy as np
 import typer
 
-from vesfem.cli.common import epilog, fail, interactive
-from vesfem.cli.options import ShapeBranchName
+from vesfem.cli.checks import checked_summary
+from vesfem.cli.common import Failure, Ticker, dumps, epilog, guarded, progress_bar
+from vesfem.cli.guard import stage
+from vesfem.cli.options import ShapeBranchName, check_c0
+from vesfem.core.budget import BudgetExceeded
 from vesfem.core.errors import ConvergenceError, ParameterError
 from vesfem.core.model import Model
+from vesfem.solver.collocation import DEFAULT_TOL
 
-__all__ = ["register", "branch"]
+__all__ = ["register", "branch", "MAX_POINTS"]
+
+MAX_POINTS = 10_000
 
 BRANCH_EPILOG = """Examples:
 
@@ -27,60 +31,89 @@ vesfem branch --branch oblate --v-from 0.99 --v-to 0.55 --step 0.01 --output obl
 vesfem branch --branch prolate --c0 1.0 --v-from 0.95 --v-to 0.7 --step 0.05 --json
 
 Each shape is appended to --output as one JSON line as soon as it is solved (resumable);
-the exit status is 1 when the continuation stops before --v-to."""
+only shapes that pass their checks (residual, Hamiltonian, A = 4π, V = 4πv/3) are written.
+
+Exit status: 0 the branch reached --v-to; 1 the continuation stopped before --v-to (the
+shapes solved so far are printed and kept) or the time budget (--max-seconds, default
+600 s) ran out; 2 bad input; 3 internal error (a bug: 'vesfem --debug branch ...' prints
+the traceback)."""
 
 
+def _text_row(r: dict) -> str:
+    return (f"v={r['v']:.4f}  E/8π={r['energy_over_8pi']:.8f}  σ={r['sigma']:.6f}  "
+            f"p={r['pressure']:.6f}  Δa={r['reduced_area_difference']:.6f}")
+
+
+@guarded(max_seconds_default=600.0)
 def branch(
     branch: ShapeBranchName = typer.Option(ShapeBranchName.prolate, help="shape branch"),
     c0: float = typer.Option(0.0, help="reduced spontaneous curvature (SC model)"),
     v_from: float = typer.Option(0.99, help="first reduced volume"),
     v_to: float = typer.Option(0.6, help="last reduced volume"),
-    step: float = typer.Option(0.01, help="spacing of the reported points (> 0)"),
+    step: float = typer.Option(0.01, help="spacing of the reported points (> 0, at most "
+                                          f"{MAX_POINTS} points)"),
     output: Path | None = typer.Option(None, help="append one JSON line per shape (resumable)"),
     as_json: bool = typer.Option(False, "--json", help="print a JSON list at the end"),
 ):
     """Follow an SC branch in v; each shape is written as soon as it is solved."""
-    from tqdm import tqdm
-
     from vesfem.solver.branches import solve_shape
     from vesfem.solver.continuation import follow
 
-    try:
-        if not (math.isfinite(step) and step > 0):
-            raise ParameterError(f"step must be > 0, got {step}")
-        model = Model("sc", v=v_from, c0=c0)
-        Model("sc", v=v_to, c0=c0)
-        start = solve_shape(model, branch.value)
-    except ParameterError as e:
-        fail(2, str(e))
-    except ConvergenceError as e:
-        fail(1, f"not converged at v = {v_from}: {e}")
+    if not (math.isfinite(step) and step > 0):
+        raise ParameterError(f"step must be > 0, got {step}")
+    model = Model("sc", v=v_from, c0=check_c0(c0))
+    Model("sc", v=v_to, c0=c0)
     n = int(round(abs(v_to - v_from) / step))
+    if n > MAX_POINTS:
+        raise ParameterError(f"step {step:g} gives {n} points from v = {v_from:g} to "
+                             f"{v_to:g}: at most {MAX_POINTS}")
+    if output is not None and output.exists() and output.is_dir():
+        raise ParameterError(f"--output {str(output)!r} is a directory")
     values = list(np.linspace(v_from, v_to, n + 1)[1:])
-    rows = [start.summary()]
+    stage(f"solve at v = {v_from:g}")
+    try:
+        start = solve_shape(model, branch.value)
+        rows = [checked_summary(start, DEFAULT_TOL, model)]
+    except BudgetExceeded:
+        raise
+    except ConvergenceError as e:
+        raise ConvergenceError(f"at v = {v_from:g}: {e}") from None
     sink = output.open("a") if output is not None else None
-    bar = tqdm(total=n, disable=not interactive(), desc=f"{branch.value} branch", file=sys.stderr)
+    bar = progress_bar(total=n, desc=f"{branch.value} branch", leave=False)
+    stopped = out_of_time = None
     try:
         if sink:
-            sink.write(json.dumps(rows[0]) + "\n")
-        for shape in follow(start, model, "v", values):
-            rows.append(shape.summary())
-            if sink:
-                sink.write(json.dumps(rows[-1]) + "\n")
-                sink.flush()
-            bar.update()
+            sink.write(dumps(rows[0]) + "\n")
+            sink.flush()
+        with Ticker(bar):
+            stage(f"continuation in v from {v_from:g}")
+            for shape, value in zip(follow(start, model, "v", values), values, strict=False):
+                try:
+                    rows.append(checked_summary(shape, DEFAULT_TOL, Model("sc", v=value, c0=c0)))
+                except ConvergenceError as e:
+                    stopped = f"the shape there fails its checks ({e})"
+                    break
+                if sink:
+                    sink.write(dumps(rows[-1]) + "\n")
+                    sink.flush()
+                bar.update()
+                bar.set_postfix_str(f"v={value:.4f}")
+    except BudgetExceeded as e:   # what was solved is kept, printed and reported
+        out_of_time = f"{e}; {len(rows)} of {n + 1} shapes solved"
     finally:
         bar.close()
         if sink:
             sink.close()
     if as_json:
-        typer.echo(json.dumps(rows))
+        typer.echo(dumps(rows))
     else:
         for r in rows:
-            typer.echo(f"v={r['v']:.4f}  E/8π={r['energy_over_8pi']:.8f}  σ={r['sigma']:.6f}  "
-                       f"p={r['pressure']:.6f}  Δa={r['reduced_area_difference']:.6f}")
+            typer.echo(_text_row(r))
+    if out_of_time:
+        raise Failure(1, out_of_time)
     if len(rows) < n + 1:
-        fail(1, f"branch stopped at v = {rows[-1]['v']:.6g}: continuation did not converge further")
+        why = stopped or "continuation did not converge further"
+        raise Failure(1, f"branch stopped at v = {rows[-1]['v']:.6g}: {why}")
 
 
 def register(app: typer.Typer) -> None:

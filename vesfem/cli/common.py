@@ -1,26 +1,31 @@
 """What every ``vesfem`` command shares: exit codes, one-line errors, JSON output, progress.
 
-Exit status 0 done, 1 not converged / a check failed / cannot render, 2 bad input
-(one line on stderr naming the parameter and its range).  Progress bars go to stderr,
-and only when both stdout and stderr are terminals.
+Exit status 0 done; 1 not converged, a check failed, cannot render, or the time budget
+ran out; 2 bad input (one line on stderr naming the parameter and its range); 3 an
+internal error (:mod:`vesfem.cli.guard`).  Progress bars go to stderr, and only when
+stderr is a terminal.
 """
 from __future__ import annotations
 
-import functools
+import contextlib
 import json
 import math
 import sys
+import threading
 from enum import Enum
 from pathlib import Path
 
 import numpy as np
 import typer
 
-from vesfem.core.errors import ConvergenceError, ParameterError
+from vesfem.cli.guard import EXIT_STATUS, Failure, fail, guarded, stage
+from vesfem.core.budget import remaining
+from vesfem.core.errors import ParameterError
 
 __all__ = [
-    "Failure", "fail", "guarded", "interactive", "Steps", "plain", "emit", "check_output",
-    "prepare", "epilog", "ModelName", "FieldName", "SURFACE_FIELDS", "IMAGE_FORMATS",
+    "Failure", "fail", "guarded", "interactive", "Steps", "Ticker", "progress_bar", "plain",
+    "dumps", "emit", "check_output", "prepare", "epilog", "ModelName", "FieldName",
+    "SURFACE_FIELDS", "IMAGE_FORMATS", "EXIT_STATUS",
 ]
 
 SURFACE_FIELDS = ("mean_curvature", "c_meridional", "c_parallel", "bending_energy_density")
@@ -31,69 +36,79 @@ FieldName = Enum("FieldName", {f: f for f in SURFACE_FIELDS}, type=str)
 
 
 # --------------------------------------------------------------------------
-# errors: one stderr line and the documented exit code
-# --------------------------------------------------------------------------
-class Failure(Exception):
-    """Raised inside a command; turned into one stderr line and an exit code."""
-
-    def __init__(self, code: int, message: str):
-        super().__init__(message)
-        self.code = code
-
-
-def fail(code: int, message: str):
-    typer.echo(f"vesfem: {' '.join(str(message).split())}", err=True)
-    raise typer.Exit(code)
-
-
-def guarded(func):
-    """Map the library's exceptions to the documented exit codes."""
-    @functools.wraps(func)
-    def wrapper(*args, **kwargs):
-        try:
-            return func(*args, **kwargs)
-        except Failure as e:
-            fail(e.code, str(e))
-        except ParameterError as e:
-            fail(2, str(e))
-        except ConvergenceError as e:
-            fail(1, f"not converged, no shape returned: {e}")
-    return wrapper
-
-
-# --------------------------------------------------------------------------
-# progress (tqdm on stderr, only when attached to a terminal)
+# progress (tqdm on stderr, only when stderr is a terminal)
 # --------------------------------------------------------------------------
 def interactive() -> bool:
-    """Progress bars only when both stdout and stderr are terminals."""
+    """Progress on stderr only when stderr is a terminal (piped stderr stays quiet)."""
     try:
-        return sys.stdout.isatty() and sys.stderr.isatty()
+        return sys.stderr.isatty()
     except (AttributeError, ValueError):
         return False
 
 
+class Ticker:
+    """Redraw a tqdm bar twice a second (its elapsed time) while a long solve runs."""
+
+    def __init__(self, bar, every: float = 0.5):
+        self.bar, self.every = bar, every
+        self._stop = threading.Event()
+        self._thread = None
+
+    def __enter__(self):
+        if not getattr(self.bar, "disable", True):
+            self._thread = threading.Thread(target=self._run, daemon=True, name="vesfem-progress")
+            self._thread.start()
+        return self
+
+    def _run(self):
+        while not self._stop.wait(self.every):
+            with contextlib.suppress(Exception):   # a closed bar: nothing to redraw
+                self.bar.refresh()
+
+    def __exit__(self, *exc):
+        self._stop.set()
+        if self._thread is not None:
+            self._thread.join(timeout=2 * self.every)
+        return False
+
+
+def progress_bar(**kw):
+    """A tqdm bar on stderr, disabled unless stderr is a terminal."""
+    from tqdm import tqdm
+
+    return tqdm(disable=not interactive(), file=sys.stderr, **kw)
+
+
 class Steps:
-    """A stage bar: ``with Steps("render", 3) as st: st.step("solve"); ...``."""
+    """A stage bar: ``with Steps("render", 3) as st: st.step("solve"); ...``.
+
+    The bar shows the elapsed time (redrawn while a step runs) and, when a budget is
+    set, the seconds it allows; each step also names the stage for a budget message.
+    """
 
     def __init__(self, desc: str, total: int):
-        from tqdm import tqdm
-
-        self.bar = tqdm(total=total, desc=desc, disable=not interactive(), leave=False,
-                        file=sys.stderr,
-                        bar_format="{desc}: {n_fmt}/{total_fmt}{postfix} [{elapsed}]")
+        left = remaining()
+        limit = f" of {left:.0f} s" if left is not None else ""
+        self.bar = progress_bar(total=total, desc=desc, leave=False,
+                                bar_format="{desc}: {n_fmt}/{total_fmt}{postfix} "
+                                           "[{elapsed}" + limit + "]")
+        self._ticker = Ticker(self.bar)
         self._open = False
 
     def step(self, label: str):
         if self._open:
             self.bar.update()
         self.bar.set_postfix_str(label)
+        stage(label)
         self._open = True
 
     def __enter__(self):
+        self._ticker.__enter__()
         return self
 
     def __exit__(self, *exc):
-        if self._open:
+        self._ticker.__exit__(*exc)
+        if self._open and exc[0] is None:
             self.bar.update()
         self.bar.close()
         return False
@@ -125,10 +140,16 @@ def plain(x):
     return str(x)
 
 
+def dumps(obj) -> str:
+    """The one way the CLI writes JSON: :func:`plain` values (non-finite floats become
+    null) and ``allow_nan=False``, so every line parses as strict JSON."""
+    return json.dumps(plain(obj), allow_nan=False)
+
+
 def emit(summary: dict, as_json: bool):
     """One JSON object, or one ``key: value`` line per entry."""
     if as_json:
-        typer.echo(json.dumps(plain(summary)))
+        typer.echo(dumps(summary))
     else:
         for key, value in summary.items():
             if isinstance(value, float):

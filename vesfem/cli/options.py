@@ -10,7 +10,6 @@ import functools
 import inspect
 import io
 import math
-import warnings
 from dataclasses import dataclass
 from enum import Enum
 from pathlib import Path
@@ -19,20 +18,25 @@ from typing import Annotated, Any
 import numpy as np
 import typer
 
+from vesfem.cli.checks import checked, checked_summary
 from vesfem.cli.common import ModelName
-from vesfem.core.errors import ConvergenceError, ParameterError
+from vesfem.core.errors import ParameterError
 from vesfem.core.model import Model
 from vesfem.core.units import from_chapter3, to_chapter3
 from vesfem.solver.branches import BRANCHES, SYMMETRIC, solve_shape
 from vesfem.solver.collocation import DEFAULT_TOL
 
 __all__ = ["SOLVE_OPTIONS", "SOLVE_NAMES", "SOLVE_BRANCHES", "SolveRequest", "solve_options",
-           "BranchName", "ShapeBranchName"]
+           "BranchName", "ShapeBranchName", "check_c0"]
 
 # "necked" is solved at fixed volume in C0 = 1 units (vesfem.phases.candidates.necked_shape)
 SOLVE_BRANCHES = BRANCHES + ("necked",)
 BranchName = Enum("BranchName", {b: b for b in SOLVE_BRANCHES}, type=str)
 ShapeBranchName = Enum("ShapeBranchName", {b: b for b in BRANCHES}, type=str)
+# the necked solves of vesfem.phases.candidates run at this collocation tolerance
+NECKED_TOL = 1e-6
+# |c0| outside these bounds (but not 0) makes c0² or c0³ under- or overflow
+C0_MIN, C0_MAX = 1e-100, 1e100
 
 _PANEL = "Shape (shared by solve, render, export)"
 
@@ -75,6 +79,15 @@ SOLVE_OPTIONS = [
                              "v and c0 default to the file's")]),
 ]
 SOLVE_NAMES = tuple(p.name for p in SOLVE_OPTIONS)
+
+
+def check_c0(c0: float, name: str = "c0") -> float:
+    """``c0`` unless it is nonzero and so small or large that c0² or c0³ under- or
+    overflows (the C0 = 1 values σ/c0², p/c0³ could not be formed): ParameterError."""
+    if math.isfinite(c0) and c0 != 0.0 and not C0_MIN <= abs(c0) <= C0_MAX:
+        raise ParameterError(f"{name} must be 0 or have {C0_MIN:g} <= |c0| <= {C0_MAX:g} "
+                             f"(the C0 = 1 values divide by c0³), got {c0:g}")
+    return c0
 
 
 @dataclass(frozen=True)
@@ -158,30 +171,42 @@ class SolveRequest:
             if not math.isfinite(self.delta_a):
                 raise ParameterError(f"delta-a must be finite, got {self.delta_a}")
             m = 4 * math.pi * self.delta_a
+        if name == "da" and m is not None and v == 1.0 and math.isfinite(m) and \
+                abs(m - 4 * math.pi) > 1e-9 * 4 * math.pi:
+            raise ParameterError("at v = 1 the ΔA shape is the sphere, whose Δa is 1 "
+                                 f"(m = 4π): got Δa = {m / (4 * math.pi):.6g}")
         if not (math.isfinite(self.tol) and 0 < self.tol < 1e-2):
             raise ParameterError(f"tol must lie in (0, 1e-2), got {self.tol}")
-        return Model(name, v=v, c0=0.0 if c0 is None else c0, m=m, m0=self.m0, alpha=self.alpha)
+        c0 = check_c0(0.0 if c0 is None else c0,
+                      "c0 from --volume/--excess-area" if self.volume is not None else "c0")
+        return Model(name, v=v, c0=c0, m=m, m0=self.m0, alpha=self.alpha)
 
     def solve(self):
-        """Validate and solve; returns the Shape (ParameterError / ConvergenceError on failure).
+        """Validate, solve and check; returns a Shape that passed
+        :func:`vesfem.cli.checks.shape_problems` at the requested state.
 
-        Floating-point warnings of failed intermediate attempts (continuation
-        retries) are silenced: the outcome is the converged shape or an error.
+        ParameterError for bad input, ConvergenceError (BudgetExceeded included) when no
+        checked shape is found; any other exception is a bug and is not translated.
         """
         seed = self.seed_contour()
         model = self.build_model(seed)
-        with warnings.catch_warnings(), np.errstate(all="ignore"):
-            warnings.simplefilter("ignore", RuntimeWarning)
-            if seed is not None:
-                return _solve_from_seed(model, self.branch_name, seed, self.tol)
-            try:
-                if self.branch_name == "necked":
-                    return self._necked(model)
-                return solve_shape(model, self.branch_name, tol=self.tol)
-            except (ValueError, FloatingPointError, ArithmeticError) as e:
-                if isinstance(e, ParameterError):
-                    raise
-                raise ConvergenceError(f"{type(e).__name__}: {e}") from None
+        if seed is not None:
+            shape = _solve_from_seed(model, self.branch_name, seed, self.tol)
+        elif self.branch_name == "necked":
+            shape = self._necked(model)
+        else:
+            shape = solve_shape(model, self.branch_name, tol=self.tol)
+        return checked(shape, self.check_tol, model)
+
+    @property
+    def check_tol(self) -> float:
+        """The tolerance the solve ran at (the necked solve has its own)."""
+        return max(self.tol, NECKED_TOL) if self.branch_name == "necked" else self.tol
+
+    def summary(self, shape) -> dict:
+        """``shape.summary()`` with ``converged`` set by the checks (a shape that fails
+        them raises ConvergenceError instead)."""
+        return checked_summary(shape, self.check_tol)
 
     def _necked(self, model: Model):
         """The N shape at the user's (V, Δ), C0 = 1 units (from --v/--c0 when given so)."""
@@ -217,16 +242,16 @@ def _solve_from_seed(model: Model, branch: str, seed, tol: float):
     if branch == "sphere":
         raise ParameterError("seed: the sphere branch needs no seed (it is solved exactly)")
     contour, _ = seed
-    r = np.array(contour.r, float)
-    r[0] = r[-1] = 0.0   # poles exactly on the axis (C_p = sin ψ / r is used off the poles)
-    c = unit_area(contour.with_radius(r))
-    symmetric = SYMMETRIC.get(branch, False) and _seed_is_symmetric(c)
-    n = int(np.clip(len(c.s) // (2 if symmetric else 1), 60, 400))
-    try:
+    try:   # a contour that makes no guess is the seed file's fault: bad input
+        r = np.array(contour.r, float)
+        r[0] = r[-1] = 0.0   # poles exactly on the axis (C_p = sin ψ / r is used off the poles)
+        c = unit_area(contour.with_radius(r))
+        symmetric = SYMMETRIC.get(branch, False) and _seed_is_symmetric(c)
+        n = int(np.clip(len(c.s) // (2 if symmetric else 1), 60, 400))
         guess = guess_from_contour(c, symmetric=symmetric, q=model.q_fixed, n=n)
-        return solve(model, guess, branch=branch, tol=tol)
-    except (ValueError, FloatingPointError, np.linalg.LinAlgError) as e:
-        raise ConvergenceError(f"seeded solve failed: {type(e).__name__}: {e}") from None
+    except ValueError as e:
+        raise ParameterError(f"seed: no initial guess from its contour: {e}") from None
+    return solve(model, guess, branch=branch, tol=tol)
 
 
 def solve_options(func):

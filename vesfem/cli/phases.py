@@ -3,10 +3,7 @@ and the large-volume phase diagram, in C0 = 1 units (chapter 3, docs/CONVENTIONS
 """
 from __future__ import annotations
 
-import json
 import math
-import sys
-import warnings
 from pathlib import Path
 
 import numpy as np
@@ -16,13 +13,15 @@ from vesfem.cli.common import (
     Failure,
     ModelName,
     Steps,
+    Ticker,
     check_output,
+    dumps,
     epilog,
     guarded,
-    interactive,
-    plain,
     prepare,
+    progress_bar,
 )
+from vesfem.cli.guard import stage
 from vesfem.core.errors import ParameterError
 
 __all__ = ["register", "phases", "phase_diagram_command"]
@@ -42,8 +41,13 @@ JSON keys: model, volume, radius_v, excess_area, transitions (a list of delta, f
 order, energy, sigma_from, sigma_to, neck_radius_from, neck_radius_to), points (the
 lowest-energy curve: phase, delta, energy, sigma, p, radii, neck_radius; C0 = 1 units).
 With --checkpoint every finished candidate is saved at once and a rerun resumes from the
-file.  Exit 0 done; 1 a candidate did not converge: the sequence of the others is still
-printed, with complete = false and the messages under failed; 2 bad input."""
+file; when the time budget runs out the candidates finished so far stay in the checkpoint
+and a rerun goes on from there.
+
+Exit status: 0 done; 1 a candidate did not converge (the sequence of the others is still
+printed, with complete = false and the messages under failed) or the time budget
+(--max-seconds, default 1800 s) ran out; 2 bad input; 3 internal error (a bug: 'vesfem
+--debug phases ...' prints the traceback)."""
 
 
 def _range(text: str, option: str, example: str) -> tuple[float, float]:
@@ -62,7 +66,7 @@ def _delta_range(text: str) -> tuple[float, float]:
     return lo, hi
 
 
-@guarded
+@guarded(max_seconds_default=1800.0)
 def phases(
     model: ModelName = typer.Option(ModelName.sc, help="only sc: the chapter-3 sequence"),
     volume: float = typer.Option(..., help="volume V > 0 in C0 = 1 units (V = 272 is R_V = 4.02)"),
@@ -76,8 +80,6 @@ def phases(
     as_json: bool = typer.Option(False, "--json", help="print one JSON object"),
 ):
     """The lowest-energy phase sequence at fixed volume as the area grows (Figs. 3.7-3.9)."""
-    from tqdm import tqdm
-
     from vesfem.phases.sequence import fixed_volume_sequence
 
     if model.value != "sc":
@@ -92,16 +94,19 @@ def phases(
     lo, hi = _delta_range(excess_area)
     if picture is not None:
         check_output(picture, (".png",), "picture", "--picture")
-    bar = tqdm(desc="phases", disable=not interactive(), file=sys.stderr, leave=False,
-               bar_format="{desc}: {n_fmt} candidates{postfix} [{elapsed}]")
-    try:
-        with warnings.catch_warnings(), np.errstate(all="ignore"):
-            warnings.simplefilter("ignore", RuntimeWarning)
-            result = fixed_volume_sequence(
-                volume, hi, step=step, necks=np.geomspace(0.3, 1e-3, necks), checkpoint=checkpoint,
-                progress=lambda label, points: (bar.set_postfix_str(label), bar.update()))
-    finally:
-        bar.close()
+    bar = progress_bar(desc="phases", leave=False,
+                       bar_format="{desc}: {n_fmt} candidates{postfix} [{elapsed}]")
+
+    def progress(label, points):
+        bar.set_postfix_str(label)
+        bar.update()
+        stage(f"candidates after {label}")
+
+    stage("candidates")
+    with bar, Ticker(bar):
+        result = fixed_volume_sequence(
+            volume, hi, step=step, necks=np.geomspace(0.3, 1e-3, necks), checkpoint=checkpoint,
+            progress=progress)
     transitions = [t.summary() for t in result["transitions"] if lo <= t.delta <= hi]
     points = [q.summary() for q in result["points"] if lo <= q.excess_area <= hi]
     out = {"model": "sc", "volume": result["volume"], "radius_v": result["radius_v"],
@@ -113,7 +118,7 @@ def phases(
         plot_phase_sequence(result, prepare(picture), excess_area=(lo, hi))
         out["picture"] = str(picture)
     if as_json:
-        typer.echo(json.dumps(plain(out)))
+        typer.echo(dumps(out))
     else:
         typer.echo(f"V = {out['volume']:g} (R_V = {out['radius_v']:.4f}), Δ in [{lo:g}, {hi:g}]")
         for t in transitions:
@@ -140,11 +145,14 @@ boundaries of section 3.5 as curves Δ(R_V) with their order, the special points
 Table 3.1 (H_n exact; E_n, D_n, N_n computed, each beside the thesis's value) and, for
 every --volume, the transitions of a numerical sweep (vesfem phases; about a minute
 each, resumable with --checkpoints).  JSON keys: units, radius_v_range, delta_max,
-n_max, boundaries, special_points, grey_region, numeric.  Exit 0 done, 1 a numerical
-sweep was incomplete or failed (the rest is still printed), 2 bad input."""
+n_max, boundaries, special_points, grey_region, numeric.
+
+Exit status: 0 done; 1 a numerical sweep was incomplete or failed (the rest is still
+printed) or the time budget (--max-seconds, default 1800 s) ran out; 2 bad input; 3
+internal error (a bug: 'vesfem --debug phase-diagram ...' prints the traceback)."""
 
 
-@guarded
+@guarded(max_seconds_default=1800.0)
 def phase_diagram_command(
     radius_v: str = typer.Option("2.5198:10",
                                  help="range LO:HI of R_V (V = 4πR_V³/3, C0 = 1 units)"),
@@ -168,17 +176,20 @@ def phase_diagram_command(
     for v in volume or []:
         if not (math.isfinite(v) and v > 0):
             raise ParameterError(f"volume must be > 0 (C0 = 1 units), got {v}")
-    with Steps("phase diagram", 1 + len(volume or [])) as steps, \
-            warnings.catch_warnings(), np.errstate(all="ignore"):
-        warnings.simplefilter("ignore", RuntimeWarning)
+    with Steps("phase diagram", 1 + len(volume or [])) as steps:
+
+        def progress(line: str):
+            steps.bar.set_postfix_str(line[-60:])
+            stage(f"numerical sweep ({line[-60:]})")
+
         steps.step("boundaries")
         diagram = phase_diagram(np.linspace(lo, hi, 200), delta_max, n_max=n_max,
                                 volumes_numeric=list(volume or []),
                                 checkpoint_dir=checkpoints,
-                                progress=lambda line: steps.bar.set_postfix_str(line[-60:]))
+                                progress=progress)
     out = diagram.summary()
     if as_json:
-        typer.echo(json.dumps(plain(out)))
+        typer.echo(dumps(out))
     else:
         typer.echo(f"R_V in [{lo:g}, {hi:g}], Δ <= {delta_max:g} (C0 = 1 units)")
         for p in out["special_points"]:

@@ -6,13 +6,9 @@ meshio, matplotlib and scipy are imported inside the commands, so ``--help`` is 
 from __future__ import annotations
 
 import importlib.util
-import json
 import math
-import sys
-import warnings
 from pathlib import Path
 
-import numpy as np
 import typer
 
 from vesfem.cli.common import (
@@ -20,16 +16,20 @@ from vesfem.cli.common import (
     Failure,
     FieldName,
     Steps,
+    Ticker,
     check_output,
+    dumps,
     emit,
     epilog,
     guarded,
-    interactive,
     plain,
     prepare,
+    progress_bar,
 )
+from vesfem.cli.guard import NUMERICAL, budget, stage
 from vesfem.cli.options import SolveRequest, solve_options
-from vesfem.core.errors import ParameterError
+from vesfem.core.budget import time_budget
+from vesfem.core.errors import ConvergenceError, ParameterError
 from vesfem.io.surface import DEFAULT_MAX_ANGLE
 from vesfem.solver.branches import BRANCHES
 from vesfem.solver.collocation import DEFAULT_TOL
@@ -87,12 +87,13 @@ def _fem_function(name: str, flag: str):
 
 
 def _run_report(fn, shape, what: str) -> dict:
-    """Call a fem report on the shape and return plain JSON fields (fem_energy, …)."""
+    """Call a fem report on the shape and return plain JSON fields (fem_energy, …).
+
+    A FEM solve that does not converge (FEMConvergenceError, a ConvergenceError) or a
+    named numerical failure is exit 1; anything else is a bug (exit 3)."""
     try:
-        with warnings.catch_warnings(), np.errstate(all="ignore"):
-            warnings.simplefilter("ignore", RuntimeWarning)
-            rep = fn(shape)
-    except Exception as e:  # noqa: BLE001 - any failure of the check is reported, exit 1
+        rep = fn(shape)
+    except (ConvergenceError, *NUMERICAL) as e:
         raise Failure(1, f"{what} failed: {type(e).__name__}: {e}") from None
     rep = plain(rep)
     if not isinstance(rep, dict):
@@ -124,9 +125,12 @@ def _picture(shape, path: Path) -> str:
     return "surface"
 
 
+MAX_REFINE = 16
+
+
 def _mesh_options(refine: int, max_angle: float):
-    if refine < 1:
-        raise ParameterError(f"refine must be a positive integer, got {refine}")
+    if not 1 <= refine <= MAX_REFINE:
+        raise ParameterError(f"refine must be an integer in 1..{MAX_REFINE}, got {refine}")
     if not (math.isfinite(max_angle) and 1e-3 <= max_angle <= 0.5):
         raise ParameterError(f"max-angle must lie in [0.001, 0.5] radians, got {max_angle}")
 
@@ -163,11 +167,16 @@ JSON keys: model, branch, v, c0, energy (κ), energy_over_8pi, reduced_area_diff
 sigma, pressure (R_A = 1), sigma_c0, pressure_c0 (C0 = 1, null for c0 = 0), area, volume,
 neck_radius, nodes, residual, hamiltonian_max, converged; --check-fem adds fem_energy,
 fem_sigma, fem_pressure and their differences; --stability adds stability_eigenvalues,
-stable; --picture adds picture, picture_kind.  Exit 0 converged, 1 not converged or a
-check failed, 2 bad input."""
+stable; --picture adds picture, picture_kind.  converged is true only for a shape that
+passed its checks (residual <= tol, Hamiltonian, A = 4π, V = 4πv/3, the requested
+state); otherwise nothing is printed and the exit status is 1.
+
+Exit status: 0 converged; 1 not converged, a check failed or the time budget
+(--max-seconds, default 60 s) ran out; 2 bad input; 3 internal error (a bug: 'vesfem
+--debug solve ...' prints the traceback)."""
 
 
-@guarded
+@guarded(max_seconds_default=60.0)
 @solve_options
 def solve(
     req: SolveRequest,
@@ -189,7 +198,7 @@ def solve(
     with Steps("solve", 1 + check_fem + stability + (picture is not None)) as st:
         st.step("collocation")
         shape = req.solve()
-        summary = shape.summary()
+        summary = req.summary(shape)
         if fem_check is not None:
             st.step("fem cross-check")
             summary.update(_run_report(fem_check, shape, "FEM cross-check"))
@@ -222,10 +231,14 @@ vesfem render --model sc --v 0.8 --branch prolate --output shape.png --html shap
 Renders off screen (pyvista/vtk through EGL or OSMesa).  Without an OpenGL stack this
 exits with status 1 and says what to install (apt-get install libgl1 libegl1).  An .html
 output is a self-contained vtk.js page; it needs pip install "vesfem\\[html]" (exit 2
-without it)."""
+without it).
+
+Exit status: 0 written; 1 not converged, cannot render, or the time budget
+(--max-seconds, default 60 s) ran out; 2 bad input; 3 internal error (a bug: 'vesfem
+--debug render ...' prints the traceback)."""
 
 
-@guarded
+@guarded(max_seconds_default=60.0)
 @solve_options
 def render(
     req: SolveRequest,
@@ -272,7 +285,7 @@ def render(
         else:
             rd.render_shape(surf, prepare(output), field.value, title=rd.default_title(shape),
                             window_size=(size, size))
-        summary = shape.summary()
+        summary = req.summary(shape)
         summary.update(output=str(output), field=field.value, surface_points=surf.n_points,
                        surface_triangles=surf.n_triangles)
         if html is not None:
@@ -306,10 +319,14 @@ vesfem solve --seed mesh.vtu --json   (the contour seeds a new solve)
 Surfaces are closed, outward-oriented triangle meshes in R_A = 1 units with point data
 mean_curvature, c_meridional, c_parallel, bending_energy_density, s (.vtu .xdmf .ply; .stl
 and .obj carry geometry only).  --contour writes the 1D arclength mesh (.vtu .xdmf .vtk)
-with point data s, r, z, psi, C_m, C_p and the shape's scalars."""
+with point data s, r, z, psi, C_m, C_p and the shape's scalars.
+
+Exit status: 0 written; 1 not converged or the time budget (--max-seconds, default 60 s)
+ran out; 2 bad input; 3 internal error (a bug: 'vesfem --debug export ...' prints the
+traceback)."""
 
 
-@guarded
+@guarded(max_seconds_default=60.0)
 @solve_options
 def export(
     req: SolveRequest,
@@ -332,7 +349,7 @@ def export(
         st.step("collocation")
         shape = req.solve()
         st.step("write")
-        summary = shape.summary()
+        summary = req.summary(shape)
         summary.update(output=str(output), format=output.suffix.lower().lstrip("."),
                        kind="contour" if contour else "surface")
         prepare(output)
@@ -367,9 +384,14 @@ vesfem gallery --shape sphere:1:4.0194 --shape prolate:0.92943:4.11865 --output 
 (V = 272: S at Δ = 0, E at Δ = 0.05)
 
 Each --shape is BRANCH:V or BRANCH:V:C0 (SC model, R_A = 1 units).  Panels share one scale and
-one colour range (like the shape sequence of the thesis's Fig. 3.8)."""
+one colour range (like the shape sequence of the thesis's Fig. 3.8).
+
+Exit status: 0 written; 1 a shape did not converge, cannot render, or the time budget
+(--max-seconds, default 60 s for each shape) ran out; 2 bad input; 3 internal error (a
+bug: 'vesfem --debug gallery ...' prints the traceback)."""
 
 _DEFAULT_GALLERY = ("prolate:0.8", "oblate:0.8", "stomatocyte:0.5")
+MAX_PANELS = 24
 
 
 def _parse_shape_spec(spec: str):
@@ -384,7 +406,7 @@ def _parse_shape_spec(spec: str):
     return parts[0], nums[0], (nums[1] if len(nums) == 2 else 0.0)
 
 
-@guarded
+@guarded(max_seconds_default=60.0, per="shape")
 def gallery(
     shape: list[str] | None = typer.Option(None, "--shape", help="BRANCH:V[:C0], repeatable "
                                               f"(default: {' '.join(_DEFAULT_GALLERY)})"),
@@ -393,33 +415,44 @@ def gallery(
     height: int = typer.Option(480, help="panel height in pixels (panels are 2:3)"),
     tol: float = typer.Option(DEFAULT_TOL, help="collocation tolerance"),
     as_json: bool = typer.Option(False, "--json", help="print the summaries as a JSON list"),
+    *,
+    max_seconds: float,
 ):
     """Several shapes side by side at one scale: a phase sequence or a branch at several v."""
-    from tqdm import tqdm
-
     from vesfem.viz.scene import render_gallery
 
     check_output(output, IMAGE_FORMATS, "image")
     if not 96 <= height <= 4096:
         raise ParameterError(f"height must lie in [96, 4096] pixels, got {height}")
     specs = [_parse_shape_spec(s) for s in (shape or _DEFAULT_GALLERY)]
-    models = [(b, SolveRequest(branch=b, v=v, c0=c0, tol=tol)) for b, v, c0 in specs]
-    for _, r in models:
+    if len(specs) > MAX_PANELS:
+        raise ParameterError(f"--shape: at most {MAX_PANELS} panels, got {len(specs)}")
+    requests = [SolveRequest(branch=b, v=v, c0=c0, tol=tol) for b, v, c0 in specs]
+    for r in requests:
         r.build_model()
-    _gl_or_fail()
-    shapes = []
-    bar = tqdm(models, desc="gallery", disable=not interactive(), leave=False, file=sys.stderr)
-    for _, r in bar:
-        shapes.append(r.solve())
-    labels = [f"{s.branch} v={s.v:.3g}" + (f" c0={s.c0:.3g}" if s.c0 else "") for s in shapes]
-    try:
-        render_gallery(shapes, labels, prepare(output), field.value,
-                       panel_size=(int(round(height * 2 / 3)), height))
-    except ValueError as e:
-        raise Failure(1, f"cannot revolve a contour: {e}") from None
-    rows = [s.summary() for s in shapes]
+    # each shape has its own budget; the whole command (rendering too) their sum
+    with budget(max_seconds * len(requests)):
+        stage("OpenGL check")
+        _gl_or_fail()
+        shapes = []
+        bar = progress_bar(total=len(requests), desc="gallery", leave=False)
+        with bar, Ticker(bar):
+            for r in requests:
+                stage(f"solve {r.branch_name} v = {r.v:g}")
+                bar.set_postfix_str(f"{r.branch_name} v={r.v:g}")
+                with time_budget(max_seconds):
+                    shapes.append(r.solve())
+                bar.update()
+        rows = [r.summary(s) for r, s in zip(requests, shapes, strict=True)]
+        labels = [f"{s.branch} v={s.v:.3g}" + (f" c0={s.c0:.3g}" if s.c0 else "") for s in shapes]
+        stage("render")
+        try:
+            render_gallery(shapes, labels, prepare(output), field.value,
+                           panel_size=(int(round(height * 2 / 3)), height))
+        except ValueError as e:   # a contour that cannot be revolved into a closed surface
+            raise Failure(1, f"cannot revolve a contour: {e}") from None
     if as_json:
-        typer.echo(json.dumps(plain({"output": str(output), "field": field.value, "shapes": rows})))
+        typer.echo(dumps({"output": str(output), "field": field.value, "shapes": rows}))
     else:
         typer.echo(f"wrote {output}: " + ", ".join(labels))
 

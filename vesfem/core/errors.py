@@ -27,7 +27,7 @@ def finite(name: str, value, *, minimum: float | None = None, strict: bool = Fal
     """
     try:
         value = float(value)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise ParameterError(f"{name} must be a number, got {value!r}") from None
     if not math.isfinite(value):
         raise ParameterError(f"{name} must be finite, got {value}")

@@ -47,26 +47,26 @@ class Model:
             raise ParameterError(f"model must be one of {', '.join(MODELS)}, got {self.name!r}")
         if not isinstance(self.units, Units):
             raise ParameterError(f"units must be a vesfem Units, got {self.units!r}")
-        if self.v is not None or self.units is Units.R_A:
-            v = finite("v", self.v)
-            if not 0.0 < v <= 1.0:
-                raise ParameterError(f"v (reduced volume) must lie in (0, 1], got {v}")
-        c0 = finite("c0", self.c0)
-        if self.units is Units.C0 and c0 != 1.0:
-            raise ParameterError(f"in C0 = 1 units c0 is 1, got c0 = {c0}")
+        # numbers given as strings or ints are stored as the floats they were validated as
+        for name in ("v", "c0", "m", "m0", "alpha"):
+            value = getattr(self, name)
+            if value is not None or (name == "v" and self.units is Units.R_A):
+                object.__setattr__(self, name, finite(name, value))
+        if self.v is not None and not 0.0 < self.v <= 1.0:
+            raise ParameterError(f"v (reduced volume) must lie in (0, 1], got {self.v}")
+        if self.units is Units.C0 and self.c0 != 1.0:
+            raise ParameterError(f"in C0 = 1 units c0 is 1, got c0 = {self.c0}")
         if self.name == "da":
             if self.m is None:
                 raise ParameterError("the ΔA model needs m (reduced area difference M/R_A)")
-            finite("m", self.m)
             if self.units is Units.C0:
                 raise ParameterError("the ΔA model has no spontaneous curvature: use R_A = 1 units")
-            if c0 != 0.0:
+            if self.c0 != 0.0:
                 raise ParameterError("the ΔA model has no spontaneous curvature: c0 must be 0")
         if self.name == "ade":
             if self.m0 is None or self.alpha is None:
                 raise ParameterError("the ADE model needs m0 and alpha")
-            finite("m0", self.m0)
-            if not finite("alpha", self.alpha) > 0.0:
+            if not self.alpha > 0.0:
                 raise ParameterError(f"alpha must be > 0, got {self.alpha}")
 
     # --- unit systems ----------------------------------------------------------

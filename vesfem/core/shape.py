@@ -127,13 +127,15 @@ class Shape:
     # --- C0 = 1 units of chapter 3 ----------------------------------------------
     @property
     def sigma_c0(self) -> float | None:
-        """σ = Σ/(κ C0²) (3.2); None when C0 = 0."""
-        return None if self.c0 == 0 else self.sigma / self.c0**2
+        """σ = Σ/(κ C0²) (3.2); None when C0 = 0 (or c0² underflows)."""
+        scale = self.c0**2
+        return None if scale == 0 else self.sigma / scale
 
     @property
     def pressure_c0(self) -> float | None:
-        """p = P/(κ C0³) (3.2); None when C0 = 0."""
-        return None if self.c0 == 0 else self.pressure / self.c0**3
+        """p = P/(κ C0³) (3.2); None when C0 = 0 (or c0³ underflows)."""
+        scale = self.c0**3
+        return None if scale == 0 else self.pressure / scale
 
     @property
     def excess_area(self) -> float:

@@ -111,50 +111,61 @@ def _checkpoint(item, volume: float, dmax: float, sweep_options: dict, checkpoin
 
 def numeric_volumes(volumes: Iterable, delta_max: float, sweep_options: dict,
                     progress: Callable[[str], None] | None = None,
-                    checkpoint_dir=None) -> list[NumericVolume]:
+                    checkpoint_dir=None, *, workers: int | None = None) -> list[NumericVolume]:
     """Sweep each volume (V, or (V, Δ_max[, checkpoint path])) up to its Δ_max
-    (default ``delta_max``); see :func:`vesfem.phases.diagram.phase_diagram`."""
-    out = []
+    (default ``delta_max``); see :func:`vesfem.phases.diagram.phase_diagram`.
+
+    The volumes are independent and run in parallel on ``workers`` processes (default
+    one per core, at most one per volume; 1 runs them here, one after the other) through
+    :func:`vesfem.sweeps.pool.run_tasks`, with the same results as the serial run;
+    ``progress`` lines come as each candidate of any volume is done.
+    """
+    from vesfem.sweeps.pool import run_tasks
+
+    tasks = [(item, delta_max, sweep_options, checkpoint_dir) for item in volumes]
+    return run_tasks(_one_volume, tasks, workers=workers, on_message=progress,
+                     preload=("vesfem.phases.numeric",))
+
+
+def _one_volume(item, delta_max: float, sweep_options: dict, checkpoint_dir) -> NumericVolume:
+    """The :class:`NumericVolume` of one item of :func:`numeric_volumes` (a pool task:
+    its progress lines go to the parent through :func:`vesfem.sweeps.pool.emit`)."""
+    from vesfem.sweeps.pool import emit
+
     step = float(sweep_options.get("step", 0.005))
-    for item in volumes:
-        if isinstance(item, (tuple, list)):
-            V, dmax = float(item[0]), float(item[1])
-        else:
-            V, dmax = float(item), delta_max
-        R = float(radius_of_volume(V)) if math.isfinite(V) and V > 0 else math.nan
-        ck = _checkpoint(item, V, dmax, sweep_options, checkpoint_dir)
-        where = f"V = {V:g} (R_V = {R:.3f})"
-        t0 = time.perf_counter()
-        say = None
-        if progress is not None:
-            def say(label, pts, where=where, t0=t0):
-                progress(f"{where}: {label} done, {len(pts)} points, "
-                         f"{time.perf_counter() - t0:.1f} s")
-        try:
-            res = fixed_volume_sequence(V, dmax, progress=say, checkpoint=ck, **sweep_options)
-        except BudgetExceeded:
-            raise
-        except (ConvergenceError, ParameterError) as exc:  # recorded; any other error is a bug
-            out.append(NumericVolume(V, R, dmax, "failed", f"{type(exc).__name__}: {exc}",
-                                     seconds=time.perf_counter() - t0))
-            if progress is not None:
-                progress(f"{where}: failed: {type(exc).__name__}: {exc}")
+    if isinstance(item, (tuple, list)):
+        V, dmax = float(item[0]), float(item[1])
+    else:
+        V, dmax = float(item), delta_max
+    R = float(radius_of_volume(V)) if math.isfinite(V) and V > 0 else math.nan
+    ck = _checkpoint(item, V, dmax, sweep_options, checkpoint_dir)
+    where = f"V = {V:g} (R_V = {R:.3f})"
+    t0 = time.perf_counter()
+
+    def say(label, pts):
+        emit(f"{where}: {label} done, {len(pts)} points, {time.perf_counter() - t0:.1f} s")
+
+    try:
+        res = fixed_volume_sequence(V, dmax, progress=say, checkpoint=ck, **sweep_options)
+    except BudgetExceeded:
+        raise
+    except (ConvergenceError, ParameterError) as exc:  # recorded; any other error is a bug
+        emit(f"{where}: failed: {type(exc).__name__}: {exc}")
+        return NumericVolume(V, R, dmax, "failed", f"{type(exc).__name__}: {exc}",
+                             seconds=time.perf_counter() - t0)
+    missing = dict(res.get("failed") or {})
+    notes = [f"{label} did not converge: {msg}" for label, msg in missing.items()]
+    notes += closure_warnings(res.get("candidates", {}))
+    for w in notes:
+        emit(f"{where}: warning: {w}")
+    keep, dropped = [], []
+    for t in res["transitions"]:
+        if t.delta <= 0.0:
             continue
-        missing = dict(res.get("failed") or {})
-        notes = [f"{label} did not converge: {msg}" for label, msg in missing.items()]
-        notes += closure_warnings(res.get("candidates", {}))
-        if progress is not None:
-            for w in notes:
-                progress(f"{where}: warning: {w}")
-        keep, dropped = [], []
-        for t in res["transitions"]:
-            if t.delta <= 0.0:
-                continue
-            nt = NumericTransition(R, V, float(t.delta), t.before, t.after, int(t.order),
-                                   float(t.energy))
-            (dropped if t.delta > dmax - 0.5 * step else keep).append(nt)
-        status = "partial" if missing else "ok"
-        message = f"candidates not computed: {', '.join(missing)}" if missing else ""
-        out.append(NumericVolume(V, R, dmax, status, message, keep, dropped,
-                                 time.perf_counter() - t0, notes))
-    return out
+        nt = NumericTransition(R, V, float(t.delta), t.before, t.after, int(t.order),
+                               float(t.energy))
+        (dropped if t.delta > dmax - 0.5 * step else keep).append(nt)
+    status = "partial" if missing else "ok"
+    message = f"candidates not computed: {', '.join(missing)}" if missing else ""
+    return NumericVolume(V, R, dmax, status, message, keep, dropped,
+                         time.perf_counter() - t0, notes)

@@ -23,6 +23,7 @@ from vesfem.core.errors import ConvergenceError, ParameterError
 from vesfem.core.model import Model
 from vesfem.core.shape import Shape
 from vesfem.core.state import Ensemble, Guess
+from vesfem.core.units import FOUR_PI
 from vesfem.solver.collocation import solve
 from vesfem.solver.continuation import follow
 from vesfem.solver.guesses import (
@@ -125,7 +126,17 @@ def _continue(shape: Shape, model: Model, parameter: str, target: float, solve_k
 def _sphere_shape(model: Model) -> Shape:
     """The sphere is degenerate in the (A, V) ensemble: any (σ, p) on its line
     (3.28) is a solution.  It is solved in the (σ, p) ensemble at σ̂ = 2c0 + 1,
-    above all bifurcation lines (3.38), where the solution is isolated."""
-    g = sphere_guess(model.c0)
+    above all bifurcation lines (3.38), where the solution is isolated.  The unit
+    sphere has M = 4π, so ΔA needs m = 4π, and the ADE q of (4.14) is
+    −2 c0 + α (4π − m0): with it the solution is the sphere R_A = 1 itself."""
+    q = None
+    if model.name == "da":
+        if abs(model.m - FOUR_PI) > 1e-9 * FOUR_PI:
+            raise ParameterError(f"the sphere has m = 4π = {FOUR_PI:.10g}; the ΔA sphere "
+                                 f"needs that m, got m = {model.m}")
+        q = 0.0
+    elif model.name == "ade":
+        q = -2.0 * model.c0 + model.alpha * (FOUR_PI - model.m0)
+    g = sphere_guess(model.c0, q=q)
     return solve(model, g, branch="sphere",
                  ensemble=Ensemble("sigma_p", sigma_hat=g.sigma_hat, p=g.p))

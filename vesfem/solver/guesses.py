@@ -32,11 +32,12 @@ from vesfem.core.state import (
 )
 
 
-def sphere_guess(c0: float, n: int = 40) -> Guess:
-    """The unit sphere: ψ = s, γ = (p/2) sin s cos s with p = 2σ̂ + q (3.28)."""
+def sphere_guess(c0: float, n: int = 40, q: float | None = None) -> Guess:
+    """The unit sphere: ψ = s, γ = (p/2) sin s cos s with p = 2σ̂ + q (3.28);
+    q = −2 c0 (SC) unless given (the ΔA and ADE models fix q otherwise)."""
     t = np.linspace(0.0, 1.0, n)
     s = t * np.pi / 2
-    q = -2.0 * c0
+    q = -2.0 * c0 if q is None else q
     sigma_hat = 2.0 * c0 + 1.0  # above every l-line σ̂_l = 2c0 − l(l+1) (3.38)
     p = 2.0 * sigma_hat + q
     y = np.zeros((NSTATE, n))

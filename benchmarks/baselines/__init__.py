@@ -1,0 +1,1 @@
+"""Baseline solvers for the side-by-side benchmark (benchmarks/bench_baselines.py)."""
