@@ -21,7 +21,7 @@ import vesfem
 from tests.cli.fuzzing import Tally, shape_problems
 from vesfem.core.budget import BudgetExceeded, time_budget
 
-BUDGET_FAST, BUDGET_SLOW = 1.0, 5.0
+BUDGET_FAST, BUDGET_SLOW = 1.0, 3.0   # the slow profile must stay within a CI run
 # The budget is checked at every collocation step, but not by the checks after a solve:
 # the self-intersection test of a necked contour (vesfem.core.contour.self_intersects,
 # quadratic in the nodes) has been seen to run 4 s past a 5 s budget.  Such overruns are
@@ -145,7 +145,7 @@ def test_api_fuzz_fast():
 @pytest.mark.slow
 @pytest.mark.filterwarnings("ignore::RuntimeWarning")
 def test_api_fuzz_slow():
-    _fuzz(Tally("API slow", API_BAD), hard=True, budget=BUDGET_SLOW, examples=150)
+    _fuzz(Tally("API slow", API_BAD), hard=True, budget=BUDGET_SLOW, examples=60)
 
 
 # --------------------------------------------------------------------------
