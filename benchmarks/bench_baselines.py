@@ -11,7 +11,11 @@
 
 Run:  python benchmarks/bench_baselines.py
       [--m3dg-python /tmp/m3dg/venv_m3dg/bin/python] [--mesh-wall 60,240,600]
-      [--repeat 3] [--skip shooting,necks,rv,mesh]
+      [--exact-wall 60,300] [--repeat 3] [--delta 0.01] [--skip shooting,necks,rv,mesh]
+
+The figures in BENCHMARKS.md come from ``--repeat 5 --mesh-wall 60,240,600
+--exact-wall 60,300`` (about 30 minutes on two shared cores, 17 of them in the mesh
+relaxations).
 
 Timings are best (and median) of ``--repeat`` runs; the configurations of the two
 methods alternate inside each repeat, so ratios are measured in one run.
@@ -337,7 +341,40 @@ def rv_comparison(delta: float = DELTA, scaled: bool = False) -> dict:
     for target, e, nodes, status in beyond:
         print(f"    collocation at R_V = {target:.0f}: " + (
             f"converged, E = {e:.6g}, {nodes} nodes" if status == "ok" else f"fails: {status}"))
-    return {"largest": largest, "failed": failed, "beyond": beyond}
+    fold = None
+    if not scaled:
+        fold = branch_fold(state)
+    return {"largest": largest, "failed": failed, "beyond": beyond, "fold": fold}
+
+
+def branch_fold(state):
+    """Where the collocation stops at fixed Δ: pseudo-arclength continuation in c0
+    (vesfem.solver.arclength) from the collocation shape at R_V = 30."""
+    from vesfem.solver.arclength import arclength_path
+
+    rv = 30.0
+    v, c0 = state(rv)
+    start = solve_shape(Model("sc", v=v, c0=c0), "prolate", tol=1e-6)
+    values, folds = [], []
+    try:
+        for point in arclength_path(start, Model("sc", v=v, c0=c0), "c0", ds=1.0,
+                                    max_points=40, on_failure="stop",
+                                    solve_kwargs={"tol": 1e-6}):
+            values.append(point.value)
+            if point.fold is not None:
+                folds.append(point.fold.value)
+    except Exception as err:
+        print(f"    arclength continuation in c0 stopped: {str(err).splitlines()[0][:60]}")
+    if values:
+        top = max(values)
+        turned = values[-1] < top
+        print(f"    pseudo-arclength continuation in c0 from R_V = {rv:.1f} "
+              f"({len(values)} points): largest c0 = {top:.4f} (R_V = {top / c0 * rv:.2f}); "
+              + ("the branch turns back there (a fold" + (
+                  f", located at c0 = {folds[0]:.5f}" if folds else "") + "): the prolate "
+                 "branch at this Δ ends, for both methods" if turned else "no turn found"))
+        return top
+    return None
 
 
 # --- 2: 3D mesh ---------------------------------------------------------------------------
