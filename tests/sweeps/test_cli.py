@@ -128,12 +128,14 @@ def test_a_sweep_killed_twice_then_rerun_has_every_point_once(tmp_path):
     want = {point_key("sc", "prolate", p, settings) for p in pts}
     seen = [0]
     for _ in range(2):
-        target = seen[-1] + rng.randint(2, 14)
+        # leave points for the second kill: the points are fast, and a kill can land
+        # some points after its target
+        target = min(seen[-1] + rng.randint(2, 14), len(want) - 24)
         proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         deadline = time.monotonic() + 120
         while _count(db) < target and proc.poll() is None and time.monotonic() < deadline:
             time.sleep(0.02)
-        time.sleep(rng.uniform(0.0, 0.3))
+        time.sleep(rng.uniform(0.0, 0.1))
         proc.send_signal(signal.SIGKILL)
         proc.wait()
         keys = [k for k, _ in _rows(db)]
