@@ -6,8 +6,9 @@ For each shape: the collocation solve (``solve_shape``, what ``vesfem solve``
 does), the FEM cross-check (``cross_check.fem_report``, ``--check-fem``) and the
 stability solve (``cross_check.stability_report``, ``--stability``) of the same shape,
 best of ``REPEAT`` runs each, and the ratios to the collocation time, measured
-in this one run.  Then C^pear of the SC prolate branch at v = 0.9 by both
-methods of ``vesfem.fem.stability``.  ``--necked`` adds a necked shape with
+in this one run.  Then C^pear of the SC prolate branch at v = 0.9 and 0.85 by both
+methods of ``vesfem.fem.stability`` (``pear_instability``, the eigenvalue crossing,
+and ``locate_bifurcation_by_continuation``).  ``--necked`` adds a necked shape with
 a ≈ 1.7e-3 R_A from the fixed-p neck family of ``vesfem.solver.necks``.
 """
 import argparse
@@ -24,9 +25,8 @@ from vesfem.core.model import Model  # noqa: E402
 from vesfem.fem.cross_check import fem_report, stability_report  # noqa: E402
 from vesfem.fem.stability import (  # noqa: E402
     locate_bifurcation_by_continuation,
-    locate_instability,
+    pear_instability,
     pear_seed,
-    prolate_branch,
 )
 from vesfem.solver.branches import solve_shape  # noqa: E402
 
@@ -79,8 +79,7 @@ def main():
     # grids bracketing the crossing; pear starts where pear_seed converges to a pear
     for v, grid, start in ((0.9, (6.5, 7.0), 6.5), (0.85, (4.5, 5.0, 5.5), 4.9)):
         t0 = time.perf_counter()
-        branch = prolate_branch(v, grid)
-        ins = locate_instability(branch, "c0", model=Model("sc", v=v, c0=grid[0]), xtol=1e-7)
+        ins = pear_instability(v, grid, xtol=1e-7)
         t_eig = time.perf_counter() - t0
         t0 = time.perf_counter()
         pear = pear_seed(v, start)

@@ -3,7 +3,7 @@
 The scripts run in subprocesses, all started at once (they are independent),
 writing into a temporary directory (``--out``, ``--meshes``) so the committed
 full-resolution figures in examples/figures and the meshes in meshes/ are not
-touched.  Meshes the scripts write are read back with vesfem.io.meshes.
+touched.  Meshes the scripts write are read back with vesfem.io.files.
 """
 from __future__ import annotations
 
@@ -12,10 +12,9 @@ import subprocess
 import sys
 from pathlib import Path
 
-import numpy as np
 import pytest
-from matplotlib.image import imread
 
+from tests.viz.pixels import rgb, stats
 from vesfem.io import files as mesh
 
 # every example runs once (the fixture below), about a minute in all
@@ -83,12 +82,8 @@ def test_example_runs_quick_and_writes_its_png(runs, name):
     assert code == 0, f"{name} failed:\n{stderr[-3000:]}"
     png = d / "figures" / name.replace(".py", ".png")
     assert str(png) in stdout.splitlines(), stdout
-    img = imread(os.fspath(png))
-    if img.dtype != np.uint8:
-        img = np.round(img * 255).astype(np.uint8)
-    flat = img[..., :3].reshape(-1, 3)
-    colours, counts = np.unique(flat, axis=0, return_counts=True)
-    assert counts.max() / counts.sum() < 0.97 and len(colours) > 20, f"{png} looks blank"
+    background, n_colours, _, _ = stats(rgb(png))
+    assert background < 0.97 and n_colours > 20, f"{png} looks blank"
     for line in stdout.splitlines():   # meshes it wrote read back
         if line.endswith(".vtu") and "/meshes/" in line:
             c, scalars = mesh.read_contour(line)

@@ -45,7 +45,8 @@ _API = {
     "necked_shape": "vesfem.phases.candidates",
     "fixed_volume_sequence": "vesfem.phases.sequence",
     "phase_diagram": "vesfem.phases.diagram",
-    "sweep": "vesfem.sweeps.runner",            # sweeps: many points into a results db
+    # sweeps: many points into a results database
+    "sweep": "vesfem.sweeps.runner",
     "load_results": "vesfem.sweeps.results",
     # io and viz: meshes and pictures
     "write_contour": "vesfem.io.files",

@@ -13,7 +13,6 @@ import shutil
 import subprocess
 import sys
 
-import numpy as np
 from typer.testing import CliRunner
 
 from vesfem.cli import app
@@ -49,21 +48,11 @@ def solve_json(*args):
     return json.loads(r.stdout)
 
 
-def image_stats(path):
-    """(fraction of background pixels, number of distinct colours)."""
-    from matplotlib.image import imread
-
-    img = imread(os.fspath(path))
-    if img.dtype != np.uint8:
-        img = np.round(img * 255).astype(np.uint8)
-    flat = img[..., :3].reshape(-1, 3)
-    colours, counts = np.unique(flat, axis=0, return_counts=True)
-    return counts.max() / counts.sum(), len(colours)
-
-
 def assert_not_blank(path):
+    from tests.viz.pixels import rgb, stats
+
     assert os.path.getsize(path) > 1000
-    bg, n_colours = image_stats(path)
+    bg, n_colours, _, _ = stats(rgb(path))
     assert bg < 0.97, f"{path}: {bg:.1%} background"
     assert n_colours > 50, f"{path}: only {n_colours} colours"
 

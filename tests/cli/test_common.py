@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 import typer
 
-from vesfem.cli.common import Failure, check_output, epilog, guarded, plain
+from vesfem.cli.common import check_output, epilog, plain
+from vesfem.cli.guard import Failure, guarded
 from vesfem.core.errors import ConvergenceError, ParameterError
 
 

@@ -4,7 +4,6 @@ JSON, and shapes printed only when they pass their checks."""
 from __future__ import annotations
 
 import dataclasses
-import json
 import math
 import signal
 import subprocess
@@ -15,6 +14,7 @@ import numpy as np
 import pytest
 import typer
 
+from tests.cli.fuzzing import strict_json as _strict
 from tests.cli.helpers import PROLATE, assert_one_line_error, run
 from vesfem.cli.guard import WATCHDOG_GRACE
 
@@ -29,13 +29,6 @@ COMMANDS = {   # a quick valid call of every command (files under the test's tmp
 }
 DEFAULT_BUDGET = {"solve": 60, "render": 60, "export": 60, "gallery": 60, "branch": 600,
                   "phases": 1800, "phase-diagram": 1800}
-
-
-def _strict(text: str):
-    """json.loads that refuses NaN and Infinity."""
-    def refuse(name):
-        raise ValueError(f"non-finite JSON constant {name}")
-    return json.loads(text, parse_constant=refuse)
 
 
 def _inject(monkeypatch, error: BaseException):

@@ -66,23 +66,16 @@ BAD = [
     (["--v", "0.8", "--c0", "1e-200"], "c0"),
     (["--v", "0.8", "--c0", "1e200"], "c0"),
     (["--volume", "1e-300", "--excess-area", "0.1"], "c0"),
+    ([*PROLATE, "--neck-guess", "0.1"], "neck-guess"),
+    (["--model", "da", "--v", "0.9", "--delta-a", "1.05", "--branch", "necked"], "sc"),
+    (["--volume", "272", "--excess-area", "0", "--branch", "necked"], "Δ > 0"),
+    (["--v", "1", "--c0", "4", "--branch", "necked"], "Δ > 0"),
 ]
 
 
 @pytest.mark.parametrize("args,name", BAD, ids=[" ".join(a) or "no-args" for a, _ in BAD])
 def test_bad_input_exits_2_with_one_line(args, name):
     assert_one_line_error(run("solve", *args), 2, name)
-
-
-def test_necked_branch_bad_input():
-    r = run("solve", *PROLATE, "--neck-guess", "0.1")
-    assert_one_line_error(r, 2, "neck-guess")
-    r = run("solve", "--model", "da", "--v", "0.9", "--delta-a", "1.05", "--branch", "necked")
-    assert_one_line_error(r, 2, "sc")
-    r = run("solve", "--volume", "272", "--excess-area", "0", "--branch", "necked")
-    assert_one_line_error(r, 2, "Δ > 0")
-    r = run("solve", "--v", "1", "--c0", "4", "--branch", "necked")
-    assert_one_line_error(r, 2, "Δ > 0")
 
 
 def test_necked_branch_gets_the_users_volume_and_excess_area(monkeypatch):

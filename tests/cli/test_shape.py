@@ -130,14 +130,26 @@ def test_render_writes_a_non_blank_png(tmp_path, field):
     assert_not_blank(out)
 
 
-def test_render_without_opengl_is_a_clear_error(tmp_path, monkeypatch):
-    def no_gl(*a, **k):
-        raise RuntimeError("no OpenGL library found (looked for libEGL, libGL, libOSMesa); "
-                           "To fix: apt-get install -y --no-install-recommends libgl1 libegl1")
+@pytest.mark.parametrize("broken, error, name, code, words", [
+    # without OpenGL: a clear error
+    ("vesfem.viz.opengl.check_gl",
+     RuntimeError("no OpenGL library found (looked for libEGL, libGL, libOSMesa); "
+                  "To fix: apt-get install -y --no-install-recommends libgl1 libegl1"),
+     "x.png", 1, ("OpenGL", "libegl1")),
+    # an ImportError from the HTML export itself (a trame piece missing) is exit 2
+    ("vesfem.viz.scene.export_html",
+     ImportError('export_html needs the HTML export of pyvista: pip install "vesfem[html]"\n'
+                 "(more)"),
+     "s.html", 2, ("--output", 'pip install "vesfem[html]"')),
+], ids=["no-opengl", "html-import-error"])
+def test_render_failure_is_one_line_and_writes_nothing(broken, error, name, code, words,
+                                                       tmp_path, monkeypatch):
+    def fails(*a, **k):
+        raise error
 
-    monkeypatch.setattr(opengl, "check_gl", no_gl)
-    out = tmp_path / "x.png"
-    assert_one_line_error(run("render", *PROLATE, "--output", out), 1, "OpenGL", "libegl1")
+    monkeypatch.setattr(broken, fails)
+    out = tmp_path / name
+    assert_one_line_error(run("render", *PROLATE, "--output", out), code, *words)
     assert not out.exists()
 
 
@@ -180,21 +192,6 @@ def test_html_without_its_dependencies_exits_2_before_solving(tmp_path, monkeypa
     r = run("render", *PROLATE, *args)
     assert_one_line_error(r, 2, option, 'pip install "vesfem[html]"')
     assert not any(tmp_path.iterdir())
-
-
-def test_html_export_import_error_exits_2(tmp_path, monkeypatch):
-    """An ImportError from the export itself (a trame piece missing) is exit 2, one line."""
-    from vesfem.viz import scene
-
-    def missing(*a, **k):
-        raise ImportError('export_html needs the HTML export of pyvista: pip install '
-                          '"vesfem[html]"\n(more)')
-
-    monkeypatch.setattr(scene, "export_html", missing)
-    out = tmp_path / "s.html"
-    assert_one_line_error(run("render", *PROLATE, "--output", out), 2, "--output",
-                          'pip install "vesfem[html]"')
-    assert not out.exists()
 
 
 def test_picture_is_the_revolved_surface(tmp_path):

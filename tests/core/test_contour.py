@@ -62,3 +62,33 @@ def test_self_intersection():
     assert not self_intersects(np.sin(t), np.cos(t))
     r, z = np.array([0.0, 1.0, 1.0, 0.5, 0.5]), np.array([0.0, 0.0, 1.0, 1.0, -1.0])
     assert self_intersects(r, z)
+
+
+def crosses_pairwise(r, z):
+    """The quadratic reference: every pair of non-adjacent segments, by orientations."""
+    p = np.stack([r, z], axis=1)
+
+    def side(a, b, c):
+        return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+
+    return any(side(p[i], p[i + 1], p[j]) * side(p[i], p[i + 1], p[j + 1]) < 0
+               and side(p[j], p[j + 1], p[i]) * side(p[j], p[j + 1], p[i + 1]) < 0
+               for i in range(len(p) - 1) for j in range(i + 2, len(p) - 1))
+
+
+@pytest.mark.parametrize("block", [1, 7, 1 << 18])
+def test_self_intersection_agrees_with_every_pair(block):
+    """The z-sorted candidate pairs miss no crossing (random polylines, small blocks)."""
+    rng = np.random.default_rng(3)
+    found = 0
+    for n in rng.integers(2, 30, 150):
+        if rng.random() < 0.5:
+            r, z = rng.random(n), rng.random(n)
+        else:   # a wiggly meridian
+            t = np.linspace(0.0, math.pi, n)
+            r = np.sin(t) + 0.4 * rng.standard_normal() * np.sin(3 * t)
+            z = np.cos(t) + 0.6 * rng.standard_normal() * np.sin(2 * t)
+        expected = crosses_pairwise(r, z)
+        assert self_intersects(r, z, block=block) == expected
+        found += expected
+    assert 0 < found < 150

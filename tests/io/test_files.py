@@ -56,6 +56,22 @@ def test_contour_bad_inputs(tmp_path):
         read_contour(tmp_path / "surf.vtu")
 
 
+def test_a_spent_time_budget_while_reading_is_not_a_bad_file(tmp_path, monkeypatch):
+    """The CLI's watchdog may interrupt meshio: that stays BudgetExceeded (exit 1)."""
+    import meshio
+
+    from vesfem.core.budget import BudgetExceeded
+
+    write_contour(sphere_shape(), tmp_path / "c.vtu")
+
+    def slow(*a, **k):
+        raise BudgetExceeded("time budget of 1 s exceeded")
+
+    monkeypatch.setattr(meshio, "read", slow)
+    with pytest.raises(BudgetExceeded):
+        read_contour(tmp_path / "c.vtu")
+
+
 # --------------------------------------------------------------------------
 # surface files
 # --------------------------------------------------------------------------

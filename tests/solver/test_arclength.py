@@ -24,7 +24,6 @@ from vesfem.solver.arclength import (
 from vesfem.solver.branches import solve_shape
 from vesfem.solver.collocation import solve
 from vesfem.solver.continuation import follow
-from vesfem.solver.mesh_adaptation import adapted
 
 V = 0.85
 H = 0.03   # the step of the dense pass
@@ -38,9 +37,7 @@ def slope_sc(shape):
 @pytest.fixture(scope="module")
 def pear_path():
     model = Model("sc", v=V, c0=3.0)
-    s = solve_shape(model, "pear")
-    # the route to the start leaves a fine mesh: re-mesh it by curvature
-    start = solve(model, adapted(s.state.warm, 12), branch="pear", junction="neck")
+    start = solve_shape(model, "pear")   # on a curvature-adapted mesh (branches._lean)
     main = trace_branch(start, model, "c0", ds=0.1, direction=-1, max_points=16, target=0.1)
     fold = main.folds[0]
     # a dense pass across the fold, from the last point at least 0.1 before it (in s),

@@ -1,11 +1,14 @@
 """The ``vesfem`` command line (typer): ``vesfem COMMAND --help`` shows each command's
 options and examples.  Units: docs/CONVENTIONS.md.
 
-* :mod:`vesfem.cli.common`: exit codes, one-line errors, JSON output, progress;
+* :mod:`vesfem.cli.guard`: the time budget, exit codes and one-line errors of every command;
+* :mod:`vesfem.cli.common`: JSON output, output paths, help epilogs, progress;
 * :mod:`vesfem.cli.options`: the shape options of solve, render and export;
+* :mod:`vesfem.cli.checks`: the checks a shape passes before it is printed;
 * :mod:`vesfem.cli.shape`: solve, render, export, gallery;
 * :mod:`vesfem.cli.branch`: branch;
-* :mod:`vesfem.cli.phases`: phases, phase-diagram.
+* :mod:`vesfem.cli.phases`: phases, phase-diagram;
+* :mod:`vesfem.cli.sweep`: sweep.
 
 Exit status (:mod:`vesfem.cli.guard`): 0 done, 1 not converged / a check failed / cannot
 render / the time budget ran out, 2 bad input, 3 internal error (``vesfem --debug ...``

@@ -9,18 +9,19 @@ from pathlib import Path
 import numpy as np
 import typer
 
-from vesfem.cli.checks import checked_summary
-from vesfem.cli.common import Failure, Ticker, dumps, epilog, guarded, progress_bar
-from vesfem.cli.guard import stage
+from vesfem.cli.common import dumps, epilog, not_a_directory, numbers, ticking
+from vesfem.cli.guard import Failure, exit_status, guarded, stage
 from vesfem.cli.options import ShapeBranchName, check_c0
 from vesfem.core.budget import BudgetExceeded
 from vesfem.core.errors import ConvergenceError, ParameterError
 from vesfem.core.model import Model
+from vesfem.solver.checks import checked_summary
 from vesfem.solver.collocation import DEFAULT_TOL
 
 __all__ = ["register", "branch", "MAX_POINTS"]
 
 MAX_POINTS = 10_000
+BUDGET = 600.0   # default --max-seconds
 
 BRANCH_EPILOG = """Examples:
 
@@ -33,18 +34,24 @@ vesfem branch --branch prolate --c0 1.0 --v-from 0.95 --v-to 0.7 --step 0.05 --j
 Each shape is appended to --output as one JSON line as soon as it is solved (resumable);
 only shapes that pass their checks (residual, Hamiltonian, A = 4π, V = 4πv/3) are written.
 
-Exit status: 0 the branch reached --v-to; 1 the continuation stopped before --v-to (the
-shapes solved so far are printed and kept) or the time budget (--max-seconds, default
-600 s) ran out; 2 bad input; 3 internal error (a bug: 'vesfem --debug branch ...' prints
-the traceback)."""
+""" + exit_status("branch", "the branch reached --v-to",
+                  "the continuation stopped before --v-to (the shapes solved so far are "
+                  f"printed and kept) or the time budget (--max-seconds, default {BUDGET:g} s) "
+                  "ran out")
 
 
 def _text_row(r: dict) -> str:
-    return (f"v={r['v']:.4f}  E/8π={r['energy_over_8pi']:.8f}  σ={r['sigma']:.6f}  "
-            f"p={r['pressure']:.6f}  Δa={r['reduced_area_difference']:.6f}")
+    return f"v={r['v']:.4f}  {numbers(r)}"
 
 
-@guarded(max_seconds_default=600.0)
+def _append(sink, row: dict) -> None:
+    """One JSON line of ``row``, flushed at once (a killed run keeps it)."""
+    if sink is not None:
+        sink.write(dumps(row) + "\n")
+        sink.flush()
+
+
+@guarded(max_seconds_default=BUDGET)
 def branch(
     branch: ShapeBranchName = typer.Option(ShapeBranchName.prolate, help="shape branch"),
     c0: float = typer.Option(0.0, help="reduced spontaneous curvature (SC model)"),
@@ -67,8 +74,8 @@ def branch(
     if n > MAX_POINTS:
         raise ParameterError(f"step {step:g} gives {n} points from v = {v_from:g} to "
                              f"{v_to:g}: at most {MAX_POINTS}")
-    if output is not None and output.exists() and output.is_dir():
-        raise ParameterError(f"--output {str(output)!r} is a directory")
+    if output is not None:
+        not_a_directory(output, "--output")
     values = list(np.linspace(v_from, v_to, n + 1)[1:])
     stage(f"solve at v = {v_from:g}")
     try:
@@ -79,13 +86,10 @@ def branch(
     except ConvergenceError as e:
         raise ConvergenceError(f"at v = {v_from:g}: {e}") from None
     sink = output.open("a") if output is not None else None
-    bar = progress_bar(total=n, desc=f"{branch.value} branch", leave=False)
     stopped = out_of_time = None
     try:
-        if sink:
-            sink.write(dumps(rows[0]) + "\n")
-            sink.flush()
-        with Ticker(bar):
+        _append(sink, rows[0])
+        with ticking(total=n, desc=f"{branch.value} branch", leave=False) as bar:
             stage(f"continuation in v from {v_from:g}")
             for shape, value in zip(follow(start, model, "v", values), values, strict=False):
                 try:
@@ -93,15 +97,12 @@ def branch(
                 except ConvergenceError as e:
                     stopped = f"the shape there fails its checks ({e})"
                     break
-                if sink:
-                    sink.write(dumps(rows[-1]) + "\n")
-                    sink.flush()
+                _append(sink, rows[-1])
                 bar.update()
                 bar.set_postfix_str(f"v={value:.4f}")
     except BudgetExceeded as e:   # what was solved is kept, printed and reported
         out_of_time = f"{e}; {len(rows)} of {n + 1} shapes solved"
     finally:
-        bar.close()
         if sink:
             sink.close()
     if as_json:

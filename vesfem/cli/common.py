@@ -1,9 +1,7 @@
-"""What every ``vesfem`` command shares: exit codes, one-line errors, JSON output, progress.
+"""What the ``vesfem`` commands share besides their exit status (:mod:`vesfem.cli.guard`):
+JSON output, output paths, help epilogs, progress.
 
-Exit status 0 done; 1 not converged, a check failed, cannot render, or the time budget
-ran out; 2 bad input (one line on stderr naming the parameter and its range); 3 an
-internal error (:mod:`vesfem.cli.guard`).  Progress bars go to stderr, and only when
-stderr is a terminal.
+Progress bars go to stderr, and only when stderr is a terminal.
 """
 from __future__ import annotations
 
@@ -18,14 +16,14 @@ from pathlib import Path
 import numpy as np
 import typer
 
-from vesfem.cli.guard import EXIT_STATUS, Failure, fail, guarded, stage
+from vesfem.cli.guard import stage
 from vesfem.core.budget import remaining
 from vesfem.core.errors import ParameterError
 
 __all__ = [
-    "Failure", "fail", "guarded", "interactive", "Steps", "Ticker", "progress_bar", "plain",
-    "dumps", "emit", "check_output", "prepare", "epilog", "ModelName", "FieldName",
-    "SURFACE_FIELDS", "IMAGE_FORMATS", "EXIT_STATUS",
+    "interactive", "Steps", "Ticker", "progress_bar", "ticking", "plain", "dumps", "emit",
+    "numbers", "check_output", "not_a_directory", "prepare", "epilog", "ModelName",
+    "FieldName", "SURFACE_FIELDS", "IMAGE_FORMATS",
 ]
 
 SURFACE_FIELDS = ("mean_curvature", "c_meridional", "c_parallel", "bending_energy_density")
@@ -77,6 +75,15 @@ def progress_bar(**kw):
     from tqdm import tqdm
 
     return tqdm(disable=not interactive(), file=sys.stderr, **kw)
+
+
+@contextlib.contextmanager
+def ticking(**kw):
+    """A :func:`progress_bar` that a :class:`Ticker` redraws while the block runs; closed
+    when it ends."""
+    bar = progress_bar(**kw)
+    with bar, Ticker(bar):
+        yield bar
 
 
 class Steps:
@@ -157,15 +164,26 @@ def emit(summary: dict, as_json: bool):
             typer.echo(f"{key:>26}: {value}")
 
 
+def numbers(r: dict) -> str:
+    """The energy, σ, p and Δa of a shape summary, for a one-line text row."""
+    return (f"E/8π={r['energy_over_8pi']:.8f}  σ={r['sigma']:.6f}  p={r['pressure']:.6f}  "
+            f"Δa={r['reduced_area_difference']:.6f}")
+
+
+def not_a_directory(path: Path, option: str) -> Path:
+    """ParameterError when the output file ``path`` of ``option`` is a directory."""
+    if path.is_dir():
+        raise ParameterError(f"{option} {str(path)!r} is a directory")
+    return path
+
+
 def check_output(path: Path, allowed, what: str, option: str = "--output") -> Path:
     """ParameterError unless ``path`` ends in one of ``allowed`` and is not a directory."""
     ext = path.suffix.lower()
     if ext not in allowed:
         raise ParameterError(f"{option} {what} must end in one of {', '.join(allowed)}, "
                              f"got {str(path)!r}")
-    if path.exists() and path.is_dir():
-        raise ParameterError(f"{option} {str(path)!r} is a directory")
-    return path
+    return not_a_directory(path, option)
 
 
 def prepare(path: Path) -> Path:

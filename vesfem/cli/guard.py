@@ -41,13 +41,19 @@ try:  # typer >= 0.2x vendors click; its exceptions are the ones raised
 except ImportError:  # pragma: no cover - older typer on top of click
     from click import exceptions as click_exceptions
 
-__all__ = ["Failure", "fail", "report", "guarded", "budget", "stage", "set_debug", "reset_debug",
-           "debugging",
-           "NUMERICAL", "EXIT_STATUS", "WATCHDOG_GRACE"]
+__all__ = ["Failure", "report", "guarded", "budget", "stage", "set_debug", "reset_debug",
+           "debugging", "exit_status", "NUMERICAL", "EXIT_STATUS", "WATCHDOG_GRACE"]
 
-EXIT_STATUS = ("Exit status: 0 done; 1 not converged, a check failed or the time budget "
-               "(--max-seconds) ran out; 2 bad input; 3 internal error (a bug: 'vesfem --debug "
-               "COMMAND ...' prints the traceback).")
+
+def exit_status(command: str, done: str, one: str) -> str:
+    """The "Exit status" paragraph of a help text: what 0 (``done``) and 1 (``one``) mean
+    for ``command``; 2 and 3 mean the same for every command."""
+    return (f"Exit status: 0 {done}; 1 {one}; 2 bad input; 3 internal error (a bug: "
+            f"'vesfem --debug {command} ...' prints the traceback).")
+
+
+EXIT_STATUS = exit_status("COMMAND", "done", "not converged, a check failed or the time budget "
+                          "(--max-seconds) ran out")
 
 # Numerical failures that are not bugs: a singular or ill-conditioned linear system
 # (numpy/scipy LinAlgError), a floating-point trap (FloatingPointError, raised where
@@ -80,11 +86,6 @@ class Failure(Exception):
 
 def one_line(message) -> str:
     return " ".join(str(message).split())
-
-
-def fail(code: int, message: str):
-    typer.echo(f"vesfem: {one_line(message)}", err=True)
-    raise typer.Exit(code)
 
 
 def set_debug(on: bool) -> contextvars.Token:

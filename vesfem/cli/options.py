@@ -5,25 +5,23 @@
 """
 from __future__ import annotations
 
-import contextlib
 import functools
 import inspect
-import io
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field, fields
 from enum import Enum
 from pathlib import Path
-from typing import Annotated, Any
+from typing import Annotated, Any, get_type_hints
 
 import numpy as np
 import typer
 
-from vesfem.cli.checks import checked, checked_summary
 from vesfem.cli.common import ModelName
 from vesfem.core.errors import ParameterError
 from vesfem.core.model import Model
 from vesfem.core.units import from_chapter3, to_chapter3
 from vesfem.solver.branches import BRANCHES, SYMMETRIC, solve_shape
+from vesfem.solver.checks import checked, checked_summary
 from vesfem.solver.collocation import DEFAULT_TOL
 
 __all__ = ["SOLVE_OPTIONS", "SOLVE_NAMES", "SOLVE_BRANCHES", "SolveRequest", "solve_options",
@@ -39,46 +37,12 @@ NECKED_TOL = 1e-6
 C0_MIN, C0_MAX = 1e-100, 1e100
 
 _PANEL = "Shape (shared by solve, render, export)"
-
-
-def _opt(help_: str, *decls):
-    return typer.Option(*decls, help=help_, rich_help_panel=_PANEL)
-
-
 _KW = inspect.Parameter.KEYWORD_ONLY
-SOLVE_OPTIONS = [
-    inspect.Parameter("model", _KW, default=ModelName.sc, annotation=Annotated[
-        ModelName, _opt("sc (spontaneous curvature), da (ΔA, bilayer couple), ade")]),
-    inspect.Parameter("branch", _KW, default=BranchName.prolate, annotation=Annotated[
-        BranchName, _opt("shape branch; necked: the budded N shape of section 3.4 at "
-                         "--volume/--excess-area (SC)")]),
-    inspect.Parameter("v", _KW, default=None, annotation=Annotated[
-        float | None, _opt("reduced volume v, 0 < v <= 1 (R_A = 1 units)")]),
-    inspect.Parameter("c0", _KW, default=None, annotation=Annotated[
-        float | None, _opt("reduced spontaneous curvature c0 = C0 R_A (default 0)")]),
-    inspect.Parameter("volume", _KW, default=None, annotation=Annotated[
-        float | None, _opt("volume V > 0 in C0 = 1 units (chapter 3); with --excess-area")]),
-    inspect.Parameter("excess_area", _KW, default=None, annotation=Annotated[
-        float | None, _opt("excess area Δ >= 0, A = 4πR_V²(1 + Δ) (chapter 3); with --volume")]),
-    inspect.Parameter("m", _KW, default=None, annotation=Annotated[
-        float | None, _opt("ΔA: reduced area difference m = M/R_A")]),
-    inspect.Parameter("delta_a", _KW, default=None, annotation=Annotated[
-        float | None, _opt("ΔA: Δa = m/4π (1 for a sphere)")]),
-    inspect.Parameter("m0", _KW, default=None, annotation=Annotated[
-        float | None, _opt("ADE: relaxed area difference m0")]),
-    inspect.Parameter("alpha", _KW, default=None, annotation=Annotated[
-        float | None, _opt("ADE: α = κ̄/κ > 0")]),
-    inspect.Parameter("tol", _KW, default=DEFAULT_TOL, annotation=Annotated[
-        float, _opt("collocation tolerance (solve_bvp tol), in (0, 1e-2)")]),
-    inspect.Parameter("neck_guess", _KW, default=None, annotation=Annotated[
-        float | None, _opt("necked branch: a neck radius (C0 = 1 units) that picks the "
-                              "shape where two exist (wide pear-like neck or narrow bud); "
-                              "default the lower energy")]),
-    inspect.Parameter("seed", _KW, default=None, annotation=Annotated[
-        Path | None, _opt("a contour file (vesfem export --contour) that seeds the solve; "
-                             "v and c0 default to the file's")]),
-]
-SOLVE_NAMES = tuple(p.name for p in SOLVE_OPTIONS)
+
+
+def _option(default, help_: str, choices: type[Enum] | None = None):
+    """A :class:`SolveRequest` field and its ``--option`` (``choices``: the Enum typer offers)."""
+    return field(default=default, metadata={"help": help_, "choices": choices})
 
 
 def check_c0(c0: float, name: str = "c0") -> float:
@@ -92,21 +56,29 @@ def check_c0(c0: float, name: str = "c0") -> float:
 
 @dataclass(frozen=True)
 class SolveRequest:
-    """The shared shape options of a command, before validation."""
+    """The shared shape options of a command, before validation: each field is one
+    option (:data:`SOLVE_OPTIONS`), in this order."""
 
-    model: Any = "sc"
-    branch: Any = "prolate"
-    v: float | None = None
-    c0: float | None = None
-    volume: float | None = None
-    excess_area: float | None = None
-    m: float | None = None
-    delta_a: float | None = None
-    m0: float | None = None
-    alpha: float | None = None
-    tol: float = DEFAULT_TOL
-    neck_guess: float | None = None
-    seed: Path | None = None
+    model: Any = _option("sc", "sc (spontaneous curvature), da (ΔA, bilayer couple), ade",
+                         ModelName)
+    branch: Any = _option("prolate", "shape branch; necked: the budded N shape of section 3.4 "
+                          "at --volume/--excess-area (SC)", BranchName)
+    v: float | None = _option(None, "reduced volume v, 0 < v <= 1 (R_A = 1 units)")
+    c0: float | None = _option(None, "reduced spontaneous curvature c0 = C0 R_A (default 0)")
+    volume: float | None = _option(None, "volume V > 0 in C0 = 1 units (chapter 3); with "
+                                   "--excess-area")
+    excess_area: float | None = _option(None, "excess area Δ >= 0, A = 4πR_V²(1 + Δ) "
+                                        "(chapter 3); with --volume")
+    m: float | None = _option(None, "ΔA: reduced area difference m = M/R_A")
+    delta_a: float | None = _option(None, "ΔA: Δa = m/4π (1 for a sphere)")
+    m0: float | None = _option(None, "ADE: relaxed area difference m0")
+    alpha: float | None = _option(None, "ADE: α = κ̄/κ > 0")
+    tol: float = _option(DEFAULT_TOL, "collocation tolerance (solve_bvp tol), in (0, 1e-2)")
+    neck_guess: float | None = _option(None, "necked branch: a neck radius (C0 = 1 units) that "
+                                       "picks the shape where two exist (wide pear-like neck "
+                                       "or narrow bud); default the lower energy")
+    seed: Path | None = _option(None, "a contour file (vesfem export --contour) that seeds the "
+                                "solve; v and c0 default to the file's")
 
     @property
     def model_name(self) -> str:
@@ -122,13 +94,10 @@ class SolveRequest:
             return None
         from vesfem.io.files import read_contour
 
-        chatter = io.StringIO()   # meshio prints to stdout/stderr when it fails
-        try:
-            with contextlib.redirect_stdout(chatter), contextlib.redirect_stderr(chatter):
-                return read_contour(self.seed)
+        try:   # what meshio prints on a failure is in the message (vesfem.io.files)
+            return read_contour(self.seed)
         except (OSError, ValueError) as e:
-            said = " ".join(chatter.getvalue().split())
-            raise ParameterError(f"seed: {e}" + (f" ({said})" if said else "")) from None
+            raise ParameterError(f"seed: {e}") from None
 
     def build_model(self, seed=None) -> Model:
         """Validate the options into a :class:`Model`; ParameterError names the culprit."""
@@ -181,15 +150,21 @@ class SolveRequest:
                       "c0 from --volume/--excess-area" if self.volume is not None else "c0")
         return Model(name, v=v, c0=c0, m=m, m0=self.m0, alpha=self.alpha)
 
-    def solve(self):
-        """Validate, solve and check; returns a Shape that passed
-        :func:`vesfem.cli.checks.shape_problems` at the requested state.
+    def validate(self) -> tuple[Model, tuple | None]:
+        """The Model and the ``--seed`` (contour, scalars) or None; ParameterError names
+        the culprit.  Commands call it to reject bad input before slow work."""
+        seed = self.seed_contour()
+        return self.build_model(seed), seed
+
+    def solve(self, validated: tuple[Model, tuple | None] | None = None):
+        """Validate (unless given what :meth:`validate` returned), solve and check;
+        returns a Shape that passed :func:`vesfem.cli.checks.shape_problems` at the
+        requested state.
 
         ParameterError for bad input, ConvergenceError (BudgetExceeded included) when no
         checked shape is found; any other exception is a bug and is not translated.
         """
-        seed = self.seed_contour()
-        model = self.build_model(seed)
+        model, seed = self.validate() if validated is None else validated
         if seed is not None:
             shape = _solve_from_seed(model, self.branch_name, seed, self.tol)
         elif self.branch_name == "necked":
@@ -252,6 +227,23 @@ def _solve_from_seed(model: Model, branch: str, seed, tol: float):
     except ValueError as e:
         raise ParameterError(f"seed: no initial guess from its contour: {e}") from None
     return solve(model, guess, branch=branch, tol=tol)
+
+
+def _parameters() -> list[inspect.Parameter]:
+    """The typer parameters of the SolveRequest fields, keyword-only, in field order."""
+    types = get_type_hints(SolveRequest)
+    params = []
+    for f in fields(SolveRequest):
+        choices = f.metadata["choices"]
+        params.append(inspect.Parameter(
+            f.name, _KW, default=choices(f.default) if choices else f.default,
+            annotation=Annotated[choices or types[f.name],
+                                 typer.Option(help=f.metadata["help"], rich_help_panel=_PANEL)]))
+    return params
+
+
+SOLVE_OPTIONS = _parameters()
+SOLVE_NAMES = tuple(p.name for p in SOLVE_OPTIONS)
 
 
 def solve_options(func):

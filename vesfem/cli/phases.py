@@ -9,22 +9,13 @@ from pathlib import Path
 import numpy as np
 import typer
 
-from vesfem.cli.common import (
-    Failure,
-    ModelName,
-    Steps,
-    Ticker,
-    check_output,
-    dumps,
-    epilog,
-    guarded,
-    prepare,
-    progress_bar,
-)
-from vesfem.cli.guard import stage
+from vesfem.cli.common import ModelName, Steps, check_output, dumps, epilog, prepare, ticking
+from vesfem.cli.guard import Failure, exit_status, guarded, stage
 from vesfem.core.errors import ParameterError
 
 __all__ = ["register", "phases", "phase_diagram_command"]
+
+BUDGET = 1800.0   # default --max-seconds of both commands
 
 PHASES_EPILOG = """Examples:
 
@@ -44,10 +35,9 @@ With --checkpoint every finished candidate is saved at once and a rerun resumes 
 file; when the time budget runs out the candidates finished so far stay in the checkpoint
 and a rerun goes on from there.
 
-Exit status: 0 done; 1 a candidate did not converge (the sequence of the others is still
-printed, with complete = false and the messages under failed) or the time budget
-(--max-seconds, default 1800 s) ran out; 2 bad input; 3 internal error (a bug: 'vesfem
---debug phases ...' prints the traceback)."""
+""" + exit_status("phases", "done", "a candidate did not converge (the sequence of the others "
+                  "is still printed, with complete = false and the messages under failed) or "
+                  f"the time budget (--max-seconds, default {BUDGET:g} s) ran out")
 
 
 def _range(text: str, option: str, example: str) -> tuple[float, float]:
@@ -66,7 +56,7 @@ def _delta_range(text: str) -> tuple[float, float]:
     return lo, hi
 
 
-@guarded(max_seconds_default=1800.0)
+@guarded(max_seconds_default=BUDGET)
 def phases(
     model: ModelName = typer.Option(ModelName.sc, help="only sc: the chapter-3 sequence"),
     volume: float = typer.Option(..., help="volume V > 0 in C0 = 1 units (V = 272 is R_V = 4.02)"),
@@ -94,16 +84,15 @@ def phases(
     lo, hi = _delta_range(excess_area)
     if picture is not None:
         check_output(picture, (".png",), "picture", "--picture")
-    bar = progress_bar(desc="phases", leave=False,
-                       bar_format="{desc}: {n_fmt} candidates{postfix} [{elapsed}]")
-
-    def progress(label, points):
-        bar.set_postfix_str(label)
-        bar.update()
-        stage(f"candidates after {label}")
-
     stage("candidates")
-    with bar, Ticker(bar):
+    with ticking(desc="phases", leave=False,
+                 bar_format="{desc}: {n_fmt} candidates{postfix} [{elapsed}]") as bar:
+
+        def progress(label, points):
+            bar.set_postfix_str(label)
+            bar.update()
+            stage(f"candidates after {label}")
+
         result = fixed_volume_sequence(
             volume, hi, step=step, necks=np.geomspace(0.3, 1e-3, necks), checkpoint=checkpoint,
             progress=progress)
@@ -147,12 +136,12 @@ every --volume, the transitions of a numerical sweep (vesfem phases; about a min
 each, resumable with --checkpoints).  JSON keys: units, radius_v_range, delta_max,
 n_max, boundaries, special_points, grey_region, numeric.
 
-Exit status: 0 done; 1 a numerical sweep was incomplete or failed (the rest is still
-printed) or the time budget (--max-seconds, default 1800 s) ran out; 2 bad input; 3
-internal error (a bug: 'vesfem --debug phase-diagram ...' prints the traceback)."""
+""" + exit_status("phase-diagram", "done", "a numerical sweep was incomplete or failed (the "
+                  "rest is still printed) or the time budget (--max-seconds, default "
+                  f"{BUDGET:g} s) ran out")
 
 
-@guarded(max_seconds_default=1800.0)
+@guarded(max_seconds_default=BUDGET)
 def phase_diagram_command(
     radius_v: str = typer.Option("2.5198:10",
                                  help="range LO:HI of R_V (V = 4πR_V³/3, C0 = 1 units)"),

@@ -13,20 +13,17 @@ import typer
 
 from vesfem.cli.common import (
     IMAGE_FORMATS,
-    Failure,
     FieldName,
     Steps,
-    Ticker,
     check_output,
     dumps,
     emit,
     epilog,
-    guarded,
     plain,
     prepare,
-    progress_bar,
+    ticking,
 )
-from vesfem.cli.guard import NUMERICAL, budget, stage
+from vesfem.cli.guard import NUMERICAL, Failure, budget, exit_status, guarded, stage
 from vesfem.cli.options import SolveRequest, solve_options
 from vesfem.core.budget import time_budget
 from vesfem.core.errors import ConvergenceError, ParameterError
@@ -39,6 +36,7 @@ __all__ = ["register", "solve", "render", "export", "gallery"]
 HTML_FORMATS = (".html",)
 MAX_ANGLE_HELP = "largest turn of the surface normal across an edge, radians (smaller is finer)"
 HTML_INSTALL = 'pip install "vesfem[html]" (pyvista[jupyter])'
+BUDGET = 60.0   # default --max-seconds of every command here (gallery: of each shape)
 
 
 # --------------------------------------------------------------------------
@@ -171,12 +169,11 @@ stable; --picture adds picture, picture_kind.  converged is true only for a shap
 passed its checks (residual <= tol, Hamiltonian, A = 4π, V = 4πv/3, the requested
 state); otherwise nothing is printed and the exit status is 1.
 
-Exit status: 0 converged; 1 not converged, a check failed or the time budget
-(--max-seconds, default 60 s) ran out; 2 bad input; 3 internal error (a bug: 'vesfem
---debug solve ...' prints the traceback)."""
+""" + exit_status("solve", "converged", "not converged, a check failed or the time budget "
+                  f"(--max-seconds, default {BUDGET:g} s) ran out")
 
 
-@guarded(max_seconds_default=60.0)
+@guarded(max_seconds_default=BUDGET)
 @solve_options
 def solve(
     req: SolveRequest,
@@ -233,12 +230,11 @@ exits with status 1 and says what to install (apt-get install libgl1 libegl1).  
 output is a self-contained vtk.js page; it needs pip install "vesfem\\[html]" (exit 2
 without it).
 
-Exit status: 0 written; 1 not converged, cannot render, or the time budget
-(--max-seconds, default 60 s) ran out; 2 bad input; 3 internal error (a bug: 'vesfem
---debug render ...' prints the traceback)."""
+""" + exit_status("render", "written", "not converged, cannot render, or the time budget "
+                  f"(--max-seconds, default {BUDGET:g} s) ran out")
 
 
-@guarded(max_seconds_default=60.0)
+@guarded(max_seconds_default=BUDGET)
 @solve_options
 def render(
     req: SolveRequest,
@@ -270,14 +266,14 @@ def render(
         _html_or_fail("--output")
     if html is not None:
         _html_or_fail("--html")
-    req.build_model(req.seed_contour())   # bad input fails before the OpenGL probe
+    validated = req.validate()   # bad input fails before the OpenGL probe
     from vesfem.viz import scene as rd
 
     with Steps("render", 3 + (html is not None)) as st:
         st.step("OpenGL check")
         _gl_or_fail()
         st.step("collocation")
-        shape = req.solve()
+        shape = req.solve(validated)
         st.step("render")
         surf = _revolve(shape, refine, max_angle)
         if page:
@@ -321,12 +317,11 @@ mean_curvature, c_meridional, c_parallel, bending_energy_density, s (.vtu .xdmf 
 and .obj carry geometry only).  --contour writes the 1D arclength mesh (.vtu .xdmf .vtk)
 with point data s, r, z, psi, C_m, C_p and the shape's scalars.
 
-Exit status: 0 written; 1 not converged or the time budget (--max-seconds, default 60 s)
-ran out; 2 bad input; 3 internal error (a bug: 'vesfem --debug export ...' prints the
-traceback)."""
+""" + exit_status("export", "written", "not converged or the time budget (--max-seconds, "
+                  f"default {BUDGET:g} s) ran out")
 
 
-@guarded(max_seconds_default=60.0)
+@guarded(max_seconds_default=BUDGET)
 @solve_options
 def export(
     req: SolveRequest,
@@ -360,10 +355,11 @@ def export(
         else:
             surf = _revolve(shape, refine, max_angle)
             write_surface(surf, output)
+            area, volume = surf.area(), surf.volume()
             summary.update(points=surf.n_points, cells=surf.n_triangles,
-                           surface_area=surf.area(), surface_volume=surf.volume(),
-                           surface_area_error=surf.area() / shape.area - 1.0,
-                           surface_volume_error=surf.volume() / shape.volume - 1.0)
+                           surface_area=area, surface_volume=volume,
+                           surface_area_error=area / shape.area - 1.0,
+                           surface_volume_error=volume / shape.volume - 1.0)
     if as_json:
         emit(summary, True)
     else:
@@ -386,9 +382,8 @@ vesfem gallery --shape sphere:1:4.0194 --shape prolate:0.92943:4.11865 --output 
 Each --shape is BRANCH:V or BRANCH:V:C0 (SC model, R_A = 1 units).  Panels share one scale and
 one colour range (like the shape sequence of the thesis's Fig. 3.8).
 
-Exit status: 0 written; 1 a shape did not converge, cannot render, or the time budget
-(--max-seconds, default 60 s for each shape) ran out; 2 bad input; 3 internal error (a
-bug: 'vesfem --debug gallery ...' prints the traceback)."""
+""" + exit_status("gallery", "written", "a shape did not converge, cannot render, or the time "
+                  f"budget (--max-seconds, default {BUDGET:g} s for each shape) ran out")
 
 _DEFAULT_GALLERY = ("prolate:0.8", "oblate:0.8", "stomatocyte:0.5")
 MAX_PANELS = 24
@@ -406,7 +401,7 @@ def _parse_shape_spec(spec: str):
     return parts[0], nums[0], (nums[1] if len(nums) == 2 else 0.0)
 
 
-@guarded(max_seconds_default=60.0, per="shape")
+@guarded(max_seconds_default=BUDGET, per="shape")
 def gallery(
     shape: list[str] | None = typer.Option(None, "--shape", help="BRANCH:V[:C0], repeatable "
                                               f"(default: {' '.join(_DEFAULT_GALLERY)})"),
@@ -428,20 +423,18 @@ def gallery(
     if len(specs) > MAX_PANELS:
         raise ParameterError(f"--shape: at most {MAX_PANELS} panels, got {len(specs)}")
     requests = [SolveRequest(branch=b, v=v, c0=c0, tol=tol) for b, v, c0 in specs]
-    for r in requests:
-        r.build_model()
+    validated = [r.validate() for r in requests]
     # each shape has its own budget; the whole command (rendering too) their sum
     with budget(max_seconds * len(requests)):
         stage("OpenGL check")
         _gl_or_fail()
         shapes = []
-        bar = progress_bar(total=len(requests), desc="gallery", leave=False)
-        with bar, Ticker(bar):
-            for r in requests:
+        with ticking(total=len(requests), desc="gallery", leave=False) as bar:
+            for r, checked_input in zip(requests, validated, strict=True):
                 stage(f"solve {r.branch_name} v = {r.v:g}")
                 bar.set_postfix_str(f"{r.branch_name} v={r.v:g}")
                 with time_budget(max_seconds):
-                    shapes.append(r.solve())
+                    shapes.append(r.solve(checked_input))
                 bar.update()
         rows = [r.summary(s) for r, s in zip(requests, shapes, strict=True)]
         labels = [f"{s.branch} v={s.v:.3g}" + (f" c0={s.c0:.3g}" if s.c0 else "") for s in shapes]

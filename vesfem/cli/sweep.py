@@ -9,13 +9,15 @@ from pathlib import Path
 
 import typer
 
-from vesfem.cli.common import Failure, ModelName, Ticker, dumps, epilog, guarded, progress_bar
-from vesfem.cli.guard import stage
+from vesfem.cli.common import ModelName, dumps, epilog, not_a_directory, numbers, ticking
+from vesfem.cli.guard import Failure, exit_status, guarded, stage
 from vesfem.cli.options import ShapeBranchName
 from vesfem.core.errors import ParameterError
 from vesfem.solver.collocation import DEFAULT_TOL
 
 __all__ = ["register", "sweep_command"]
+
+BUDGET = 120.0   # default --max-seconds, for each point
 
 SWEEP_EPILOG = """Examples:
 
@@ -45,9 +47,9 @@ JSON keys: db, points, reused, computed, converged, failed, seconds, points_per_
 chains, workers, backend, records (one per point: the point, status, message, energy,
 sigma, pressure, reduced_area_difference, route, seconds).
 
-Exit status: 0 every point converged; 1 some points failed (each is recorded with its
-reason; --max-seconds is the budget of each point, default 120 s); 2 bad input; 3
-internal error (a bug: 'vesfem --debug sweep ...' prints the traceback)."""
+""" + exit_status("sweep", "every point converged", "some points failed (each is recorded "
+                  "with its reason; --max-seconds is the budget of each point, default "
+                  f"{BUDGET:g} s)")
 
 _VALUES = "VALUE, START:STOP:N or V1,V2,..."
 _LABELS = {"v": "--v", "c0": "--c0", "volume": "--volume", "excess_area": "--excess-area",
@@ -83,11 +85,10 @@ def _text_row(r: dict) -> str:
                       if r.get(k) is not None)
     if r["status"] != "converged":
         return f"{point}  failed: {r['message']}"
-    return (f"{point}  E/8π={r['energy_over_8pi']:.8f}  σ={r['sigma']:.6f}  "
-            f"p={r['pressure']:.6f}  Δa={r['reduced_area_difference']:.6f}")
+    return f"{point}  {numbers(r)}"
 
 
-@guarded(max_seconds_default=120.0, per="point")
+@guarded(max_seconds_default=BUDGET, per="point")
 def sweep_command(
     model: ModelName = typer.Option(ModelName.sc, help="sc, da (ΔA) or ade"),
     branch: ShapeBranchName = typer.Option(ShapeBranchName.prolate, help="shape branch"),
@@ -115,7 +116,8 @@ def sweep_command(
     retry_failed: bool = typer.Option(False, "--retry-failed", help="recompute the points "
                                       "recorded as failed"),
     as_json: bool = typer.Option(False, "--json", help="print one JSON object"),
-    max_seconds: float = 120.0,
+    *,
+    max_seconds: float,
 ):
     """Solve a branch at every point of a grid or list, in parallel, into a database."""
     from vesfem.sweeps.results import open_db, read_rows
@@ -132,28 +134,23 @@ def sweep_command(
                              "or --points FILE")
     if workers is not None and workers < 1:
         raise ParameterError(f"workers must be >= 1, got {workers}")
-    if db.exists() and db.is_dir():
-        raise ParameterError(f"--db {str(db)!r} is a directory")
+    not_a_directory(db, "--db")
     listed = _read_points(points) if points is not None else None
     if chain is not None:
         chain = chain.replace("-", "_")
     kw = dict(chain=chain, chain_length=chain_length, tol=tol, labels=_LABELS)
     pts, chains, _ = plan(model.value, branch.value, grid or None, listed, **kw)
     stage(f"sweep of {len(pts)} points in {len(chains)} chains")
-    bar = progress_bar(total=len(pts), desc=f"{branch.value} sweep", leave=False)
+    with ticking(total=len(pts), desc=f"{branch.value} sweep", leave=False) as bar:
 
-    def progress(row):
-        bar.update()
-        bar.set_postfix_str(f"{row['status']} {row['chain']}"[-50:])
+        def progress(row):
+            bar.update()
+            bar.set_postfix_str(f"{row['status']} {row['chain']}"[-50:])
 
-    try:
-        with Ticker(bar):
-            report = sweep(model.value, branch.value, grid or None, listed, db=db,
-                           workers=workers, dask=dask, scheduler=scheduler,
-                           max_seconds=max_seconds, retry_failed=retry_failed,
-                           progress=progress, **kw)
-    finally:
-        bar.close()
+        report = sweep(model.value, branch.value, grid or None, listed, db=db,
+                       workers=workers, dask=dask, scheduler=scheduler,
+                       max_seconds=max_seconds, retry_failed=retry_failed,
+                       progress=progress, **kw)
     conn = open_db(db, create=False)
     try:
         rows = read_rows(conn, report.keys)

@@ -32,9 +32,8 @@ class Contour:
 
     def __post_init__(self):
         if self.c_parallel is None:
-            with np.errstate(divide="ignore", invalid="ignore"):
-                cp = np.sin(self.psi) / self.r
-            object.__setattr__(self, "c_parallel", np.where(self.r > 0, cp, self.c_meridional))
+            object.__setattr__(self, "c_parallel",
+                               parallel_curvature_of(self.psi, self.r, self.c_meridional))
 
     def scaled(self, factor: float) -> Contour:
         """All lengths multiplied by ``factor`` (curvatures divided by it)."""
@@ -48,6 +47,13 @@ class Contour:
     @property
     def length(self) -> float:
         return float(self.s[-1])
+
+
+def parallel_curvature_of(psi, r, c_meridional) -> np.ndarray:
+    """C_p = sin ψ / r, and C_p = C_m where r = 0 (the poles)."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        cp = np.sin(psi) / r
+    return np.where(r > 0, cp, c_meridional)
 
 
 def contour_from_curve(r, z, n: int = 401) -> Contour:
@@ -111,21 +117,46 @@ def reduced_volume(c: Contour) -> float:
     return ii["volume"] / (4 * np.pi * ra**3 / 3)
 
 
-def self_intersects(r, z, chunk: int = 512) -> bool:
-    """Whether the meridian polyline (r, z) crosses itself (non-adjacent segments)."""
+def self_intersects(r, z, block: int = 1 << 18) -> bool:
+    """Whether the meridian polyline (r, z) crosses itself (non-adjacent segments).
+
+    Two segments can cross only where their z-ranges overlap, so the segments are
+    sorted by their lower z and each is tested against those whose lower z lies in its
+    own z-range (widened by 1e-9 of the contour's size): O(n log n) for a meridian,
+    which meets any height a few times, instead of all n² pairs.  A pair crosses when
+    the crossing parameters of both segments lie strictly inside (0, 1).
+    """
+    r, z = np.asarray(r, float), np.asarray(z, float)
     p0 = np.stack([r[:-1], z[:-1]], axis=1)
     d = np.stack([np.diff(r), np.diff(z)], axis=1)
     n = len(d)
-    for start in range(0, n, chunk):
-        a0, da = p0[start:start + chunk, None, :], d[start:start + chunk, None, :]
-        rel = p0[None, :, :] - a0
-        denom = da[..., 0] * d[None, :, 1] - da[..., 1] * d[None, :, 0]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            t = (rel[..., 0] * d[None, :, 1] - rel[..., 1] * d[None, :, 0]) / denom
-            u = (rel[..., 0] * da[..., 1] - rel[..., 1] * da[..., 0]) / denom
-        i = np.arange(start, min(start + chunk, n))[:, None]
-        j = np.arange(n)[None, :]
-        hit = (np.abs(i - j) > 1) & (t > 0) & (t < 1) & (u > 0) & (u < 1) & (denom != 0)
-        if np.any(hit):
+    lo = np.minimum(z[:-1], z[1:])
+    hi = np.maximum(z[:-1], z[1:]) + 1e-9 * (np.ptp(z) + np.ptp(r)) if n else lo
+    order = np.argsort(lo, kind="stable")
+    # the k-th segment in z-order meets those from k + 1 up to stop[k] (exclusive)
+    stop = np.searchsorted(lo[order], hi[order], side="right")
+    counts = np.maximum(stop - np.arange(1, n + 1), 0)
+    starts = np.cumsum(counts) - counts
+    first = 0
+    while first < n:   # about ``block`` pairs at a time
+        last = max(first + 1, int(np.searchsorted(starts, starts[first] + block, "right")))
+        k = np.repeat(np.arange(first, last), counts[first:last])
+        partner = k + 1 + np.arange(k.size) - np.repeat(starts[first:last] - starts[first],
+                                                         counts[first:last])
+        if _crossing(p0, d, order[k], order[partner]):
             return True
+        first = last
     return False
+
+
+def _crossing(p0, d, i, j) -> bool:
+    """Whether any segment pair (i, j), |i − j| > 1, crosses at interior points of both."""
+    keep = np.abs(i - j) > 1
+    i, j = i[keep], j[keep]
+    da, db = d[i], d[j]
+    rel = p0[j] - p0[i]
+    denom = da[:, 0] * db[:, 1] - da[:, 1] * db[:, 0]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = (rel[:, 0] * db[:, 1] - rel[:, 1] * db[:, 0]) / denom
+        u = (rel[:, 0] * da[:, 1] - rel[:, 1] * da[:, 0]) / denom
+    return bool(np.any((t > 0) & (t < 1) & (u > 0) & (u < 1) & (denom != 0)))

@@ -52,6 +52,26 @@ class Guess:
         return Guess(self.x, y, tuple(factor * length for length in self.lengths),
                      self.sigma_hat / factor**2, self.p / factor**3, self.q / factor)
 
+    def rows_on(self, x: np.ndarray) -> np.ndarray:
+        """All rows on the mesh ``x`` by cubic (not-a-knot) interpolation; ``y`` itself
+        on its own mesh."""
+        if self.x.size == x.size and np.array_equal(self.x, x):
+            return self.y
+        from scipy.interpolate import make_interp_spline
+
+        return make_interp_spline(self.x, self.y, k=3, axis=1)(x)
+
+
+def combine(a: Guess, b: Guess, fa: float, fb: float, x: np.ndarray) -> Guess:
+    """fa·a + fb·b on the mesh ``x``: the differences, secants, tangents and predictors
+    of continuation."""
+    def lin(u, v):
+        return fa * u + fb * v
+
+    return Guess(x, lin(a.rows_on(x), b.rows_on(x)),
+                 tuple(lin(u, v) for u, v in zip(a.lengths, b.lengths, strict=True)),
+                 lin(a.sigma_hat, b.sigma_hat), lin(a.p, b.p), lin(a.q, b.q))
+
 
 @dataclass(frozen=True)
 class Ensemble:

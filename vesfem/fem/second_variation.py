@@ -213,10 +213,9 @@ def second_variation(result: FEMResult, n_modes: int = 6, constraints=None,
     leg = np.polynomial.legendre.legvander(ct, lmax)           # (nq, lmax+1)
     coef = (leg * W[:, None]).T @ dn_q / np.sqrt(np.sum(leg ** 2 * W[:, None], axis=0))[:, None]
     share = coef ** 2 / np.sum(coef ** 2, axis=0, keepdims=True)
-    psi_nodes = psin[o]
-    base_sym = bool(np.max(np.abs(psi_nodes + psi_nodes[::-1] - np.pi)) < 1e-6
-                    and np.allclose(prob.t_dofs[o] + prob.t_dofs[o][::-1], 1.0))
-    return SecondVariation(eigenvalues=lam, t=prob.t_dofs[o], delta_psi=dpsi[o].T,
+    t = prob.t_dofs[o]
+    base_sym = bool(fem_asymmetry(result) < 1e-6 and np.allclose(t + t[::-1], 1.0))
+    return SecondVariation(eigenvalues=lam, t=t, delta_psi=dpsi[o].T,
                            delta_n=dn_nodes, delta_length=dL, parity=parity,
                            dominant_l=np.argmax(share, axis=0), legendre_weights=share.T,
                            constraints=mats["constraints"], base_symmetric=base_sym)

@@ -35,13 +35,23 @@ from scipy.integrate import simpson
 from scipy.optimize import brentq
 
 from vesfem.core.budget import BudgetExceeded
+from vesfem.core.contour import contour_from_curve, reduced_volume, unit_area
 from vesfem.core.errors import ConvergenceError
 from vesfem.core.model import Model
 from vesfem.core.shape import Shape
 from vesfem.core.state import Guess
 from vesfem.fem.mesh import shape_points
-from vesfem.fem.second_variation import fem_asymmetry, mode_parities, shape_second_variation
+from vesfem.fem.newton import fem_solve_shape
+from vesfem.fem.second_variation import (
+    fem_asymmetry,
+    mode_parities,
+    second_variation,
+    shape_second_variation,
+)
+from vesfem.solver.branches import solve_shape
+from vesfem.solver.collocation import solve
 from vesfem.solver.continuation import follow
+from vesfem.solver.guesses import guess_from_contour
 
 #: Largest max|ψ(t) + ψ(1 − t) − π| of an FEM solution still treated as symmetric.
 SYMMETRY_TOL = 1e-5
@@ -82,9 +92,7 @@ class PointStability:
 
 
 def _value(shape: Shape, parameter: str) -> float:
-    if parameter == "m":
-        return float(shape.mean_curvature_integral)
-    return float(getattr(shape, parameter))
+    return float(getattr(shape, parameter))      # c0, v, m (= M, R_A = 1), m0, alpha
 
 
 def analyse_point(shape: Shape, parameter: str = "c0", n_modes: int = 4,
@@ -127,9 +135,10 @@ def lowest_eigenvalue(shape: Shape, parity: int | None = -1,
     """
     if parity is not None and not shape.symmetric:
         raise ValueError("mode parities need an up/down-symmetric shape")
+    res = fem_solve_shape(shape, n_elements, points=points)     # one solve for every k
     k = 4
     while True:
-        res, sv = shape_second_variation(shape, n_modes=k, n_elements=n_elements, points=points)
+        sv = second_variation(res, n_modes=k)
         if parity is None:
             return float(sv.eigenvalues[0])
         # right at the crossing the antisymmetric direction is nearly singular and
@@ -390,11 +399,9 @@ def prolate_branch(v: float, c0_values: Iterable[float], solve_kwargs: dict | No
                    ) -> list[Shape]:
     """The SC prolate branch at reduced volume ``v`` on the given c0 grid."""
     c0_values = [float(c) for c in c0_values]
-    m0 = Model("sc", v=v, c0=c0_values[0])
-    from vesfem.solver.branches import solve_shape
-
-    first = solve_shape(m0, "prolate", **(solve_kwargs or {}))
-    return [first] + list(follow(first, m0, "c0", c0_values[1:], on_failure="raise",
+    model = Model("sc", v=v, c0=c0_values[0])
+    first = solve_shape(model, "prolate", **(solve_kwargs or {}))
+    return [first] + list(follow(first, model, "c0", c0_values[1:], on_failure="raise",
                                  solve_kwargs=solve_kwargs))
 
 
@@ -420,10 +427,6 @@ def pear_seed(v: float, c0: float, l3_ratio: float = 0.6, **solve_kwargs) -> Sha
     used before it moved to budded guesses; it is kept here so the search for
     C^pear does not depend on which pear a branch route reaches.)
     """
-    from vesfem.core.contour import contour_from_curve, reduced_volume, unit_area
-    from vesfem.solver.collocation import solve
-    from vesfem.solver.guesses import guess_from_contour
-
     th = np.linspace(0.0, np.pi, 802)
     x = np.cos(th)
     p2, p3 = 0.5 * (3 * x**2 - 1), 0.5 * (5 * x**3 - 3 * x)

@@ -81,8 +81,6 @@ class _Problem:
 
     def __init__(self, points, model: Model, fixed=None, intorder=8):
         self.model = model
-        self.v, self.c0 = float(model.v), float(model.c0)
-        self.m, self.m0, self.alpha = model.m, model.m0, model.alpha
         self.mesh = MeshLine(np.asarray(points, dtype=float))
         self.bp = Basis(self.mesh, ElementLineP2(), intorder=intorder)     # ψ, r, z
         self.bg = Basis(self.mesh, ElementDG(ElementLineP1()), intorder=intorder)  # γ, η
@@ -110,13 +108,10 @@ class _Problem:
         for g in self.fixed:
             free[self.ig[g]] = False
         self.free = free
-        # q0 and c_A of the density
-        if model.name == "sc":
-            self.q0, self.cA = -2.0 * self.c0, 0.5 * self.c0 ** 2
-        elif model.name == "da":
-            self.q0, self.cA = 0.0, 0.0
-        else:
-            self.q0, self.cA = -2.0 * self.c0, 0.0
+        # q0 and c_A of the density (ΔA has c0 = 0); ADE holds its c0² A/2 at the
+        # target area, as the constant 2π c0² of F
+        self.q0 = -2.0 * model.c0
+        self.cA = 0.0 if model.name == "ade" else 0.5 * model.c0 ** 2
         # shape variables (for the second variation) and multipliers
         self.is_mult = np.zeros(self.N, dtype=bool)
         self.is_mult[self.sl_gam] = True
@@ -161,9 +156,10 @@ class _Problem:
         return L, sig, p, Q, self.q0 + Q, sig + self.cA
 
     def integrals(self, x):
-        """(E, G, M, A, V): the energy as it enters ℓ, E = G + q0 M + c_A A (SC (2.29),
-        ΔA (2.30)) plus 2π c0² + (α/2)(M − m0)² for ADE ((4.14), R_A = 1 form), and the
-        bending energy G, M = ½∮(C1 + C2) dA, area and volume."""
+        """(E, G, M, A, V): the energy as it enters ℓ, the bending energy G,
+        M = ½∮(C1 + C2) dA, area and volume.  E is :meth:`Model.energy`: at the discrete
+        A for SC (2.29) and ΔA (2.30), at the target A = 4π for ADE, whose (4.14) ℓ
+        holds in its R_A = 1 form W = G − 2 c0 M + 2π c0² + (α/2)(M − m0)²."""
         psi, a, r, b, gam = self.fields(x)
         L = self.gval(x, "L")
         s = np.sin(psi)
@@ -172,28 +168,28 @@ class _Problem:
         M = TWO_PI * np.sum(0.5 * (r * a + L * s) * dx)
         A = TWO_PI * np.sum(r * L * dx)
         V = TWO_PI * np.sum(0.5 * L * r * r * s * dx)
-        E = G + self.q0 * M + self.cA * A
-        if self.model.name == "ade":
-            E += TWO_PI * self.c0 ** 2 + 0.5 * self.alpha * (M - self.m0) ** 2
+        model = self.model
+        E = model.energy(G, M, model.area if model.name == "ade" else A)
         return float(E), float(G), float(M), float(A), float(V)
 
     def _F(self, x):
         """Global (non-integral) part of ℓ and its gradient/Hessian in the globals."""
+        model = self.model
         sig, p = self.gval(x, "sigma"), self.gval(x, "p")
-        a0, v0 = 2.0, 2.0 * self.v / 3.0          # A0/2π, V0/2π in R_A = 1 units
+        a0, v0 = 2.0, 2.0 * model.v / 3.0          # A0/2π, V0/2π in R_A = 1 units
         F = -sig * a0 + p * v0
         dF = {"sigma": -a0, "p": v0}
         d2F = {}
-        if self.model.name == "da":
+        if model.name == "da":
             Q = self.gval(x, "Q")
-            F += -Q * self.m / TWO_PI
-            dF["Q"] = -self.m / TWO_PI
-        elif self.model.name == "ade":
-            Q, mb = self.gval(x, "Q"), self.gval(x, "mb")
-            F += (0.5 * self.alpha * (mb - self.m0) ** 2 - Q * mb) / TWO_PI + self.c0 ** 2
+            F += -Q * model.m / TWO_PI
+            dF["Q"] = -model.m / TWO_PI
+        elif model.name == "ade":     # (4.14) at A = 4π, with m̄ for M and Q its multiplier
+            Q, mb, alpha, m0 = self.gval(x, "Q"), self.gval(x, "mb"), model.alpha, model.m0
+            F += (0.5 * alpha * (mb - m0) ** 2 - Q * mb) / TWO_PI + model.c0 ** 2
             dF["Q"] = -mb / TWO_PI
-            dF["mb"] = (self.alpha * (mb - self.m0) - Q) / TWO_PI
-            d2F[("mb", "mb")] = self.alpha / TWO_PI
+            dF["mb"] = (alpha * (mb - m0) - Q) / TWO_PI
+            d2F[("mb", "mb")] = alpha / TWO_PI
             d2F[("Q", "mb")] = -1.0 / TWO_PI
         return F, dF, d2F
 

@@ -7,11 +7,14 @@ Every read failure is a ValueError (or FileNotFoundError) naming the file.
 """
 from __future__ import annotations
 
+import contextlib
+import io
 import os
 
 import meshio
 import numpy as np
 
+from vesfem.core.budget import BudgetExceeded
 from vesfem.core.contour import Contour
 from vesfem.core.shape import Shape
 from vesfem.io.contour_mesh import POINT_FIELDS, SCALAR_FIELDS, contour_mesh
@@ -46,7 +49,8 @@ def _check_ext(path, formats, what: str) -> str:
 
 
 def _safe_read(path) -> meshio.Mesh:
-    """meshio.read, turning every failure (it may even sys.exit) into ValueError."""
+    """meshio.read, turning every failure (it may even sys.exit) into ValueError; what
+    meshio prints meanwhile (often the only reason given) goes into the message."""
     path = os.fspath(path)
     if not os.path.isfile(path):
         raise FileNotFoundError(f"no such mesh file: {path!r}")
@@ -57,15 +61,18 @@ def _safe_read(path) -> meshio.Mesh:
         if not head.startswith(b"ply") or b"end_header" not in head:
             raise ValueError(
                 f"could not read mesh file {path!r}: not a PLY file or truncated header")
+    chatter = io.StringIO()
     try:
         # np.errstate: meshio's STL binary/ASCII sniffing overflows a uint32 on ASCII files
-        with np.errstate(over="ignore"):
+        with np.errstate(over="ignore"), contextlib.redirect_stdout(chatter), \
+                contextlib.redirect_stderr(chatter):
             return meshio.read(path)
     except BaseException as exc:  # noqa: BLE001 - meshio may raise SystemExit
-        if isinstance(exc, KeyboardInterrupt):
+        if isinstance(exc, (KeyboardInterrupt, BudgetExceeded)):   # not the file's fault
             raise
-        raise ValueError(
-            f"could not read mesh file {path!r}: {type(exc).__name__}: {exc}") from None
+        said = " ".join(chatter.getvalue().split())
+        raise ValueError(f"could not read mesh file {path!r}: {type(exc).__name__}: {exc}"
+                         + (f" ({said})" if said else "")) from None
 
 
 # --------------------------------------------------------------------------

@@ -331,7 +331,7 @@ def revolve(
         tris.append(_stitch(idx[k], phis[k], idx[k + 1], phis[k + 1]))
     il = idx[-1]
     tris.append(np.column_stack([il, np.full(len(il), south, np.int64), np.roll(il, -1)]))
-    triangles = np.concatenate(tris).astype(np.int64)
+    triangles = np.concatenate(tris).astype(np.int64, copy=False)   # int64 already: no copy
 
     cm, cpar = c["C_m"][ring_of], c["C_p"][ring_of]
     pdata = {

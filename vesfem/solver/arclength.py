@@ -49,14 +49,13 @@ from vesfem.core.budget import BudgetExceeded
 from vesfem.core.errors import ConvergenceError, ParameterError
 from vesfem.core.model import Model
 from vesfem.core.shape import Shape
-from vesfem.core.state import NSTATE, Ensemble
+from vesfem.core.state import NSTATE, Ensemble, combine
 from vesfem.solver.bordered import (
     PARAMETERS,
     ArclengthCondition,
     Family,
     Metric,
     Parameter,
-    combine,
     correct,
 )
 from vesfem.solver.collocation import DEFAULT_TOL, solve

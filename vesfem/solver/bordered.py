@@ -30,7 +30,7 @@ import numpy as np
 from vesfem.core.errors import ConvergenceError, ParameterError
 from vesfem.core.model import Model
 from vesfem.core.shape import Shape
-from vesfem.core.state import Ensemble, Guess
+from vesfem.core.state import Ensemble, Guess, combine
 from vesfem.solver.collocation import _BoundaryValueProblem, shape_from_solution
 
 
@@ -100,23 +100,6 @@ class Family:
 # ---------------------------------------------------------------------------
 # the θ-metric on (u, λ) and the arclength condition
 # ---------------------------------------------------------------------------
-def _on(g: Guess, x: np.ndarray) -> np.ndarray:
-    """All rows of ``g`` on the mesh ``x`` (cubic interpolation)."""
-    if g.x.size == x.size and np.array_equal(g.x, x):
-        return g.y
-    from scipy.interpolate import CubicSpline
-
-    return CubicSpline(g.x, g.y, axis=1)(x)
-
-
-def combine(a: Guess, b: Guess, fa: float, fb: float, x: np.ndarray) -> Guess:
-    """fa·a + fb·b on the mesh ``x`` (differences, tangents and predictors)."""
-    lin = lambda u, v: fa * u + fb * v  # noqa: E731
-    return Guess(x, fa * _on(a, x) + fb * _on(b, x),
-                 tuple(lin(u, v) for u, v in zip(a.lengths, b.lengths, strict=True)),
-                 lin(a.sigma_hat, b.sigma_hat), lin(a.p, b.p), lin(a.q, b.q))
-
-
 class Metric:
     """⟨(a, λa), (b, λb)⟩_θ = θ [∫₀¹ a_y·b_y dt + a_P·b_P] + λa λb over the collocated rows."""
 
@@ -126,7 +109,7 @@ class Metric:
     def function_part(self, a: Guess, b: Guess) -> float:
         from scipy.integrate import simpson
 
-        f = np.sum(a.y[self.rows] * _on(b, a.x)[self.rows], axis=0)
+        f = np.sum(a.y[self.rows] * b.rows_on(a.x)[self.rows], axis=0)
         return float(simpson(f, x=a.x) + np.dot(self.pack(a), self.pack(b)))
 
     def dot(self, a: Guess, la: float, b: Guess, lb: float) -> float:
@@ -186,7 +169,7 @@ class ArclengthCondition:
 
         x = np.sort(np.concatenate([guess.x, 0.5 * (guess.x[1:] + guess.x[:-1])]))
         y0, tau = self.reference(x)
-        f = np.sum((_on(guess, x)[self.rows] - y0) * tau, axis=0)
+        f = np.sum((guess.rows_on(x)[self.rows] - y0) * tau, axis=0)
         return self.theta * float(simpson(f, x=x)) + self.scalar_part(self.pack(guess), value)
 
 

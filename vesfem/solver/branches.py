@@ -33,7 +33,7 @@ from vesfem.solver.guesses import (
     spheroid_with_volume,
     stomatocyte_contour,
 )
-from vesfem.solver.mesh_adaptation import adapted
+from vesfem.solver.mesh_adaptation import FINE_NODES_PER_RADIAN, adapted
 
 BRANCHES = ("prolate", "oblate", "pear", "stomatocyte", "sphere")
 SYMMETRIC = {"prolate": True, "oblate": True, "sphere": True, "pear": False, "stomatocyte": False}
@@ -52,7 +52,8 @@ def initial_guess(branch: str, v: float, c0: float) -> Guess:
         return guess_from_contour(c, symmetric=True, q=q, n=40)
     if branch == "pear":
         c, waist = budded_contour(v)
-        return adapted(guess_from_contour(c, symmetric=False, q=q, junction_s=waist, n=2000), 40)
+        g = guess_from_contour(c, symmetric=False, q=q, junction_s=waist, n=2000)
+        return adapted(g, FINE_NODES_PER_RADIAN)
     if branch == "stomatocyte":
         return guess_from_contour(stomatocyte_contour(v), symmetric=False, q=q, n=120)
     raise ParameterError(f"branch must be one of {', '.join(BRANCHES)}, got {branch!r}")

@@ -189,14 +189,14 @@ class _BoundaryValueProblem:
             total = nb + sb
         spheres = self.companion_spheres(sigma_hat, p, q)
         if self.av:
-            res += [total[at[AREA]] + spheres["area"] - self.area_target,
-                    total[at[VOLUME]] + spheres["volume"] - self.volume_target]
+            res += [total[at[AREA]] + spheres.area - self.area_target,
+                    total[at[VOLUME]] + spheres.volume - self.volume_target]
         elif self.neck_v:
-            res += [total[at[VOLUME]] + spheres["volume"] - self.volume_target]
+            res += [total[at[VOLUME]] + spheres.volume - self.volume_target]
         if self.neck or self.neck_v:
             res += [nb[at[R]] - self.ensemble.neck_radius]
         if self.q_free:
-            area = total[at[AREA]] + spheres["area"] if AREA in at else None
+            area = total[at[AREA]] + spheres.area if AREA in at else None
             res += [self.model.q_condition(q, total[at[MEANCURV]], area)]
         return np.array(res)
 
@@ -234,9 +234,9 @@ class _BoundaryValueProblem:
 
         spheres = self.companion_spheres(sigma_hat, p, q)
         d_area, d_volume = np.zeros(k), np.zeros(k)
-        if spheres["count"]:
+        if spheres.count:
             grad = jac.companion_radius_gradient(sigma_hat, p, q, self.ensemble.companion_root)
-            radius, count = spheres["radius"], spheres["count"]
+            radius, count = spheres.radius, spheres.count
             for name, g in zip(("sigma_hat", "p", "q"), grad, strict=True):
                 if name in self._param_at:
                     d_area[self._param_at[name]] = count * 8.0 * np.pi * radius * g
@@ -254,7 +254,7 @@ class _BoundaryValueProblem:
             dyb[i, at[R]] = 1.0
             i += 1
         if self.q_free:
-            area = total[at[AREA]] + spheres["area"] if AREA in at else None
+            area = total[at[AREA]] + spheres.area if AREA in at else None
             g_q, g_m, g_a = jac.q_condition_gradient(self.model, q, total[at[MEANCURV]], area)
             dp[i, self._param_at["q"]] = g_q
             add_total(i, MEANCURV, g_m)
@@ -265,14 +265,14 @@ class _BoundaryValueProblem:
         assert i == n + k, (i, n, k)
         return dya, dyb, dp
 
-    def companion_spheres(self, sigma_hat, p, q) -> dict:
+    def companion_spheres(self, sigma_hat, p, q) -> CompanionSpheres:
         """Radius, total area and volume of the companion spheres (solver units)."""
         n = self.ensemble.companions
         if n == 0:
-            return {"count": 0, "radius": None, "area": 0.0, "volume": 0.0}
+            return CompanionSpheres(0, None, 0.0, 0.0)
         radius = self.ensemble.companion_radius(sigma_hat, p, q)
-        return {"count": n, "radius": radius, "area": n * 4.0 * np.pi * radius**2,
-                "volume": n * 4.0 * np.pi * radius**3 / 3.0}
+        return CompanionSpheres(n, radius, n * 4.0 * np.pi * radius**2,
+                                n * 4.0 * np.pi * radius**3 / 3.0)
 
     def full_state(self, sol) -> np.ndarray:
         """All rows per segment on ``sol.x``.
@@ -295,7 +295,7 @@ class _BoundaryValueProblem:
             core = (PSI, J, R, DIFF)
             ends = eq.integral_rates(*(seg[self._at[row]] for row in core))
             mids = eq.integral_rates(*(segm[self._at[row]] for row in core))
-            for row, fe, fm in zip((Z, AREA, VOLUME, MEANCURV, BENDING), ends, mids, strict=True):
+            for row, fe, fm in zip(INTEGRALS, ends, mids, strict=True):
                 if row in self._at:
                     full[row] = seg[self._at[row]]
                     continue
@@ -394,15 +394,13 @@ def _to_shape(model: Model, prob: _BoundaryValueProblem, sol, warm: Guess, branc
     # precision for an (A, V) solve in R_A = 1 units).
     scale = np.sqrt(FOUR_PI / area)
     zc = north[Z, -1] + south[Z, -1]
-    s = np.concatenate([ln * x, ln + ls - ls * x[::-1][1:]]) * scale
-    r = np.concatenate([north[R], south[R, ::-1][1:]]) * scale
+    s = np.concatenate([ln * x, ln + ls - ls * x[::-1][1:]])
+    r = np.concatenate([north[R], south[R, ::-1][1:]])
     r[0] = r[-1] = 0.0   # the poles (the collocated values are round-off away from 0)
-    z = np.concatenate([north[Z], (zc - south[Z])[::-1][1:]]) * scale
+    z = np.concatenate([north[Z], (zc - south[Z])[::-1][1:]])
     psi = np.concatenate([north[PSI], (np.pi - south[PSI])[::-1][1:]])
-    cm = np.concatenate([eq.meridional_curvature(north),
-                         eq.meridional_curvature(south)[::-1][1:]]) / scale
-    cp = np.concatenate([eq.parallel_curvature(north),
-                         eq.parallel_curvature(south)[::-1][1:]]) / scale
+    cm = np.concatenate([eq.meridional_curvature(north), eq.meridional_curvature(south)[::-1][1:]])
+    cp = np.concatenate([eq.parallel_curvature(north), eq.parallel_curvature(south)[::-1][1:]])
     v = volume * scale**3 / (FOUR_PI / 3)
     exact_targets = (model.units is Units.R_A and prob.ensemble.kind == "AV"
                      and prob.ensemble.area is None and prob.ensemble.volume is None)
@@ -410,9 +408,8 @@ def _to_shape(model: Model, prob: _BoundaryValueProblem, sol, warm: Guess, branc
     mint_r = mint * scale
     energy = reduced.energy(bending, mint_r, FOUR_PI)
     sigma = reduced.sigma_from_hat(sigma_hat / scale**2)
-    companions = CompanionSpheres(**prob.companion_spheres(sigma_hat, p, q))
     return Shape(
-        model=reduced, branch=branch, contour=Contour(s, r, z, psi, cm, cp),
+        model=reduced, branch=branch, contour=Contour(s, r, z, psi, cm, cp).scaled(scale),
         sigma=float(sigma), pressure=float(p / scale**3), q=float(q / scale),
         energy=float(energy), bending_energy=float(bending),
         area=float(area * scale**2), volume=float(volume * scale**3),
@@ -420,5 +417,6 @@ def _to_shape(model: Model, prob: _BoundaryValueProblem, sol, warm: Guess, branc
         nodes=int(x.size * prob.nseg), residual=float(np.max(sol.rms_residuals)),
         hamiltonian_max=float(ham / scale), symmetric=prob.symmetric,
         state=SolverState(warm=warm, units=model.units, scale=float(scale),
-                          junction=prob.junction, ensemble=prob.ensemble, companions=companions),
+                          junction=prob.junction, ensemble=prob.ensemble,
+                          companions=prob.companion_spheres(sigma_hat, p, q)),
     )

@@ -15,25 +15,14 @@ from vesfem.core.budget import BudgetExceeded
 from vesfem.core.errors import ConvergenceError
 from vesfem.core.model import Model
 from vesfem.core.shape import Shape
-from vesfem.core.state import Guess
+from vesfem.core.state import Guess, combine
 from vesfem.solver.collocation import solve
-from vesfem.solver.mesh_adaptation import adapted
-
-
-def _on_mesh(g: Guess, x: np.ndarray) -> np.ndarray:
-    from scipy.interpolate import interp1d
-
-    return interp1d(g.x, g.y, kind="cubic", assume_sorted=True)(x)
+from vesfem.solver.mesh_adaptation import FINE_NODES_PER_RADIAN, adapted
 
 
 def secant_guess(prev: Guess, last: Guess, ratio: float) -> Guess:
     """Extrapolate ``last + ratio (last − prev)`` on the mesh of ``last``."""
-    y = last.y + ratio * (last.y - _on_mesh(prev, last.x))
-    lerp = lambda a, b: b + ratio * (b - a)  # noqa: E731
-    return Guess(last.x, y, tuple(lerp(a, b) for a, b in zip(prev.lengths, last.lengths,
-                                                                strict=True)),
-                 lerp(prev.sigma_hat, last.sigma_hat), lerp(prev.p, last.p),
-                 lerp(prev.q, last.q))
+    return combine(last, prev, 1.0 + ratio, -ratio, last.x)
 
 
 def follow(start: Shape, model: Model, parameter: str, values: Iterable[float], *,
@@ -104,7 +93,7 @@ def remeshed(guess: Guess, start_nodes: int) -> Guess:
     continuation (natural or pseudo-arclength) re-meshes its predictors through here.
     """
     if guess.x.size > 2 * start_nodes:
-        return adapted(guess, nodes_per_radian=40.0)
+        return adapted(guess, FINE_NODES_PER_RADIAN)
     return guess
 
 

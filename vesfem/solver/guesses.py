@@ -14,6 +14,7 @@ from vesfem.core.contour import (
     contour_from_curve,
     contour_from_pieces,
     integrals,
+    parallel_curvature_of,
     unit_area,
 )
 from vesfem.core.state import (
@@ -147,45 +148,45 @@ def fit_multipliers(c: Contour, q: float | None):
     gu = cumulative_trapezoid(0.5 * u, s, initial=0.0)
     grs = cumulative_trapezoid(r * sin, s, initial=0.0)
     inner = (r > 1e-3 * r.max())
-    w = r[inner]
-    rr = r[inner]
+    rr = r[inner]   # also the weights of the rows
     base = du[inner] - (cos[inner] * (cp[inner] - u[inner]) + g0[inner] * sin[inner]) / rr
     cols = [s[inner] * sin[inner] / rr, -grs[inner] * sin[inner] / rr - 0.5 * rr * cos[inner]]
     if q is None:
         cols.append(gu[inner] * sin[inner] / rr)
     else:
         base = base - q * gu[inner] * sin[inner] / rr
-    a = np.stack(cols, axis=1) * w[:, None]
-    coef = np.linalg.lstsq(a, base * w, rcond=None)[0]
+    a = np.stack(cols, axis=1) * rr[:, None]
+    coef = np.linalg.lstsq(a, base * rr, rcond=None)[0]
     sigma_hat, p = coef[0], coef[1]
     q = coef[2] if q is None else q
-    return float(sigma_hat), float(p), float(q), fit_multipliers_gamma(c, q, sigma_hat, p)
+    return float(sigma_hat), float(p), float(q), gamma_profile(c, q, sigma_hat, p)
 
 
 def guess_from_contour(c: Contour, *, symmetric: bool, q: float | None,
                        junction_s: float | None = None, n: int = 60,
                        sigma_hat: float | None = None, p: float | None = None) -> Guess:
-    """Cut a full trial contour into solver segments and estimate the multipliers."""
-    if sigma_hat is not None and q is not None:
-        sh, pp, qq = sigma_hat, p, q
-        gamma = fit_multipliers_gamma(c, q, sigma_hat, p)
+    """Cut a full trial contour into solver segments; the multipliers not given (σ̂ and
+    p together, q) are fitted (:func:`fit_multipliers`)."""
+    if sigma_hat is None or q is None:
+        fitted_sigma_hat, fitted_p, q, gamma = fit_multipliers(c, q)
+    if sigma_hat is None:
+        sigma_hat, p = fitted_sigma_hat, fitted_p
     else:
-        sh, pp, qq, gamma = fit_multipliers(c, q)
-        if sigma_hat is not None:
-            sh, pp = sigma_hat, p
-            gamma = fit_multipliers_gamma(c, qq, sh, pp)
+        gamma = gamma_profile(c, q, sigma_hat, p)
     length = c.s[-1]
     if junction_s is None:
         junction_s = 0.5 * length
     t = np.linspace(0.0, 1.0, n)
     north = _segment_state(c, gamma, t * junction_s, +1)
     if symmetric:
-        return Guess(t, north, (junction_s,), sh, pp, qq)
+        return Guess(t, north, (junction_s,), sigma_hat, p, q)
     south = _segment_state(c, gamma, length - t * (length - junction_s), -1)
-    return Guess(t, np.vstack([north, south]), (junction_s, length - junction_s), sh, pp, qq)
+    return Guess(t, np.vstack([north, south]), (junction_s, length - junction_s), sigma_hat, p,
+                 q)
 
 
-def fit_multipliers_gamma(c: Contour, q, sigma_hat, p):
+def gamma_profile(c: Contour, q, sigma_hat, p) -> np.ndarray:
+    """γ(s) = ∫₀ˢ γ' ds along a trial contour for the given multipliers."""
     from scipy.integrate import cumulative_trapezoid
 
     cp = c.c_parallel
@@ -206,7 +207,7 @@ def _segment_state(c: Contour, gamma, s_nodes, direction):
     y[R] = r
     ds = np.abs(np.diff(s_nodes))
     sin = np.sin(y[PSI])
-    cp = np.where(r > 0, np.sin(psi) / np.where(r > 0, r, 1), u)
+    cp = parallel_curvature_of(psi, r, u)
     y[J], y[DIFF] = u + cp, cp - u
     for row, f in ((AREA, 2 * np.pi * r), (VOLUME, np.pi * r**2 * sin),
                    (MEANCURV, np.pi * (r * u + sin)), (BENDING, np.pi * r * (u + cp) ** 2)):

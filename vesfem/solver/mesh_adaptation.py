@@ -17,6 +17,9 @@ import numpy as np
 from vesfem.core.state import NSTATE, Guess
 from vesfem.solver.equations import meridional_curvature, parallel_curvature
 
+#: The fine density: neck solves, re-meshed continuation predictors and the pear guess.
+FINE_NODES_PER_RADIAN = 40.0
+
 
 def curvature_density(g: Guess) -> np.ndarray:
     """Nodes needed per unit t at each node of ``g.x`` (per radian of turning)."""
@@ -31,13 +34,10 @@ def curvature_density(g: Guess) -> np.ndarray:
 
 def adapted(g: Guess, nodes_per_radian: float = 12.0, min_nodes: int = 30) -> Guess:
     """Re-mesh ``g`` by equidistributing :func:`curvature_density`."""
-    from scipy.interpolate import interp1d
-
     d = curvature_density(g)
     cum = np.concatenate([[0.0], np.cumsum(0.5 * (d[1:] + d[:-1]) * np.diff(g.x))])
     n = max(min_nodes, int(np.ceil(nodes_per_radian * cum[-1])) + 1)
     x = np.interp(np.linspace(0.0, cum[-1], n), cum, g.x)
     x[0], x[-1] = 0.0, 1.0
     x = np.unique(x)
-    y = interp1d(g.x, g.y, kind="cubic", assume_sorted=True)(x)
-    return replace(g, x=x, y=y)
+    return replace(g, x=x, y=g.rows_on(x))

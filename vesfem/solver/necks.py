@@ -22,14 +22,12 @@ from vesfem.core.shape import Shape
 from vesfem.core.state import Ensemble, Guess, R
 from vesfem.solver.collocation import solve
 from vesfem.solver.guesses import guess_from_contour, two_sphere_neck_contour
-from vesfem.solver.mesh_adaptation import adapted
-
-NODES_PER_RADIAN = 40.0
+from vesfem.solver.mesh_adaptation import FINE_NODES_PER_RADIAN, adapted
 
 
 def prepared(g: Guess) -> Guess:
     """``g`` on a curvature-adapted mesh."""
-    return adapted(g, NODES_PER_RADIAN)
+    return adapted(g, FINE_NODES_PER_RADIAN)
 
 
 def neck_guess(r1: float, r2: float, neck: float, sigma_hat: float, p: float, q: float) -> Guess:

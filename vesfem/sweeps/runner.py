@@ -8,6 +8,8 @@ by continuation from its neighbour (:func:`vesfem.solver.continuation.follow`, w
 starts with a secant predictor).  When a continuation step fails, the point is tried
 directly with solve_shape; a point that fails both ways (or spends its time budget) is
 recorded as failed with the reason, and the chain goes on directly from the next point.
+A solved shape counts as converged only when it passes the checks the command line
+applies too (:mod:`vesfem.solver.checks`).
 
 Each point is written to the results database (:mod:`vesfem.sweeps.results`) as soon
 as it is done.  A rerun computes only the points that this vesfem version and solver
@@ -214,19 +216,6 @@ def _follow(start, model: str, point: dict, parameter: str, values: list, settin
                        name=parameter.replace("_", " "))
 
 
-def _problems(shape, want, tol: float) -> str:
-    """Why ``shape`` is not a converged solution at ``want`` ('' when it is)."""
-    if not (math.isfinite(shape.residual) and shape.residual <= tol * (1 + 1e-9)):
-        return f"collocation residual {shape.residual:.3g} above tol {tol:.3g}"
-    for name in ("v", "c0", "m", "m0", "alpha"):
-        a, b = getattr(want, name), getattr(shape.model, name)
-        if (a is None) != (b is None) or (a is not None and abs(a - b) > 1e-9 * max(1, abs(a))):
-            return f"solved at {name} = {b}, not the requested {a}"
-    if not all(math.isfinite(x) for x in (shape.energy, shape.sigma, shape.pressure)):
-        return "non-finite energy, sigma or pressure"
-    return ""
-
-
 def _solve_point(follower, want, job: dict, run: list, i: int, notes: list):
     """(shape, route, follower) at ``run[i]``: the next shape of the continuation when
     there is one, else (or when it fails) a direct solve that starts a new continuation
@@ -254,10 +243,8 @@ def _solve_point(follower, want, job: dict, run: list, i: int, notes: list):
 def run_chain(job: dict) -> int:
     """Solve the points of one chain job (see :func:`sweep`), emitting one record per
     point as soon as it is done; returns the number of points."""
-    import numpy as np
-
     from vesfem.core.budget import BudgetExceeded, remaining, time_budget
-    from vesfem.core.errors import ConvergenceError
+    from vesfem.solver.checks import checked
     from vesfem.sweeps.pool import emit
 
     version, code = _results.current_code()
@@ -274,9 +261,7 @@ def run_chain(job: dict) -> int:
                     with time_budget(job["max_seconds"]):
                         shape, route, follower = _solve_point(follower, want, job, run, i,
                                                               notes)
-                    problem = _problems(shape, want, job["settings"]["tol"])
-                    if problem:
-                        raise ConvergenceError(f"the solved shape fails its checks: {problem}")
+                    checked(shape, job["settings"]["tol"], want)
                 except FAILURES as e:
                     if isinstance(e, BudgetExceeded) and (remaining() or 1.0) <= 0.0:
                         raise   # the whole sweep's budget, not the point's: not a failure
@@ -286,19 +271,9 @@ def run_chain(job: dict) -> int:
                 emit({"key": key, "position": position, "chain": job["chain"],
                       "route": route, "status": "converged" if ok else "failed",
                       "message": "".join(notes).rstrip("; "),
-                      "summary": _plain(shape.summary()) if ok else None,
+                      "summary": shape.summary() if ok else None,
                       "contour": _results.encode_contour(shape.contour) if ok else None,
                       "seconds": time.perf_counter() - t0, "finished_at": time.time(),
                       "worker": worker, "vesfem_version": version, "code_hash": code})
     return len(job["points"])
-
-
-def _plain(summary: dict) -> dict:
-    """A summary with plain Python numbers (msgpack- and JSON-safe)."""
-    out = {}
-    for k, x in summary.items():
-        if hasattr(x, "item"):
-            x = x.item()
-        out[k] = x
-    return out
 

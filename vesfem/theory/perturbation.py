@@ -150,18 +150,23 @@ def ellipse_pole_curvature(R_V, excess_area) -> float:
     R, coeffs = ellipse_coefficients(R_V, excess_area)
     u0 = u2 = 0.0
     for l, a in coeffs.items():
-        y = math.sqrt((2 * l + 1) / FOUR_PI)
+        y = _y0_norm(l)
         u0 += a * y
         u2 -= a * y * l * (l + 1) / 2.0
     rho, rho2 = R * (1.0 + u0), R * u2
     return (rho - rho2) / rho**2
 
 
+def _y0_norm(l: int) -> float:
+    """√((2l+1)/4π), the normalisation of Y_l0."""
+    return math.sqrt((2 * l + 1) / FOUR_PI)
+
+
 def spherical_harmonic_y0(l, theta):
     """Orthonormal axisymmetric spherical harmonic Y_l0(θ) = √((2l+1)/4π) P_l(cos θ) (3.35)."""
     l = integer("l", l, 0)
     th = finite_array("theta", theta)
-    return scalar_or_array(math.sqrt((2 * l + 1) / FOUR_PI) * eval_legendre(l, np.cos(th)))
+    return scalar_or_array(_y0_norm(l) * eval_legendre(l, np.cos(th)))
 
 
 def perturbed_contour(R, coeffs, n_points=129, theta=None):
@@ -188,7 +193,7 @@ def perturbed_contour(R, coeffs, n_points=129, theta=None):
         l = integer("l (key of coeffs)", key, 0)
         a = finite(f"a_{l}", value)
         if a != 0.0:
-            u += a * math.sqrt((2 * l + 1) / FOUR_PI) * eval_legendre(l, np.cos(th))
+            u += a * _y0_norm(l) * eval_legendre(l, np.cos(th))
     rho = R * (1.0 + u)
     if np.any(rho <= 0):
         raise ParameterError("coeffs give R(θ) <= 0 somewhere; the perturbation must be small "

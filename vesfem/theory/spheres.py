@@ -88,5 +88,4 @@ def sphere_free_energy(sigma, p, R):
     s = finite_array("sigma", sigma)
     pp = finite_array("p", p)
     r = finite_array("R", R, minimum=0.0)
-    return scalar_or_array(2.0 * math.pi * (HELFRICH_RADIUS - r) ** 2 + FOUR_PI * s * r**2
-                           - FOUR_PI * pp * r**3 / 3.0)
+    return scalar_or_array(sphere_energy(r) + FOUR_PI * s * r**2 - FOUR_PI * pp * r**3 / 3.0)

@@ -48,15 +48,15 @@ def _choose_window(libs: dict) -> None:
         os.environ["VTK_DEFAULT_OPENGL_WINDOW"] = "vtkOSOpenGLRenderWindow"
 
 
-def check_gl(probe: bool = True, timeout: float = 120.0) -> dict:
+def check_gl(timeout: float = 120.0) -> dict:
     """Make sure off-screen OpenGL rendering works; raise RuntimeError (with a fix) if not.
 
-    Looks for libEGL / libGL / libOSMesa and, with ``probe``, renders a 1-pixel scene
-    with pyvista in a subprocess, so that a vtk crash cannot take this process down.
-    A success is cached for the process.  Returns ``{"libraries": …, "probe": …}``.
+    Looks for libEGL / libGL / libOSMesa and renders a 1-pixel scene with pyvista in a
+    subprocess, so that a vtk crash cannot take this process down.  A success is cached
+    for the process.  Returns ``{"libraries": …, "probe": …}`` (the probe's output line).
     """
     global _GL_STATE
-    if _GL_STATE is not None and (_GL_STATE["probe"] is not None or not probe):
+    if _GL_STATE is not None:
         return dict(_GL_STATE)
     libs = {name: ctypes.util.find_library(name) for name in ("EGL", "GL", "OSMesa")}
     if not any(libs.values()):
@@ -64,23 +64,20 @@ def check_gl(probe: bool = True, timeout: float = 120.0) -> dict:
             "no OpenGL library found (looked for libEGL, libGL, libOSMesa); vtk would "
             "crash with a segmentation fault when rendering. To fix: " + _INSTALL_HINT)
     _choose_window(libs)
-    result = None
-    if probe:
-        try:
-            proc = subprocess.run([sys.executable, "-c", _PROBE], capture_output=True,
-                                  text=True, timeout=timeout)
-        except subprocess.TimeoutExpired:
-            raise RuntimeError(f"the OpenGL probe render did not finish in {timeout:.0f} s; "
-                               + _INSTALL_HINT) from None
-        line = [ln for ln in proc.stdout.splitlines() if ln.startswith("GLPROBE")]
-        if proc.returncode != 0 or not line:
-            why = ("crashed with a segmentation fault" if proc.returncode in (-11, 139)
-                   else f"failed (exit status {proc.returncode})")
-            tail = (proc.stderr or "").strip().splitlines()[-5:]
-            raise RuntimeError(
-                f"off-screen OpenGL rendering {why} (libraries found: "
-                f"{ {k: v for k, v in libs.items() if v} }). To fix: {_INSTALL_HINT}"
-                + ("\nprobe stderr:\n" + "\n".join(tail) if tail else ""))
-        result = line[0]
-    _GL_STATE = {"libraries": libs, "probe": result}
+    try:
+        proc = subprocess.run([sys.executable, "-c", _PROBE], capture_output=True, text=True,
+                              timeout=timeout)
+    except subprocess.TimeoutExpired:
+        raise RuntimeError(f"the OpenGL probe render did not finish in {timeout:.0f} s; "
+                           + _INSTALL_HINT) from None
+    line = [ln for ln in proc.stdout.splitlines() if ln.startswith("GLPROBE")]
+    if proc.returncode != 0 or not line:
+        why = ("crashed with a segmentation fault" if proc.returncode in (-11, 139)
+               else f"failed (exit status {proc.returncode})")
+        tail = (proc.stderr or "").strip().splitlines()[-5:]
+        raise RuntimeError(
+            f"off-screen OpenGL rendering {why} (libraries found: "
+            f"{ {k: v for k, v in libs.items() if v} }). To fix: {_INSTALL_HINT}"
+            + ("\nprobe stderr:\n" + "\n".join(tail) if tail else ""))
+    _GL_STATE = {"libraries": libs, "probe": line[0]}
     return dict(_GL_STATE)

@@ -6,6 +6,7 @@ that render, after :func:`vesfem.viz.opengl.check_gl` has made sure vtk will not
 """
 from __future__ import annotations
 
+import contextlib
 import os
 import sys
 import warnings
@@ -28,6 +29,7 @@ FIELD_LABELS = {
     "s": "s (R_A)",
 }
 _SIGNED_FIELDS = ("mean_curvature", "c_meridional", "c_parallel")
+_BAR_STYLE = {"color": "black", "vertical": True, "fmt": "%.3g"}   # scalar bars of the PNGs
 
 
 def _surface(shape: Shape | Surface, **mesh_kw) -> Surface:
@@ -48,15 +50,20 @@ def _vertex_areas(surf: Surface) -> np.ndarray:
     return w
 
 
-def _robust_clim(values: Sequence[np.ndarray], weights: Sequence[np.ndarray], signed: bool):
-    """Area-weighted 1 %–99 % range (vertices crowd at necks; area weighting ignores that)."""
+def _colour_range(surfs: Sequence[Surface], field: str, clim=None) -> tuple[float, float]:
+    """``clim``, else the area-weighted 1 %–99 % range of ``field`` over all of ``surfs``
+    (vertices crowd at necks; area weighting ignores that), symmetric about 0 for a
+    signed curvature that changes sign.  ValueError for an unknown field."""
+    values = [_field(sf, field) for sf in surfs]
+    if clim is not None:
+        return clim
     v = np.concatenate(values)
-    w = np.concatenate(weights)
+    w = np.concatenate([_vertex_areas(sf) for sf in surfs])
     o = np.argsort(v)
     cw = np.cumsum(w[o]) / w.sum()
     lo = float(v[o][np.searchsorted(cw, 0.01)])
     hi = float(v[o][min(np.searchsorted(cw, 0.99), len(v) - 1)])
-    if signed and lo < 0 < hi:
+    if field in _SIGNED_FIELDS and lo < 0 < hi:
         m = max(-lo, hi)
         lo, hi = -m, m
     if hi <= lo:
@@ -79,10 +86,42 @@ def default_title(shape) -> str:
     return ""
 
 
-def _poly(surf: Surface, field: str):
+def _add_surface(pl, surf: Surface, field: str, scalar_bar: dict | bool = True, **kw):
+    """Add ``surf`` to the plotter coloured by ``field``, with a scalar bar titled by
+    :data:`FIELD_LABELS` (``scalar_bar``: more of its arguments, or False for none)."""
     poly = surf.to_pyvista()
     poly.set_active_scalars(field)
-    return poly
+    if scalar_bar is False:
+        return pl.add_mesh(poly, scalars=field, show_scalar_bar=False, **kw)
+    more = scalar_bar if isinstance(scalar_bar, dict) else {}
+    return pl.add_mesh(poly, scalars=field,
+                       scalar_bar_args={"title": FIELD_LABELS.get(field, field), **more}, **kw)
+
+
+@contextlib.contextmanager
+def _off_screen(**kw):
+    """An off-screen pyvista Plotter, closed when the block ends (call
+    :func:`vesfem.viz.opengl.check_gl` first)."""
+    import pyvista as pv
+
+    pl = pv.Plotter(off_screen=True, **kw)
+    try:
+        yield pl
+    finally:
+        pl.close()
+
+
+@contextlib.contextmanager
+def _without(module: str):
+    """Make ``import module`` fail (ImportError) inside the block, unless it is loaded."""
+    hidden = module not in sys.modules
+    if hidden:
+        sys.modules[module] = None
+    try:
+        yield
+    finally:
+        if hidden:
+            sys.modules.pop(module, None)
 
 
 def render_shape(
@@ -109,29 +148,20 @@ def render_shape(
     :func:`vesfem.io.surface.revolve`.  Returns the path.
     """
     opengl.check_gl()
-    import pyvista as pv
-
     surf = _surface(shape, **mesh_kw)
-    vals = _field(surf, field)
-    if clim is None:
-        clim = _robust_clim([vals], [_vertex_areas(surf)], field in _SIGNED_FIELDS)
-    pl = pv.Plotter(off_screen=True, window_size=list(window_size))
-    try:
+    clim = _colour_range([surf], field, clim)
+    with _off_screen(window_size=list(window_size)) as pl:
         pl.set_background(background)
-        pl.add_mesh(_poly(surf, field), scalars=field, cmap=cmap or _default_cmap(field, clim),
-                    clim=clim, show_edges=show_edges, smooth_shading=True,
-                    scalar_bar_args={"title": FIELD_LABELS.get(field, field), "color": "black",
-                                     "vertical": True, "position_x": 0.84, "position_y": 0.12,
-                                     "height": 0.7, "width": 0.08, "title_font_size": 16,
-                                     "label_font_size": 14, "fmt": "%.3g"})
+        _add_surface(pl, surf, field, cmap=cmap or _default_cmap(field, clim), clim=clim,
+                     show_edges=show_edges, smooth_shading=True,
+                     scalar_bar=dict(_BAR_STYLE, position_x=0.84, position_y=0.12, height=0.7,
+                                     width=0.08, title_font_size=16, label_font_size=14))
         pl.add_title(default_title(shape) if title is None else title, font_size=12, color="black")
         pl.view_xz()
         pl.camera.Elevation(float(elevation))
         pl.camera.OrthogonalizeViewUp()
         pl.reset_camera()
         pl.screenshot(os.fspath(path))
-    finally:
-        pl.close()
     return os.fspath(path)
 
 
@@ -156,26 +186,20 @@ def render_gallery(
     if len(shapes) == 0 or len(shapes) != len(labels):
         raise ValueError("render_gallery needs as many labels as shapes (and at least one)")
     opengl.check_gl()
-    import pyvista as pv
-
     surfs = [_surface(sh, **mesh_kw) for sh in shapes]
-    vals = [_field(sf, field) for sf in surfs]
-    if clim is None:
-        clim = _robust_clim(vals, [_vertex_areas(sf) for sf in surfs], field in _SIGNED_FIELDS)
+    clim = _colour_range(surfs, field, clim)
     cmap = cmap or _default_cmap(field, clim)
     half = max(max(0.5 * np.ptp(sf.points[:, 2]), np.abs(sf.points[:, :2]).max()) for sf in surfs)
     n = len(surfs)
     bar_w = 0.45  # relative width of the scalar-bar column
-    pl = pv.Plotter(off_screen=True, shape=(1, n + 1), border=False,
-                    col_weights=[1.0] * n + [bar_w],
-                    window_size=[int(panel_size[0] * (n + bar_w)), panel_size[1]])
-    try:
+    with _off_screen(shape=(1, n + 1), border=False, col_weights=[1.0] * n + [bar_w],
+                     window_size=[int(panel_size[0] * (n + bar_w)), panel_size[1]]) as pl:
         actor = None
         for k, (sf, lab) in enumerate(zip(surfs, labels, strict=True)):
             pl.subplot(0, k)
             pl.set_background(background)
-            actor = pl.add_mesh(_poly(sf, field), scalars=field, cmap=cmap, clim=clim,
-                                smooth_shading=True, show_scalar_bar=False)
+            actor = _add_surface(pl, sf, field, scalar_bar=False, cmap=cmap, clim=clim,
+                                 smooth_shading=True)
             pl.add_text(str(lab), position="lower_edge", font_size=12, color="black")
             if k == 0 and title:
                 pl.add_text(title, position="upper_left", font_size=10, color="black")
@@ -189,12 +213,10 @@ def render_gallery(
             cam.parallel_scale = 1.15 * half * max(1.0, panel_size[1] / panel_size[0])
         pl.subplot(0, n)
         pl.set_background(background)
-        pl.add_scalar_bar(title=FIELD_LABELS.get(field, field), mapper=actor.mapper, fmt="%.3g",
-                          color="black", vertical=True, position_x=0.25, position_y=0.15,
-                          height=0.7, width=0.35, title_font_size=14, label_font_size=12)
+        pl.add_scalar_bar(title=FIELD_LABELS.get(field, field), mapper=actor.mapper,
+                          **_BAR_STYLE, position_x=0.25, position_y=0.15, height=0.7,
+                          width=0.35, title_font_size=14, label_font_size=12)
         pl.screenshot(os.fspath(path))
-    finally:
-        pl.close()
     return os.fspath(path)
 
 
@@ -208,38 +230,29 @@ def export_html(shape: Shape | Surface, path, field: str = "mean_curvature", **m
     opengl.check_gl()
     import pyvista as pv
 
-    pl = pv.Plotter(off_screen=True)
-    try:
-        surf = _surface(shape, **mesh_kw)
-        pl.add_mesh(_poly(surf, field), scalars=field,
-                    scalar_bar_args={"title": FIELD_LABELS.get(field, field)})
+    with _off_screen() as pl:
+        _add_surface(pl, _surface(shape, **mesh_kw), field)
         component = getattr(pl, "trame", None)
         # The page is vtk.js (trame-vtk).  The trame server that pyvista launches for the
-        # export also loads trame-vtklocal when it imports, which starts a background download
-        # of VTK.wasm (and, offline, prints its failure at exit): keep it unimported here.
-        hidden = "trame.widgets.vtklocal" not in sys.modules
-        if hidden:
-            sys.modules["trame.widgets.vtklocal"] = None
+        # export also loads trame-vtklocal when it imports (it skips it on ImportError),
+        # which starts a background download of VTK.wasm (and, offline, prints its failure
+        # at exit): keep it unimported here.
         try:
-            if component is not None:
-                component.export_html(os.fspath(path))
-            else:
-                with warnings.catch_warnings():   # pyvista >= 0.49: "use plotter.trame"
-                    warnings.filterwarnings(
-                        "ignore", message=r"Plotter\.export_html is deprecated",
-                        category=getattr(pv, "PyVistaDeprecationWarning", Warning))
-                    pl.export_html(os.fspath(path))
+            with _without("trame.widgets.vtklocal"):
+                if component is not None:
+                    component.export_html(os.fspath(path))
+                else:
+                    with warnings.catch_warnings():   # pyvista >= 0.49: "use plotter.trame"
+                        warnings.filterwarnings(
+                            "ignore", message=r"Plotter\.export_html is deprecated",
+                            category=getattr(pv, "PyVistaDeprecationWarning", Warning))
+                        pl.export_html(os.fspath(path))
         except ImportError as e:
             first = (str(e).splitlines() or [type(e).__name__])[0]
             raise ImportError(
                 'export_html needs the HTML export of pyvista: pip install "vesfem[html]" '
                 '(or pip install "pyvista[jupyter]", or pip install trame-pyvista nest_asyncio2)'
                 f" [{first}]") from None
-        finally:
-            if hidden:
-                sys.modules.pop("trame.widgets.vtklocal", None)
-    finally:
-        pl.close()
     return os.fspath(path)
 
 
@@ -251,10 +264,8 @@ def show(shape: Shape | Surface, field: str = "mean_curvature", **mesh_kw) -> No
     opengl.check_gl()
     import pyvista as pv
 
-    surf = _surface(shape, **mesh_kw)
     pl = pv.Plotter()
-    pl.add_mesh(_poly(surf, field), scalars=field, smooth_shading=True,
-                scalar_bar_args={"title": FIELD_LABELS.get(field, field)})
+    _add_surface(pl, _surface(shape, **mesh_kw), field, smooth_shading=True)
     pl.add_title(default_title(shape), font_size=12)
     pl.view_xz()
     pl.show()
