@@ -21,7 +21,7 @@ PROLATE = ["--model", "sc", "--v", "0.8", "--c0", "0", "--branch", "prolate"]
 DOCUMENTED_KEYS = {  # README "Command line" and the solve --help epilog
     "model", "branch", "v", "c0", "energy", "reduced_area_difference", "sigma", "pressure",
     "sigma_c0", "pressure_c0", "area", "volume", "neck_radius", "nodes", "residual",
-    "hamiltonian_max", "converged",
+    "hamiltonian_max", "converged", "m", "c0_bar",
 }
 ANSI = re.compile(r"\x1b\[")
 

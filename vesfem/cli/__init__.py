@@ -22,7 +22,7 @@ import sys
 import typer
 from typer.core import TyperGroup
 
-from vesfem.cli import branch, phases, shape, sweep
+from vesfem.cli import branch, budding, phases, shape, sweep
 from vesfem.cli.guard import EXIT_STATUS, report, reset_debug, set_debug
 from vesfem.cli.guard import click_exceptions as _cx
 
@@ -81,7 +81,7 @@ def _options(debug: bool = typer.Option(
     set_debug(debug)
 
 
-for _module in (shape, branch, phases, sweep):
+for _module in (shape, branch, phases, sweep, budding):
     _module.register(app)
 del _module
 

@@ -162,7 +162,8 @@ vesfem solve --model sc --v 0.8 --c0 0 --branch prolate --picture prolate.png
 vesfem solve --seed mesh.vtu --branch prolate --json   (mesh.vtu from 'vesfem export --contour')
 
 JSON keys: model, branch, v, c0, energy (κ), energy_over_8pi, reduced_area_difference,
-sigma, pressure (R_A = 1), sigma_c0, pressure_c0 (C0 = 1, null for c0 = 0), area, volume,
+m (4πΔa), c0_bar (−q/2: G'(m) = 2 c0_bar for ΔA, (4.4)), sigma, pressure (R_A = 1),
+sigma_c0, pressure_c0 (C0 = 1, null for c0 = 0), area, volume,
 neck_radius, nodes, residual, hamiltonian_max, converged; --check-fem adds fem_energy,
 fem_sigma, fem_pressure and their differences; --stability adds stability_eigenvalues,
 stable; --picture adds picture, picture_kind.  converged is true only for a shape that

@@ -124,6 +124,12 @@ class Shape:
         """m = M / R_A = 4π Δa."""
         return self.mean_curvature_integral
 
+    @property
+    def c0_bar(self) -> float:
+        """c̄0 = −q/2, the multiplier of M in c0 form: G'(m) = 2c̄0 at fixed v (4.4);
+        c0 itself for SC, −q/2 of the condition M = m for ΔA (R_A = 1 units)."""
+        return -0.5 * self.q
+
     # --- C0 = 1 units of chapter 3 ----------------------------------------------
     @property
     def sigma_c0(self) -> float | None:
@@ -186,6 +192,8 @@ class Shape:
             "energy_over_8pi": f(self.energy / (8 * np.pi)),
             "bending_energy": f(self.bending_energy),
             "reduced_area_difference": f(self.reduced_area_difference),
+            "m": f(self.m),
+            "c0_bar": f(self.c0_bar),
             "sigma": f(self.sigma),
             "pressure": f(self.pressure),
             "sigma_c0": f(self.sigma_c0),

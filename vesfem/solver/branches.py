@@ -65,7 +65,8 @@ def solve_shape(model: Model, branch: str, **solve_kwargs) -> Shape:
     SC shapes start from the branch's guess (continued in v when v is below
     the guess's range).  ΔA and ADE shapes start from the SC shape at the same
     v, which is an exact ΔA shape at its own m (q = 0) and an exact ADE shape
-    at m0 = m, and are then continued in m (ΔA) or m0 (ADE).
+    at m0 = m, and are then continued in m (ΔA) or m0 (ADE); pears are followed
+    along the ΔA pear branch in m instead (:mod:`vesfem.solver.area_difference`).
     Raises ParameterError for an unknown branch or an impossible request and
     ConvergenceError when no converged shape is found.
     """
@@ -77,8 +78,13 @@ def solve_shape(model: Model, branch: str, **solve_kwargs) -> Shape:
         return _sphere_shape(model)
     if model.v == 1.0:
         raise ParameterError(f"v = 1 is the sphere; the {branch} branch needs v < 1")
+    if branch == "pear" and model.name != "sc":
+        from vesfem.solver.area_difference import ade_pears, da_pear
+
+        return da_pear(model, **solve_kwargs) if model.name == "da" else \
+            ade_pears(model, **solve_kwargs)[0]
     sc = Model("sc", v=model.v, c0=model.c0)
-    shape = _solve_sc(sc, branch, solve_kwargs)
+    shape = sc_shape(sc, branch, solve_kwargs)
     if model.name == "sc":
         return shape
     parameter = "m" if model.name == "da" else "m0"
@@ -88,7 +94,8 @@ def solve_shape(model: Model, branch: str, **solve_kwargs) -> Shape:
     return _continue(shape, start, parameter, getattr(model, parameter), solve_kwargs)
 
 
-def _solve_sc(model: Model, branch: str, solve_kwargs) -> Shape:
+def sc_shape(model: Model, branch: str, solve_kwargs: dict) -> Shape:
+    """The SC shape of ``branch`` at (v, c0) from the branch's guess, by continuation."""
     if branch == "pear":
         start = Model("sc", v=PEAR_START[0], c0=PEAR_START[1])
         shape = solve(start, initial_guess("pear", *PEAR_START), branch="pear", junction="neck",

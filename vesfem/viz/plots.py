@@ -15,7 +15,7 @@ from matplotlib.figure import Figure
 from vesfem.core.shape import Shape
 from vesfem.io.surface import resample_contour
 
-__all__ = ["plot_contour", "plot_curve", "plot_phase_sequence"]
+__all__ = ["plot_contour", "plot_curve", "plot_phase_sequence", "plot_budding_diagram"]
 
 
 def _save(fig: Figure, path) -> str:
@@ -162,4 +162,34 @@ def plot_phase_sequence(result: dict, path, *, excess_area: tuple[float, float] 
     ax.set_title(f"V = {result['volume']:g} (R_V = {result['radius_v']:.3f}), C0 = 1 units")
     ax.legend(fontsize=7, ncol=2)
     fig.tight_layout()
+    return _save(fig, path)
+
+
+def plot_budding_diagram(diagram: dict, path, trajectories: dict | None = None) -> str:
+    """The (v, m0) budding diagram of the ADE model (Fig. 4.2) from
+    :func:`vesfem.phases.budding.budding_diagram`: C^pear, M^pro, D^pear, M^pear and
+    L^pear (computed dots on the closed-form line), T and E; ``trajectories`` maps a
+    label to m̂0 of a temperature trajectory m0 = m̂0/v (4.48), drawn thin (Fig. 4.6)."""
+    fig = Figure(figsize=(6.4, 4.8))
+    FigureCanvasAgg(fig)
+    ax = fig.add_subplot()
+    styles = {"C_pear": ("C^pear", "C0", "-o"), "M_pro": ("M^pro", "C0", ":o"),
+              "D_pear": ("D^pear", "C3", "-s"), "M_pear": ("M^pear", "C3", ":^"),
+              "L_pear": ("L^pear (4.26)", "k", "-"), "L_pear_computed": ("L^pear computed",
+                                                                       "k", "x")}
+    for key, (label, colour, fmt) in styles.items():
+        pts = np.array(diagram[key], float).reshape(-1, 2)
+        if len(pts):
+            ax.plot(pts[:, 0], pts[:, 1], fmt, color=colour, label=label)
+    if diagram["tricritical"] is not None:
+        ax.plot(*diagram["tricritical"], "o", mfc="white", mec="k", ms=9, label="T")
+    ax.plot(*diagram["E"], "D", color="k", ms=6, label="E")
+    v = np.linspace(diagram["E"][0], 1.0, 200)
+    for label, m0_hat in (trajectories or {}).items():
+        ax.plot(v, m0_hat / v, "-", lw=0.7, color="0.5")
+        ax.annotate(label, (v[-1], m0_hat), fontsize=7, color="0.3")
+    ax.set_xlabel("reduced volume v")
+    ax.set_ylabel("m0")
+    ax.set_title(f"ADE budding, α = {diagram['alpha']:g}, c0 = {diagram['c0']:g}")
+    ax.legend(fontsize=8)
     return _save(fig, path)

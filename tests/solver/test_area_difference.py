@@ -1,0 +1,99 @@
+"""ΔA and ADE pears followed in m (vesfem.solver.area_difference, chapter 4)."""
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from vesfem.core.errors import ConvergenceError
+from vesfem.core.model import Model
+from vesfem.core.units import FOUR_PI
+from vesfem.solver.area_difference import _start, ade_pears, da_pear, mapped_m0, pear_path
+from vesfem.solver.checks import checked
+from vesfem.solver.collocation import DEFAULT_TOL
+from vesfem.solver.continuation import follow
+from vesfem.theory.vesiculation import limit_area_difference, limit_multiplier
+
+V = 0.85
+
+
+@pytest.fixture(scope="module")
+def start():
+    return _start(V, {})
+
+
+def _at_m(start, m):
+    shape, model = start
+    return list(follow(shape, model, "m", [m], on_failure="raise"))[-1]
+
+
+def test_the_multiplier_is_half_the_slope_of_g(start):
+    # (4.4): ∂G/∂m at fixed v is 2 c̄0; central differences converge to it as h²
+    shape, _ = start
+    errors = []
+    for h in (4e-3, 2e-3):
+        lo, hi = _at_m(start, shape.m - h), _at_m(start, shape.m + h)
+        slope = (hi.bending_energy - lo.bending_energy) / (2 * h)
+        errors.append(abs(slope - 2 * shape.c0_bar))
+    assert errors[1] < 1e-5 * abs(2 * shape.c0_bar)
+    assert errors[1] < 0.4 * errors[0]   # second order (1/4), with room for round-off
+
+
+def test_da_pear_sits_at_the_requested_m_and_passes_the_checks():
+    want = Model("da", v=V, m=FOUR_PI * 1.2)
+    shape = da_pear(want)
+    checked(shape, DEFAULT_TOL, want)
+    assert not shape.symmetric and shape.neck_radius is not None
+    assert shape.energy == pytest.approx(shape.bending_energy, rel=1e-12)   # W = G for ΔA
+
+
+def test_da_pear_below_the_fold_names_the_span_of_the_branch():
+    with pytest.raises(ConvergenceError, match=r"spans Δa in \[1\.1"):
+        da_pear(Model("da", v=V, m=FOUR_PI * 1.05))
+
+
+def test_ade_pear_is_the_mapped_da_pear(start):
+    # (4.13)-(4.14): the ΔA pear at m is the ADE pear at m0 = m + (2c̄0 − 2c0)/α
+    for alpha, c0 in ((4.0, 0.0), (2.0, 0.7)):
+        da = _at_m(start, FOUR_PI * 1.22)
+        m0 = mapped_m0(da, alpha, c0)
+        w = da.bending_energy - 2 * c0 * da.m + 2 * math.pi * c0**2 + 0.5 * alpha * (da.m - m0) ** 2
+        pears = ade_pears(Model("ade", v=V, c0=c0, m0=m0, alpha=alpha))
+        near = min(pears, key=lambda s: abs(s.m - da.m))
+        assert near.m == pytest.approx(da.m, rel=1e-8)
+        assert near.energy == pytest.approx(w, rel=1e-8)
+        checked(near, DEFAULT_TOL, Model("ade", v=V, c0=c0, m0=m0, alpha=alpha))
+        assert [s.energy for s in pears] == sorted(s.energy for s in pears)
+
+
+@pytest.mark.slow
+def test_pear_branch_ends_at_the_vesiculation_limit(start):
+    points = list(pear_path(V, 1, start=start))
+    shapes = [p.shape for p in points]
+    m = np.array([s.m for s in shapes])
+    g = np.array([s.bending_energy for s in shapes])
+    cbar = np.array([s.c0_bar for s in shapes])
+    neck = np.array([s.neck_radius for s in shapes])
+    # Legendre relation along the whole branch: ΔG/Δm = c̄0(i) + c̄0(i+1) to O(Δm²)
+    slope = np.diff(g) / np.diff(m)
+    assert np.all(np.abs(slope - (cbar[1:] + cbar[:-1])) < 2e-3 * np.abs(slope))
+    assert np.all(np.diff(m) > 0) and neck[-1] < 6e-3
+    # the limit L (4.26): Δa and c̄0 = 1/r1 + 1/r2 (the kissing condition), G → 16π;
+    # the distance to it shrinks with the neck
+    da_l = limit_area_difference(V)
+    gap_da = np.abs(m / FOUR_PI - da_l)
+    gap_c = np.abs(cbar - limit_multiplier(da_l))
+    for gap in (gap_da, gap_c, np.abs(g - 16 * math.pi)):
+        assert np.all(np.diff(gap[-12:]) < 0)
+    assert gap_da[-1] < 5e-3 and gap_c[-1] < 0.25 and abs(g[-1] / (16 * math.pi) - 1) < 5e-3
+    # linear in the neck radius near L: extrapolated to a = 0 it lands much closer
+    fit = np.polyfit(neck[-5:], m[-5:] / FOUR_PI, 2)
+    assert abs(np.polyval(fit, 0.0) - da_l) < 0.2 * gap_da[-1]
+
+
+def test_start_is_a_da_pear_at_other_v():
+    shape, model = _start(0.9, {})
+    assert model == replace(model, v=0.9) and shape.v == pytest.approx(0.9, abs=1e-9)
+    assert 1.0 < shape.reduced_area_difference < limit_area_difference(0.9)
