@@ -1,9 +1,10 @@
 """Thesis Fig. 4.2: the ADE budding diagram in the (v, m0) plane at α = 4, c0 = 0.
 
 Every line comes from solved shapes (R_A = 1 units): at each v the ΔA pear branch is
-followed in m by pseudo-arclength from its lower end m_C to a narrow neck, the symmetric
+followed in m by pseudo-arclength from its lower end to a narrow neck, the symmetric
 branch in c0, and both are mapped onto m0 by (4.13)-(4.14)
-(vesfem.phases.budding.budding_diagram).  C^pear (continuous, (4.22)) turns into the
+(vesfem.phases.ade_diagram.budding_diagram), and C by branch switching at the FEM loss
+of stability of the symmetric branch.  C^pear (continuous, (4.22)) turns into the
 prolate spinodal M^pro beyond the tricritical point T where G_a''(m_C) = −α (4.25);
 D^pear is the equal-W line (4.39)-(4.40), M^pear the pear spinodal (4.23)-(4.24), and
 L^pear the vesiculation limit, drawn in closed form (4.26) with the values extrapolated
@@ -19,7 +20,7 @@ from __future__ import annotations
 import numpy as np
 from _common import parse_args, wrote
 
-from vesfem.phases.budding import budding_diagram
+from vesfem.phases.ade_diagram import budding_diagram
 from vesfem.phases.tricritical import special_trajectories
 from vesfem.viz.plots import plot_budding_diagram
 
@@ -28,7 +29,7 @@ ALPHA = 4.0
 
 def compute(quick: bool) -> dict:
     """The diagram at α = 4 (two volumes in the quick form)."""
-    volumes = [0.8, 0.82] if quick else list(np.linspace(0.76, 0.92, 9))
+    volumes = [0.8, 0.85] if quick else list(np.linspace(0.76, 0.92, 9))
     return budding_diagram(volumes, ALPHA)
 
 

@@ -29,7 +29,7 @@ ALPHAS = (1.0, 2.0, 4.0, 10.0, 50.0)
 def compute(quick: bool) -> dict:
     """The tricritical line and the points of :data:`ALPHAS` on it."""
     volumes = [0.76, 0.82, 0.87] if quick else [0.72, 0.74, 0.76, 0.78, 0.80, 0.82, 0.84,
-                                                0.86, 0.88, 0.90, 0.92, 0.94, 0.96, 0.97]
+                                                0.86, 0.88, 0.90, 0.92, 0.94, 0.96, 0.97, 0.975]
     line = tricritical_line(volumes)
     return {"line": line, "points": {a: tricritical_point(a, line) for a in ALPHAS},
             "alpha_2": alpha_2(line)}

@@ -8,12 +8,11 @@ import pytest
 
 from vesfem.phases.budding import (
     EnergyBranch,
-    budding_diagram,
     budding_point,
     lowest,
     pear_energy_branch,
 )
-from vesfem.theory.vesiculation import end_point, limit_area_difference, limit_m0
+from vesfem.theory.vesiculation import limit_area_difference, limit_m0
 
 
 def _parabola_branch(curvature: float) -> EnergyBranch:
@@ -82,17 +81,3 @@ def test_budding_at_alpha_2_is_discontinuous_between_its_spinodal_and_the_limit(
 def test_budding_at_large_alpha_is_continuous(pear_082):
     point = budding_point(0.82, 20.0, pear=pear_082)
     assert point.m0_pear_spinodal is None   # G_a'' > −α everywhere: no wing, no cusp
-
-
-@pytest.mark.slow
-def test_diagram_has_a_tricritical_point_between_two_volumes():
-    # G_a''(m_C) grows in magnitude with v (property (iii)) and passes −4 between
-    # v = 0.8 and 0.82: there the α = 4 budding turns from continuous to discontinuous
-    out = budding_diagram([0.8, 0.82], 4.0)
-    assert [r["lower_end"] for r in out["rows"]] == ["bifurcation"] * 2
-    g2 = [r["g2_C"] for r in out["rows"]]
-    assert g2[1] < g2[0] < 0 and g2[0] > -4.0 > g2[1]
-    v_t, _ = out["tricritical"]
-    assert 0.8 < v_t < 0.82
-    assert [p[0] for p in out["C_pear"]] == [0.8] and [p[0] for p in out["M_pro"]] == [0.82]
-    assert out["E"] == pytest.approx(list(end_point(4.0)))

@@ -10,7 +10,7 @@ import pytest
 from vesfem.core.errors import ConvergenceError
 from vesfem.core.model import Model
 from vesfem.core.units import FOUR_PI
-from vesfem.solver.area_difference import _start, ade_pears, da_pear, mapped_m0, pear_path
+from vesfem.solver.area_difference import _start, da_pear, mapped_m0, pear_path, pears
 from vesfem.solver.checks import checked
 from vesfem.solver.collocation import DEFAULT_TOL
 from vesfem.solver.continuation import follow
@@ -60,12 +60,12 @@ def test_ade_pear_is_the_mapped_da_pear(start):
         da = _at_m(start, FOUR_PI * 1.22)
         m0 = mapped_m0(da, alpha, c0)
         w = da.bending_energy - 2 * c0 * da.m + 2 * math.pi * c0**2 + 0.5 * alpha * (da.m - m0) ** 2
-        pears = ade_pears(Model("ade", v=V, c0=c0, m0=m0, alpha=alpha))
-        near = min(pears, key=lambda s: abs(s.m - da.m))
+        found = pears(Model("ade", v=V, c0=c0, m0=m0, alpha=alpha))
+        near = min(found, key=lambda s: abs(s.m - da.m))
         assert near.m == pytest.approx(da.m, rel=1e-8)
         assert near.energy == pytest.approx(w, rel=1e-8)
         checked(near, DEFAULT_TOL, Model("ade", v=V, c0=c0, m0=m0, alpha=alpha))
-        assert [s.energy for s in pears] == sorted(s.energy for s in pears)
+        assert [s.energy for s in found] == sorted(s.energy for s in found)
 
 
 @pytest.mark.slow
@@ -97,3 +97,21 @@ def test_start_is_a_da_pear_at_other_v():
     shape, model = _start(0.9, {})
     assert model == replace(model, v=0.9) and shape.v == pytest.approx(0.9, abs=1e-9)
     assert 1.0 < shape.reduced_area_difference < limit_area_difference(0.9)
+
+
+def test_sc_pears_are_the_da_pears_where_c0_bar_is_c0():
+    # (4.3): an SC pear at (v, c0) is a ΔA pear with c̄0 = c0; the branch has two there
+    # (wide and narrow neck, either side of the minimum of c̄0), lowest E first
+    want = Model("sc", v=V, c0=3.0)
+    found = pears(want)
+    assert len(found) >= 2
+    for shape in found:
+        checked(shape, DEFAULT_TOL, want)
+    assert [s.energy for s in found] == sorted(s.energy for s in found)
+    necks = sorted(s.neck_radius for s in found)
+    assert necks[0] < 0.5 * necks[-1]
+
+
+def test_no_sc_pear_below_the_branch_minimum_of_c0_bar_says_its_range():
+    with pytest.raises(ConvergenceError, match=r"c̄0 = c0 takes values in \[2\.6"):
+        pears(Model("sc", v=V, c0=2.0))

@@ -21,11 +21,12 @@ vesfem budding --alpha 4 --v 0.8,0.85,0.9 --json
 vesfem budding --alpha 2 --c0 0.5 --v 0.78:0.9:4 --picture budding.png
 
 The ADE model (R_A = 1 units, m0 = ΔA0/(2DR_A)): at every --v the ΔA pear branch is
-followed in m by pseudo-arclength from its lower end m_C to a neck of 0.005, the
-symmetric branch in c0, and both are mapped onto m0 by (4.13)-(4.14).  About 30 s per v.
-JSON keys: alpha, c0, rows (per v: lower_end, "bifurcation" where the pear branch ends on
-the symmetric dumbbells or "fold", m_C, g2_C = G_a''(m_C), m0_C, D, M_pear, L,
-L_computed), C_pear, M_pro, D_pear, M_pear, L_pear, L_pear_computed (each a list of
+followed in m by pseudo-arclength from its lower end to a neck of 0.005, the symmetric
+branch in c0, and both are mapped onto m0 by (4.13)-(4.14); the bifurcation C comes from
+branch switching at the FEM loss of stability of the symmetric branch.  About 45 s per v.
+JSON keys: alpha, c0, rows (per v: lower_end, "bifurcation" where the pear branch of the
+vesiculation limit ends at C or "fold", m_C, c0_bar_C, g2_C = G_a''(m_C), m0_C, D,
+M_pear, L, L_computed), C_pear, M_pro, D_pear, M_pear, L_pear, L_pear_computed (each a list of
 [v, m0]), tricritical ([v, m0] where G_a''(m_C) = -alpha, or null), E.
 
 """ + exit_status("budding", "done", "a branch could not be followed or the time budget "
@@ -54,7 +55,7 @@ def budding(
         raise ParameterError(f"--v must lie in (√2/2, 1) = (0.7071, 1), got {bad[0]:g}")
     if picture is not None:
         check_output(picture, (".png",), "picture", "--picture")
-    from vesfem.phases.budding import budding_diagram
+    from vesfem.phases.ade_diagram import budding_diagram
 
     with ticking(total=len(volumes), desc="budding", leave=False) as bar:
 

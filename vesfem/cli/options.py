@@ -17,7 +17,7 @@ import numpy as np
 import typer
 
 from vesfem.cli.common import ModelName
-from vesfem.core.errors import ParameterError
+from vesfem.core.errors import ConvergenceError, ParameterError
 from vesfem.core.model import Model
 from vesfem.core.units import from_chapter3, to_chapter3
 from vesfem.solver.branches import BRANCHES, SYMMETRIC, solve_shape
@@ -159,19 +159,28 @@ class SolveRequest:
     def solve(self, validated: tuple[Model, tuple | None] | None = None):
         """Validate (unless given what :meth:`validate` returned), solve and check;
         returns a Shape that passed :func:`vesfem.cli.checks.shape_problems` at the
-        requested state.
+        requested state (the lowest-energy one of :meth:`solve_all`).
 
         ParameterError for bad input, ConvergenceError (BudgetExceeded included) when no
         checked shape is found; any other exception is a bug and is not translated.
         """
+        return self.solve_all(validated)[0]
+
+    def solve_all(self, validated: tuple[Model, tuple | None] | None = None) -> list:
+        """Every checked shape of the branch at the state, lowest energy first: for
+        ``pear`` (without --seed) every pear on the ΔA pear branch of the vesiculation
+        limit (:func:`vesfem.solver.area_difference.pears`; for SC, where that branch
+        has none, the pear that continuation reaches), else the one shape."""
         model, seed = self.validate() if validated is None else validated
         if seed is not None:
-            shape = _solve_from_seed(model, self.branch_name, seed, self.tol)
+            shapes = [_solve_from_seed(model, self.branch_name, seed, self.tol)]
         elif self.branch_name == "necked":
-            shape = self._necked(model)
+            shapes = [self._necked(model)]
+        elif self.branch_name == "pear":
+            shapes = _pears(model, self.tol)
         else:
-            shape = solve_shape(model, self.branch_name, tol=self.tol)
-        return checked(shape, self.check_tol, model)
+            shapes = [solve_shape(model, self.branch_name, tol=self.tol)]
+        return [checked(shape, self.check_tol, model) for shape in shapes]
 
     @property
     def check_tol(self) -> float:
@@ -196,6 +205,20 @@ class SolveRequest:
         if not delta > 0.0:
             raise ParameterError("the necked branch needs excess area Δ > 0 (v < 1)")
         return necked_shape(volume, delta, neck_guess=self.neck_guess)
+
+
+def _pears(model: Model, tol: float) -> list:
+    from vesfem.solver.area_difference import pears
+
+    try:
+        return pears(model, tol=tol)
+    except ConvergenceError as e:
+        if model.name != "sc":
+            raise
+        try:
+            return [solve_shape(model, "pear", tol=tol)]
+        except ConvergenceError as again:
+            raise ConvergenceError(f"{e}; by continuation: {again}") from None
 
 
 def _seed_is_symmetric(c) -> bool:

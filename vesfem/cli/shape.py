@@ -37,6 +37,7 @@ HTML_FORMATS = (".html",)
 MAX_ANGLE_HELP = "largest turn of the surface normal across an edge, radians (smaller is finer)"
 HTML_INSTALL = 'pip install "vesfem[html]" (pyvista[jupyter])'
 BUDGET = 60.0   # default --max-seconds of every command here (gallery: of each shape)
+OTHER_KEYS = ("energy", "energy_over_8pi", "m", "c0_bar", "neck_radius", "sigma", "pressure")
 
 
 # --------------------------------------------------------------------------
@@ -166,8 +167,10 @@ m (4πΔa), c0_bar (−q/2: G'(m) = 2 c0_bar for ΔA, (4.4)), sigma, pressure (R
 sigma_c0, pressure_c0 (C0 = 1, null for c0 = 0), area, volume,
 neck_radius, nodes, residual, hamiltonian_max, converged; --check-fem adds fem_energy,
 fem_sigma, fem_pressure and their differences; --stability adds stability_eigenvalues,
-stable; --picture adds picture, picture_kind.  converged is true only for a shape that
-passed its checks (residual <= tol, Hamiltonian, A = 4π, V = 4πv/3, the requested
+stable; --picture adds picture, picture_kind; --branch pear adds other_pears (energy,
+energy_over_8pi, m, c0_bar, neck_radius, sigma, pressure of the other pears at the state,
+when there are several: the one printed has the lowest energy).  converged is true only
+for a shape that passed its checks (residual <= tol, Hamiltonian, A = 4π, V = 4πv/3, the requested
 state); otherwise nothing is printed and the exit status is 1.
 
 """ + exit_status("solve", "converged", "not converged, a check failed or the time budget "
@@ -195,8 +198,10 @@ def solve(
     fem_stab = _fem_function("stability_report", "--stability") if stability else None
     with Steps("solve", 1 + check_fem + stability + (picture is not None)) as st:
         st.step("collocation")
-        shape = req.solve()
+        shape, *others = req.solve_all()
         summary = req.summary(shape)
+        if others:
+            summary["other_pears"] = [{k: s.summary()[k] for k in OTHER_KEYS} for s in others]
         if fem_check is not None:
             st.step("fem cross-check")
             summary.update(_run_report(fem_check, shape, "FEM cross-check"))

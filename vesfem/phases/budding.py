@@ -33,7 +33,7 @@ from vesfem.solver.continuation import follow
 SYMMETRIC_END = 0.02
 
 __all__ = ["EnergyBranch", "prolate_energy_branch", "pear_energy_branch", "BuddingPoint",
-           "budding_point", "budding_diagram", "end_of", "lower_part", "symmetric_c0_needed",
+           "budding_point", "end_of", "lower_part", "symmetric_c0_needed",
            "lowest"]
 
 
@@ -185,7 +185,8 @@ def lowest(m0: np.ndarray, w: np.ndarray, grid: np.ndarray) -> np.ndarray:
 @dataclass(frozen=True)
 class BuddingPoint:
     """The budding of the ADE model at (v, α, c0): m0 of D^pear (None where the
-    computed branches do not cross), M^pear (None where G_a'' > −α on the branch) and
+    computed branches do not cross, and where the budding is continuous: no M^pear),
+    M^pear (None where G_a'' > −α on the branch) and
     L^pear extrapolated from the computed necks, with the branches it came from."""
 
     v: float
@@ -240,6 +241,8 @@ def budding_point(v: float, alpha: float, c0: float = 0.0, *, prolate=None, pear
         i = cusp[-1]   # the last sign change: where G_a'' rises through −α (4.24)
         t = (-alpha - g2[i]) / (g2[i + 1] - g2[i])
         spin = float(ma[i] + t * (ma[i + 1] - ma[i]))
+    if spin is None:   # no wing: the pear meets the prolates tangentially at C, continuously
+        d = None
     return BuddingPoint(v, alpha, c0, d, spin, _extrapolated_limit(pear, alpha, c0),
                         prolate, pear)
 
@@ -248,52 +251,3 @@ def _crossing(a: float, b: float, ma, wa, symmetric) -> float:
     """m0 in [a, b] where the lowest W_a equals W_s (linear in the difference)."""
     fa, fb = (float(lowest(ma, wa, np.array([x]))[0] - symmetric(x)) for x in (a, b))
     return a + (b - a) * fa / (fa - fb) if fa != fb else a
-
-
-def budding_diagram(volumes, alpha: float, c0: float = 0.0, progress=None,
-                    **solve_kwargs) -> dict:
-    """The fixed-α section (v, m0) of the ADE budding diagram at ``c0`` (Fig. 4.2, and
-    its c0 shift (4.35)–(4.41)), from the ΔA branches computed at every v of
-    ``volumes``: each line a list of [v, m0].
-
-    * ``C_pear`` / ``M_pro``: (4.22) at the lower end m_C of the pear branch, where
-      G_a''(m_C) > −α (continuous budding) / < −α (the spinodal of the prolates), at
-      the v whose branch ends on the symmetric dumbbells (``lower_end`` "bifurcation";
-      where it ends in a fold of an asymmetric shape, "fold", C is not reached);
-    * ``D_pear``: equal W (4.39)–(4.40); ``M_pear``: G_a'' = −α (4.23)–(4.24);
-    * ``L_pear``: (4.26) in closed form, ``L_pear_computed`` extrapolated from the necks;
-    * ``tricritical``: [v_T, m0_T] where G_a''(m_C) = −α (4.25), interpolated between
-      neighbouring v (None when it is not inside the range); ``E``: the end point.
-    """
-    from vesfem.theory.vesiculation import end_point, limit_area_difference, limit_m0
-
-    rows = []
-    for v in volumes:
-        pear = pear_energy_branch(float(v), **solve_kwargs)
-        point = budding_point(float(v), alpha, c0, pear=pear, **solve_kwargs)
-        m0_c, _ = pear.mapped(alpha, c0)
-        end = end_of(pear)
-        rows.append({"v": float(v), "lower_end": end["kind"], "m_C": end["m_C"],
-                     "g2_C": end["g2_C"], "m0_C": float(m0_c[0]),
-                     "D": point.m0_discontinuous, "M_pear": point.m0_pear_spinodal,
-                     "L": float(limit_m0(limit_area_difference(float(v)), alpha, c0)),
-                     "L_computed": point.m0_limit_extrapolated})
-        if progress is not None:
-            progress(rows[-1])
-    def line(key, keep=lambda r: True):
-        return [[r["v"], r[key]] for r in rows if r[key] is not None and keep(r)]
-
-    tricritical = None
-    ends = [r for r in rows if r["lower_end"] == "bifurcation"]
-    for a, b in zip(ends, ends[1:], strict=False):
-        fa, fb = a["g2_C"] + alpha, b["g2_C"] + alpha
-        if fa * fb <= 0 and fa != fb:
-            t = fa / (fa - fb)
-            tricritical = [a["v"] + t * (b["v"] - a["v"]), a["m0_C"] + t * (b["m0_C"] - a["m0_C"])]
-            break
-    return {"alpha": alpha, "c0": c0, "rows": rows,
-            "C_pear": line("m0_C", lambda r: r in ends and r["g2_C"] > -alpha),
-            "M_pro": line("m0_C", lambda r: r in ends and r["g2_C"] <= -alpha),
-            "D_pear": line("D"), "M_pear": line("M_pear"), "L_pear": line("L"),
-            "L_pear_computed": line("L_computed"), "tricritical": tricritical,
-            "E": list(end_point(alpha, c0))}

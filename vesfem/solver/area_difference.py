@@ -15,8 +15,9 @@ An ADE shape at (v, c0, m0, α) is the ΔA shape at the m where the mapping (4.1
 
     m0(m) = m + (G'(m) − 2 c0)/α
 
-takes the value m0; :func:`ade_pears` finds every such m on the branch (the mapping is
-not monotonic where G'' < −α, Sec. 4.2.1) and solves the ADE equations there.
+takes the value m0; :func:`pears` finds every such m on the branch (the mapping is
+not monotonic where G'' < −α, Sec. 4.2.1) and solves the ADE equations there; an SC
+pear at (v, c0) is the ΔA pear where c̄0(m) = c0.
 """
 from __future__ import annotations
 
@@ -31,12 +32,12 @@ from vesfem.core.model import Model
 from vesfem.core.shape import Shape
 from vesfem.core.units import FOUR_PI
 from vesfem.solver.arclength import ArclengthPoint, arclength_path
-from vesfem.solver.branches import sc_shape
+from vesfem.solver.branches import lean, sc_shape
 from vesfem.solver.collocation import solve
 from vesfem.solver.continuation import follow
 from vesfem.theory.vesiculation import limit_area_difference
 
-__all__ = ["mapped_m0", "pear_path", "da_pear", "ade_pears", "START_V", "PEAR_SC_C0",
+__all__ = ["mapped_m0", "pear_path", "da_pear", "pears", "START_V", "PEAR_SC_C0",
            "START_FRACTION", "MIN_NECK"]
 
 #: The SC pear (v, c0) that starts every branch, and where in m the start sits at other v.
@@ -65,6 +66,7 @@ def _start(v: float, solve_kwargs: dict) -> tuple[Shape, Model]:
             shape = list(follow(shape, model, name, [value], on_failure="raise",
                                 solve_kwargs=solve_kwargs))[-1]
             model = replace(model, **{name: value})
+        shape = lean(shape, model, solve_kwargs)   # solve_bvp's refinements pile up
     return shape, model
 
 
@@ -140,13 +142,27 @@ def da_pear(model: Model, **solve_kwargs) -> Shape:
     return _at(hits[0][0], model, solve_kwargs)
 
 
-def ade_pears(model: Model, **solve_kwargs) -> list[Shape]:
-    """Every ADE pear at (v, c0, m0, α) on the branch, lowest W first: the roots of
-    m0(m) = m0 (4.13) along the ΔA pear branch, each solved with the ADE equations.
-    ConvergenceError when the branch has none."""
+def _state_of(model: Model):
+    """The quantity of a ΔA shape that fixes the state of ``model`` on the pear branch,
+    its target, and its name: c̄0 = c0 (SC, (4.3)) or m0 of (4.13) (ADE)."""
+    if model.name == "sc":
+        return (lambda p: p.shape.c0_bar), model.c0, "c̄0 = c0"
+    return (lambda p: mapped_m0(p.shape, model.alpha, model.c0)), model.m0, "m0 (4.13)"
+
+
+def pears(model: Model, **solve_kwargs) -> list[Shape]:
+    """Every pear at the state of ``model`` on the ΔA pear branch of the vesiculation
+    limit, lowest energy first.  ΔA: the one at m (:func:`da_pear`).  SC and ADE: the
+    branch is followed from its lower end (C or a fold) up to where no more roots can
+    come, and each root of c̄0(m) = c0 (SC, (4.3)) or m0(m) = m0 (ADE, (4.13)) is solved
+    with the model's own equations.  ConvergenceError when the branch has none."""
+    if model.name == "da":
+        return [da_pear(model, **solve_kwargs)]
+    quantity, target, name = _state_of(model)
     shape, start_model = _start(model.v, solve_kwargs)
+
     def excess(p):
-        return mapped_m0(p.shape, model.alpha, model.c0) - model.m0
+        return quantity(p) - target
 
     kw = dict(ds=0.1, through_folds=False, start=(shape, start_model),
               solve_kwargs=solve_kwargs)
@@ -155,7 +171,7 @@ def ade_pears(model: Model, **solve_kwargs) -> list[Shape]:
         if point.s == 0.0:
             continue   # the start, already in
         points.append(point)
-        # where c̄0 grows with m, m0(m) grows too (4.20): no root after it passes m0
+        # where c̄0 grows with m, so does m0(m) (4.20): no root after it passes the target
         if excess(point) > 0 and point.shape.c0_bar > points[-2].shape.c0_bar:
             break
     found = []
@@ -165,9 +181,9 @@ def ade_pears(model: Model, **solve_kwargs) -> list[Shape]:
         except ConvergenceError:
             continue
     if not found:
-        span = [mapped_m0(p.shape, model.alpha, model.c0) for p in points]
+        span = [quantity(p) for p in points]
         raise ConvergenceError(
-            f"no ADE pear at m0 = {model.m0:g}: along the ΔA pear branch at v = "
-            f"{model.v:g} ({_span(points)}) the mapping (4.13) gives m0 in "
+            f"no {model.name.upper()} pear at {name.split(' ')[0]} = {target:g}: along the "
+            f"ΔA pear branch at v = {model.v:g} ({_span(points)}) {name} takes values in "
             f"[{min(span):.6g}, {max(span):.6g}]")
     return sorted(found, key=lambda s: s.energy)

@@ -79,10 +79,9 @@ def solve_shape(model: Model, branch: str, **solve_kwargs) -> Shape:
     if model.v == 1.0:
         raise ParameterError(f"v = 1 is the sphere; the {branch} branch needs v < 1")
     if branch == "pear" and model.name != "sc":
-        from vesfem.solver.area_difference import ade_pears, da_pear
+        from vesfem.solver.area_difference import pears
 
-        return da_pear(model, **solve_kwargs) if model.name == "da" else \
-            ade_pears(model, **solve_kwargs)[0]
+        return pears(model, **solve_kwargs)[0]
     sc = Model("sc", v=model.v, c0=model.c0)
     shape = sc_shape(sc, branch, solve_kwargs)
     if model.name == "sc":
@@ -102,7 +101,7 @@ def sc_shape(model: Model, branch: str, solve_kwargs: dict) -> Shape:
                       **solve_kwargs)
         shape = _continue(shape, start, "c0", model.c0, solve_kwargs)
         shape = _continue(shape, replace(start, c0=model.c0), "v", model.v, solve_kwargs)
-        return _lean(shape, model, solve_kwargs)
+        return lean(shape, model, solve_kwargs)
     direct = DIRECT_V[branch]
     v0 = min(model.v, direct) if branch == "stomatocyte" else max(model.v, direct)
     start = replace(model, v=v0)
@@ -110,7 +109,7 @@ def sc_shape(model: Model, branch: str, solve_kwargs: dict) -> Shape:
     return _continue(shape, start, "v", model.v, solve_kwargs)
 
 
-def _lean(shape: Shape, model: Model, solve_kwargs) -> Shape:
+def lean(shape: Shape, model: Model, solve_kwargs) -> Shape:
     """The shape re-solved on a curvature-adapted mesh when solve_bvp's refinements have
     left it with more than twice the nodes that mesh needs (later continuation from it
     is then several times faster); the shape itself where that re-solve fails."""

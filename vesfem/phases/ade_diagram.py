@@ -1,0 +1,66 @@
+"""The fixed-α section (v, m0) of the ADE budding diagram (Fig. 4.2; c0 ≠ 0 by the
+shift (4.35)–(4.41)), assembled from the ΔA branches (:mod:`vesfem.phases.budding`) and
+the bifurcation C by branch switching (:mod:`vesfem.phases.tricritical`)."""
+from __future__ import annotations
+
+from vesfem.core.errors import ConvergenceError
+from vesfem.phases.budding import budding_point, end_of, pear_energy_branch
+from vesfem.phases.tricritical import bifurcation
+from vesfem.theory.vesiculation import end_point, limit_area_difference, limit_m0
+
+__all__ = ["budding_diagram"]
+
+
+def budding_diagram(volumes, alpha: float, c0: float = 0.0, progress=None,
+                    **solve_kwargs) -> dict:
+    """The (v, m0) section at (α, c0), each line a list of [v, m0], from the branches
+    computed at every v of ``volumes``:
+
+    * ``C_pear`` / ``M_pro``: (4.22) at the bifurcation C, m0 = m_C + (2c̄0_C − 2c0)/α,
+      where G_a''(m_C) > −α (continuous budding) / < −α (the spinodal of the prolates);
+    * ``D_pear``: equal W (4.39)–(4.40); ``M_pear``: G_a'' = −α (4.23)–(4.24);
+    * ``L_pear``: (4.26) in closed form, ``L_pear_computed`` extrapolated from the necks;
+    * ``tricritical``: [v_T, m0_T] where G_a''(m_C) = −α (4.25), interpolated between
+      neighbouring v (None when it is not inside the range); ``E``: the end point.
+
+    ``rows`` has the numbers per v; ``lower_end`` says how the pear branch that reaches
+    the vesiculation limit ends at smaller m: on the symmetric branch ("bifurcation", it
+    is then the branch of C) or in a fold of an asymmetric shape ("fold", v ≳ 0.835).
+    """
+    rows = []
+    for v in volumes:
+        v = float(v)
+        pear = pear_energy_branch(v, **solve_kwargs)
+        point = budding_point(v, alpha, c0, pear=pear, **solve_kwargs)
+        end = end_of(pear)
+        try:
+            c = bifurcation(v, **solve_kwargs)
+        except ConvergenceError:
+            if end["kind"] != "bifurcation":
+                raise
+            c = end
+        rows.append({"v": v, "lower_end": end["kind"], "m_C": c["m_C"],
+                     "c0_bar_C": c["c0_bar_C"], "g2_C": c["g2_C"],
+                     "m0_C": c["m_C"] + (2.0 * c["c0_bar_C"] - 2.0 * c0) / alpha,
+                     "D": point.m0_discontinuous, "M_pear": point.m0_pear_spinodal,
+                     "L": float(limit_m0(limit_area_difference(v), alpha, c0)),
+                     "L_computed": point.m0_limit_extrapolated})
+        if progress is not None:
+            progress(rows[-1])
+
+    def line(key, keep=lambda r: True):
+        return [[r["v"], r[key]] for r in rows if r[key] is not None and keep(r)]
+
+    tricritical = None
+    for a, b in zip(rows, rows[1:], strict=False):
+        fa, fb = a["g2_C"] + alpha, b["g2_C"] + alpha
+        if fa * fb <= 0 and fa != fb:
+            t = fa / (fa - fb)
+            tricritical = [a["v"] + t * (b["v"] - a["v"]), a["m0_C"] + t * (b["m0_C"] - a["m0_C"])]
+            break
+    return {"alpha": alpha, "c0": c0, "rows": rows,
+            "C_pear": line("m0_C", lambda r: r["g2_C"] > -alpha),
+            "M_pro": line("m0_C", lambda r: r["g2_C"] <= -alpha),
+            "D_pear": line("D"), "M_pear": line("M_pear"), "L_pear": line("L"),
+            "L_pear_computed": line("L_computed"), "tricritical": tricritical,
+            "E": list(end_point(alpha, c0))}
