@@ -14,7 +14,7 @@ from vesfem.solver.area_difference import _start, da_pear, mapped_m0, pear_path,
 from vesfem.solver.checks import checked
 from vesfem.solver.collocation import DEFAULT_TOL
 from vesfem.solver.continuation import follow
-from vesfem.theory.vesiculation import limit_area_difference, limit_multiplier
+from vesfem.theory.vesiculation import limit_area_difference, limit_m0, limit_multiplier
 
 V = 0.85
 
@@ -115,3 +115,16 @@ def test_sc_pears_are_the_da_pears_where_c0_bar_is_c0():
 def test_no_sc_pear_below_the_branch_minimum_of_c0_bar_says_its_range():
     with pytest.raises(ConvergenceError, match=r"c̄0 = c0 takes values in \[2\.6"):
         pears(Model("sc", v=V, c0=2.0))
+
+
+@pytest.mark.parametrize("model", [
+    Model("ade", v=0.9, c0=0.0, m0=limit_m0(limit_area_difference(0.9), 4.0) + 0.01, alpha=4.0),
+    Model("ade", v=0.9, c0=0.5, m0=limit_m0(limit_area_difference(0.9), 2.0, 0.5) + 0.01,
+          alpha=2.0),
+    Model("sc", v=0.8, c0=limit_multiplier(limit_area_difference(0.8)) + 0.01),
+])
+def test_states_beyond_the_vesiculation_limit_have_no_pear_on_the_branch(model):
+    # past its minimum c̄0 (hence m0 of (4.13)) grows monotonically up to its value at L
+    # (4.26): a state beyond it is answered at once, without following the branch
+    with pytest.raises(ConvergenceError, match="beyond the vesiculation limit"):
+        pears(model)

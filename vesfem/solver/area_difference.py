@@ -35,7 +35,7 @@ from vesfem.solver.arclength import ArclengthPoint, arclength_path
 from vesfem.solver.branches import lean, sc_shape
 from vesfem.solver.collocation import solve
 from vesfem.solver.continuation import follow
-from vesfem.theory.vesiculation import limit_area_difference
+from vesfem.theory.vesiculation import limit_area_difference, limit_m0, limit_multiplier
 
 __all__ = ["mapped_m0", "pear_path", "da_pear", "pears", "START_V", "PEAR_SC_C0",
            "START_FRACTION", "MIN_NECK"]
@@ -150,6 +150,14 @@ def _state_of(model: Model):
     return (lambda p: mapped_m0(p.shape, model.alpha, model.c0)), model.m0, "m0 (4.13)"
 
 
+def _limit_value(model: Model) -> float:
+    """c̄0 (SC) or m0 (ADE) of the vesiculation limit at the model's v (4.26)."""
+    delta_a = limit_area_difference(model.v)
+    if model.name == "sc":
+        return float(limit_multiplier(delta_a))
+    return float(limit_m0(delta_a, model.alpha, model.c0))
+
+
 def pears(model: Model, **solve_kwargs) -> list[Shape]:
     """Every pear at the state of ``model`` on the ΔA pear branch of the vesiculation
     limit, lowest energy first.  ΔA: the one at m (:func:`da_pear`).  SC and ADE: the
@@ -158,7 +166,16 @@ def pears(model: Model, **solve_kwargs) -> list[Shape]:
     with the model's own equations.  ConvergenceError when the branch has none."""
     if model.name == "da":
         return [da_pear(model, **solve_kwargs)]
+    if not math.sqrt(0.5) < model.v < 1.0:
+        raise ConvergenceError(f"the pear branch followed here ends at two spheres, which "
+                               f"needs √2/2 < v < 1; got v = {model.v:g}")
     quantity, target, name = _state_of(model)
+    limit = _limit_value(model)
+    if target > limit:   # past its minimum c̄0, hence m0, grows monotonically up to L
+        raise ConvergenceError(
+            f"no {model.name.upper()} pear at {name.split(' ')[0]} = {target:g}: it is beyond "
+            f"the vesiculation limit L^pear at v = {model.v:g}, where {name} = {limit:.6g} "
+            "(4.26): the pear of this branch has vesiculated")
     shape, start_model = _start(model.v, solve_kwargs)
 
     def excess(p):

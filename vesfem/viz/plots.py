@@ -173,10 +173,14 @@ def plot_budding_diagram(diagram: dict, path, trajectories: dict | None = None) 
     fig = Figure(figsize=(6.4, 4.8))
     FigureCanvasAgg(fig)
     ax = fig.add_subplot()
+    from vesfem.theory.vesiculation import limit_m0, limit_volume
+
+    delta_a = np.linspace(1.0 + 1e-3, np.sqrt(2.0), 300)
+    ax.plot(limit_volume(delta_a), limit_m0(delta_a, diagram["alpha"], diagram["c0"]), "k-",
+            lw=1.0, label="L^pear (4.26)")
     styles = {"C_pear": ("C^pear", "C0", "-o"), "M_pro": ("M^pro", "C0", ":o"),
               "D_pear": ("D^pear", "C3", "-s"), "M_pear": ("M^pear", "C3", ":^"),
-              "L_pear": ("L^pear (4.26)", "k", "-"), "L_pear_computed": ("L^pear computed",
-                                                                       "k", "x")}
+              "L_pear_computed": ("L^pear computed", "k", "x")}
     for key, (label, colour, fmt) in styles.items():
         pts = np.array(diagram[key], float).reshape(-1, 2)
         if len(pts):
@@ -188,6 +192,9 @@ def plot_budding_diagram(diagram: dict, path, trajectories: dict | None = None) 
     for label, m0_hat in (trajectories or {}).items():
         ax.plot(v, m0_hat / v, "-", lw=0.7, color="0.5")
         ax.annotate(label, (v[-1], m0_hat), fontsize=7, color="0.3")
+    computed = [p[1] for key in styles for p in diagram[key]]
+    if computed:   # the closed-form L^pear climbs to E: keep the computed lines in view
+        ax.set_ylim(min(computed) - 1.5, max(computed) + 1.5)
     ax.set_xlabel("reduced volume v")
     ax.set_ylabel("m0")
     ax.set_title(f"ADE budding, α = {diagram['alpha']:g}, c0 = {diagram['c0']:g}")
