@@ -10,9 +10,11 @@ so every ADE quantity here is computed from solved ΔA shapes:
 * the symmetric branch is the SC prolate followed in c0 = c̄0 (an SC shape at c0 is the
   ΔA shape at its own m with c̄0 = c0); along it m hardly moves (G_s'' is large);
 * the asymmetric branch is the ΔA pear branch of :mod:`vesfem.solver.area_difference`,
-  from its fold in m to a narrow neck near the vesiculation limit L;
-* D^pear is the m0 where the lowest W_a first falls below W_s (4.39)–(4.40), M^pear the
-  m0 of the cusp where G_a'' = −α (4.23)–(4.24), L^pear the vesiculation limit (4.26)
+  from its lower end in m (the bifurcation C, or a fold for v ≳ 0.835) to a narrow neck
+  near the vesiculation limit L;
+* D^pear is the m0 where the lowest W_a first falls below W_s (4.39)–(4.40), where the
+  mapping has a wing; M^pear the m0 of its cusp, G_a'' = −α (4.23)–(4.24); L^pear the
+  vesiculation limit (4.26)
   (:mod:`vesfem.theory.vesiculation`), here also extrapolated from the computed necks.
 """
 from __future__ import annotations
@@ -226,23 +228,19 @@ def budding_point(v: float, alpha: float, c0: float = 0.0, *, prolate=None, pear
     ma, wa = pear.mapped(alpha, c0)
     if np.any(np.diff(ms) <= 0):
         raise ConvergenceError("the symmetric branch's m0 is not monotonic in c0")
-    grid = np.linspace(max(ms[0], ma.min()), min(ms[-1], ma.max()), grid_points)
-    symmetric = _smooth(ms, ws)
-    below = lowest(ma, wa, grid) < symmetric(grid)
-    d = None
-    if grid.size and below.any():
-        k = int(np.argmax(below))
-        if k > 0:
-            d = _crossing(grid[k - 1], grid[k], ma, wa, symmetric)
     g2 = pear.second_derivative
-    spin = None
+    spin = d = None
     cusp = np.flatnonzero(np.diff(np.sign(g2 + alpha)) != 0)
-    if cusp.size:
+    if cusp.size:   # a wing (else the pear meets the prolates at C, continuously)
         i = cusp[-1]   # the last sign change: where G_a'' rises through −α (4.24)
         t = (-alpha - g2[i]) / (g2[i + 1] - g2[i])
         spin = float(ma[i] + t * (ma[i + 1] - ma[i]))
-    if spin is None:   # no wing: the pear meets the prolates tangentially at C, continuously
-        d = None
+        grid = np.linspace(max(ms[0], ma.min()), min(ms[-1], ma.max()), grid_points)
+        symmetric = _smooth(ms, ws)
+        below = lowest(ma, wa, grid) < symmetric(grid)
+        k = int(np.argmax(below)) if grid.size and below.any() else 0
+        if k > 0:
+            d = _crossing(grid[k - 1], grid[k], ma, wa, symmetric)
     return BuddingPoint(v, alpha, c0, d, spin, _extrapolated_limit(pear, alpha, c0),
                         prolate, pear)
 

@@ -93,12 +93,11 @@ def pear_path(v: float, direction: int, *, ds: float = 0.05, max_points: int = 6
 
 
 def _at(point: ArclengthPoint, model: Model, solve_kwargs: dict) -> Shape:
-    """The shape at ``model`` by one natural step from ``point`` (its neighbour)."""
-    here = replace(model, m=point.value) if model.name == "da" else \
-        Model("da", v=model.v, m=point.value)
+    """The shape at ``model`` from ``point``, its neighbour on the branch: one natural
+    step in m (ΔA), else a solve of the model's own equations from its warm start."""
     if model.name == "da":
-        return list(follow(point.shape, here, "m", [model.m], on_failure="raise",
-                           solve_kwargs=solve_kwargs))[-1]
+        return list(follow(point.shape, replace(model, m=point.value), "m", [model.m],
+                           on_failure="raise", solve_kwargs=solve_kwargs))[-1]
     return solve(model, point.shape.state.warm, branch="pear",
                  junction=point.shape.state.junction, **solve_kwargs)
 
