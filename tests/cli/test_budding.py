@@ -19,6 +19,16 @@ def test_bad_input_is_exit_2_naming_the_option(args, name):
     assert name in r.stderr and len(r.stderr.strip().splitlines()) == 1
 
 
+@pytest.mark.parametrize("args, name", [
+    (["--model", "ade", "--alpha", "-1"], "alpha"), (["--model", "ade", "--v", "2"], "--v"),
+    (["--model", "da"], "--model"),
+])
+def test_phase_diagram_model_ade_is_budding_with_its_checks(args, name):
+    r = run("phase-diagram", *args)
+    assert r.exit_code == 2, r.output
+    assert name in r.stderr and len(r.stderr.strip().splitlines()) == 1
+
+
 @pytest.mark.slow
 def test_json_has_every_line_of_the_diagram():
     r = run("budding", "--alpha", "2", "--v", "0.78", "--json")

@@ -10,7 +10,7 @@ from vesfem.cli.common import check_output, dumps, epilog, prepare, ticking
 from vesfem.cli.guard import exit_status, guarded, stage
 from vesfem.core.errors import ParameterError
 
-__all__ = ["register", "budding"]
+__all__ = ["register", "budding", "run_budding"]
 
 BUDGET = 1800.0   # default --max-seconds
 
@@ -43,6 +43,11 @@ def budding(
     as_json: bool = typer.Option(False, "--json", help="print one JSON object"),
 ):
     """The ADE budding diagram in (v, m0) at fixed α and c0 (Fig. 4.2, (4.35)-(4.41))."""
+    run_budding(alpha, c0, v, picture, as_json)
+
+
+def run_budding(alpha: float, c0: float, v: str, picture: Path | None, as_json: bool) -> None:
+    """Validate, compute and print the diagram (also ``phase-diagram --model ade``)."""
     from vesfem.sweeps.grid import parse_values
 
     if not (math.isfinite(alpha) and alpha > 0):

@@ -129,12 +129,15 @@ vesfem phase-diagram --radius-v 2.52:10 --delta-max 0.7 --n-max 4
 
 vesfem phase-diagram --volume 272 --volume 113.1 --checkpoints sweeps/ --json
 
+vesfem phase-diagram --model ade --alpha 4 --c0 0 --v 0.76:0.92:9 --json
+
 The SC phase diagram at large volume (Fig. 3.11, C0 = 1 units): the quasi-analytic
 boundaries of section 3.5 as curves Δ(R_V) with their order, the special points of
 Table 3.1 (H_n exact; E_n, D_n, N_n computed, each beside the thesis's value) and, for
 every --volume, the transitions of a numerical sweep (vesfem phases; about a minute
 each, resumable with --checkpoints).  JSON keys: units, radius_v_range, delta_max,
-n_max, boundaries, special_points, grey_region, numeric.
+n_max, boundaries, special_points, grey_region, numeric.  With --model ade (and --alpha,
+--c0, --v, --picture) it is 'vesfem budding' (see its --help).
 
 """ + exit_status("phase-diagram", "done", "a numerical sweep was incomplete or failed (the "
                   "rest is still printed) or the time budget (--max-seconds, default "
@@ -143,6 +146,13 @@ n_max, boundaries, special_points, grey_region, numeric.
 
 @guarded(max_seconds_default=BUDGET)
 def phase_diagram_command(
+    model: ModelName = typer.Option(ModelName.sc, help="sc: Fig. 3.11 (C0 = 1 units); ade: "
+                                    "the budding diagram of Fig. 4.2 (vesfem budding)"),
+    alpha: float = typer.Option(4.0, help="ade: α = κ̄/κ > 0"),
+    c0: float = typer.Option(0.0, help="ade: reduced spontaneous curvature c0 = C0 R_A"),
+    v: str = typer.Option("0.8,0.85,0.9", help="ade: reduced volumes, VALUE, START:STOP:N or "
+                          "V1,V2,..."),
+    picture: Path | None = typer.Option(None, help="ade: draw the (v, m0) diagram (.png)"),
     radius_v: str = typer.Option("2.5198:10",
                                  help="range LO:HI of R_V (V = 4πR_V³/3, C0 = 1 units)"),
     delta_max: float = typer.Option(0.7, help="largest excess area Δ, in (0, 1]"),
@@ -152,7 +162,14 @@ def phase_diagram_command(
     checkpoints: Path | None = typer.Option(None, help="folder for the sweeps' checkpoints"),
     as_json: bool = typer.Option(False, "--json", help="print one JSON object"),
 ):
-    """The large-volume phase diagram of the SC model (Fig. 3.11, Table 3.1)."""
+    """The large-volume phase diagram of the SC model (Fig. 3.11, Table 3.1), or with
+    --model ade the ADE budding diagram (Fig. 4.2)."""
+    if model is ModelName.ade:
+        from vesfem.cli.budding import run_budding
+
+        return run_budding(alpha, c0, v, picture, as_json)
+    if model is not ModelName.sc:
+        raise ParameterError(f"--model must be sc or ade for phase-diagram, got {model.value}")
     from vesfem.phases.diagram import phase_diagram
 
     lo, hi = _range(radius_v, "radius-v", "2.52:10")
