@@ -91,10 +91,12 @@ class EnergyBranch:
 
 
 def prolate_energy_branch(v: float, c0_range: tuple[float, float] = (0.0, 12.0),
-                          step: float = 0.5, **solve_kwargs) -> EnergyBranch:
-    """The symmetric branch: SC prolates from c0 = 0 out to both ends of ``c0_range``
-    in steps of about ``step``, in increasing c0."""
-    start = solve_shape(Model("sc", v=v, c0=0.0), "prolate", **solve_kwargs)
+                          step: float = 0.5, start: Shape | None = None,
+                          **solve_kwargs) -> EnergyBranch:
+    """The symmetric branch: SC prolates from c0 = 0 (``start``, solved when not given)
+    out to both ends of ``c0_range`` in steps of about ``step``, in increasing c0."""
+    if start is None:
+        start = solve_shape(Model("sc", v=v, c0=0.0), "prolate", **solve_kwargs)
     sides = []
     for end in c0_range:
         n = max(1, math.ceil(abs(end) / step))
@@ -220,10 +222,10 @@ def budding_point(v: float, alpha: float, c0: float = 0.0, *, prolate=None, pear
     if not alpha > 0.0:
         raise ParameterError(f"alpha must be > 0, got {alpha}")
     pear = pear or pear_energy_branch(v, **solve_kwargs)
-    if prolate is None:
-        m_s = solve_shape(Model("sc", v=v, c0=0.0), "prolate", **solve_kwargs).m
-        prolate = prolate_energy_branch(v, symmetric_c0_needed(pear, alpha, c0, m_s),
-                                        **solve_kwargs)
+    if prolate is None:   # its c0 = 0 shape sets the c0 range the m0 range needs
+        start = solve_shape(Model("sc", v=v, c0=0.0), "prolate", **solve_kwargs)
+        prolate = prolate_energy_branch(v, symmetric_c0_needed(pear, alpha, c0, start.m),
+                                        start=start, **solve_kwargs)
     ms, ws = prolate.mapped(alpha, c0)
     ma, wa = pear.mapped(alpha, c0)
     if np.any(np.diff(ms) <= 0):

@@ -143,10 +143,11 @@ def da_pear(model: Model, **solve_kwargs) -> Shape:
 
 def _state_of(model: Model):
     """The quantity of a ΔA shape that fixes the state of ``model`` on the pear branch,
-    its target, and its name: c̄0 = c0 (SC, (4.3)) or m0 of (4.13) (ADE)."""
+    its target, its symbol and what it is: c̄0 = c0 (SC, (4.3)) or m0 of (4.13) (ADE)."""
     if model.name == "sc":
-        return (lambda p: p.shape.c0_bar), model.c0, "c̄0 = c0"
-    return (lambda p: mapped_m0(p.shape, model.alpha, model.c0)), model.m0, "m0 (4.13)"
+        return (lambda p: p.shape.c0_bar), model.c0, "c̄0", "c̄0 = c0"
+    return ((lambda p: mapped_m0(p.shape, model.alpha, model.c0)), model.m0, "m0",
+            "m0 (4.13)")
 
 
 def _limit_value(model: Model) -> float:
@@ -168,11 +169,11 @@ def pears(model: Model, **solve_kwargs) -> list[Shape]:
     if not math.sqrt(0.5) < model.v < 1.0:
         raise ConvergenceError(f"the pear branch followed here ends at two spheres, which "
                                f"needs √2/2 < v < 1; got v = {model.v:g}")
-    quantity, target, name = _state_of(model)
+    quantity, target, symbol, name = _state_of(model)
     limit = _limit_value(model)
     if target > limit:   # past its minimum c̄0, hence m0, grows monotonically up to L
         raise ConvergenceError(
-            f"no {model.name.upper()} pear at {name.split(' ')[0]} = {target:g}: it is beyond "
+            f"no {model.name.upper()} pear at {symbol} = {target:g}: it is beyond "
             f"the vesiculation limit L^pear at v = {model.v:g}, where {name} = {limit:.6g} "
             "(4.26): the pear of this branch has vesiculated")
     shape, start_model = _start(model.v, solve_kwargs)
@@ -199,7 +200,7 @@ def pears(model: Model, **solve_kwargs) -> list[Shape]:
     if not found:
         span = [quantity(p) for p in points]
         raise ConvergenceError(
-            f"no {model.name.upper()} pear at {name.split(' ')[0]} = {target:g}: along the "
+            f"no {model.name.upper()} pear at {symbol} = {target:g}: along the "
             f"ΔA pear branch at v = {model.v:g} ({_span(points)}) {name} takes values in "
             f"[{min(span):.6g}, {max(span):.6g}]")
     return sorted(found, key=lambda s: s.energy)
