@@ -1,4 +1,4 @@
-"""Thesis Figs. 4.4 and 4.7 (the tricritical points), and the budding part of Fig. 4.1.
+"""Thesis Figs. 4.4 and 4.7: the tricritical points of the ADE model.
 
 At each v the bifurcation C of the pear branch from the up/down-symmetric branch is
 found by branch switching (the FEM loss of stability of the symmetric branch, then a
@@ -10,9 +10,8 @@ thesis's α ∈ {1, 2, 4, 10, 50} marked where they fall inside the computed ran
 script prints the table and α1, the α at which v_T = 0.72 (the thesis finds ≈ 1.2);
 the thesis followed T up to α = 6.5.  Third panel (Fig. 4.7): m̂0 = m0 v of the
 temperature trajectories through T and E (4.49) against α, which sort the budding
-scenarios of Sec. 4.4.1; they cross at α2 (the thesis: 6.5 < α2 < ∞).  Fourth panel
-(the budding part of Fig. 4.1, the ΔA model, α → ∞): C^pear, Δa_C(v) = m_C/4π, and the
-vesiculation line L^pear (4.26) in the (v, Δa) plane.
+scenarios of Sec. 4.4.1; they cross at α2 (the thesis: 6.5 < α2 < ∞).  (C^pear in the
+(v, Δa) plane of the ΔA model is drawn by fig_4_1_da_diagram.py.)
 
     python examples/fig_4_4_tricritical.py
     python examples/fig_4_4_tricritical.py --quick
@@ -24,7 +23,6 @@ from _common import parse_args, save_figure
 from matplotlib.figure import Figure
 
 from vesfem.phases.tricritical import alpha_2, tricritical_line, tricritical_point
-from vesfem.theory.vesiculation import limit_volume
 
 ALPHAS = (1.0, 2.0, 4.0, 10.0, 50.0)
 
@@ -32,7 +30,8 @@ ALPHAS = (1.0, 2.0, 4.0, 10.0, 50.0)
 def compute(quick: bool) -> dict:
     """The tricritical line and the points of :data:`ALPHAS` on it."""
     volumes = [0.76, 0.82, 0.87] if quick else [0.72, 0.74, 0.76, 0.78, 0.80, 0.82, 0.84,
-                                                0.86, 0.88, 0.90, 0.92, 0.94, 0.96, 0.97]
+                                                0.86, 0.88, 0.90, 0.92, 0.94, 0.96, 0.97, 0.971,
+                                                0.972]
     line = tricritical_line(volumes)
     return {"line": line, "points": {a: tricritical_point(a, line) for a in ALPHAS},
             "alpha_2": alpha_2(line)}
@@ -48,8 +47,8 @@ def main(argv=None):
     ends = [r for r in out["line"] if r["alpha_T"] is not None]
     if ends and ends[0]["v"] == 0.72:
         print(f"α1 (v_T = 0.72): {ends[0]['alpha_T']:.4f}")
-    fig = Figure(figsize=(18.0, 4.2), dpi=100 if args.quick else 150)
-    a1, a2, a3, a4 = (fig.add_subplot(1, 4, k) for k in (1, 2, 3, 4))
+    fig = Figure(figsize=(13.5, 4.2), dpi=100 if args.quick else 150)
+    a1, a2, a3 = (fig.add_subplot(1, 3, k) for k in (1, 2, 3))
     v = np.array([r["v"] for r in ends])
     a1.plot(v, [r["alpha_T"] for r in ends], "o-", color="C0")
     a1.set_xlabel("reduced volume v")
@@ -76,15 +75,6 @@ def main(argv=None):
     a3.set_xlabel("α")
     a3.set_ylabel("m̂0 = m0 v")
     a3.legend(fontsize=8)
-    delta_a = np.linspace(1.0, np.sqrt(2.0), 200)
-    a4.plot(limit_volume(delta_a), delta_a, "k-", label="L^pear (4.26)")
-    a4.plot(v, [r["m_C"] / (4 * np.pi) for r in ends], "o-", color="C0",
-            label="C^pear (computed)")
-    a4.plot([1.0], [1.0], "ks", label="sphere")
-    a4.set_xlabel("reduced volume v")
-    a4.set_ylabel("Δa = m/4π")
-    a4.set_title("ΔA model (Fig. 4.1)")
-    a4.legend(fontsize=8)
     save_figure(fig, args.out / "fig_4_4_tricritical.png")
     return out
 

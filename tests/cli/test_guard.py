@@ -85,6 +85,21 @@ def test_watchdog_stops_code_that_never_checks_the_budget(monkeypatch):
     assert signal.getitimer(signal.ITIMER_REAL)[0] == 0.0        # and the alarm disarmed
 
 
+def test_an_exception_the_watchdog_caused_is_the_budget(monkeypatch):
+    """Code that turns the watchdog's BudgetExceeded into another exception (vtk's lazy
+    importer gives ModuleNotFoundError) ends with the budget's exit 1, not exit 3."""
+    def lazy_import(*args, **kwargs):
+        try:
+            while True:
+                time.sleep(0.01)
+        except BaseException as e:
+            raise ModuleNotFoundError("No module named 'vtkmodules.vtkViewsCore'") from e
+
+    monkeypatch.setattr("vesfem.cli.options.solve_shape", lazy_import)
+    r = run("solve", *PROLATE, "--max-seconds", "0.5")
+    assert_one_line_error(r, 1, "time budget of 0.5 s exceeded", "ModuleNotFoundError")
+
+
 def test_branch_out_of_budget_keeps_and_prints_what_it_solved(tmp_path):
     out = tmp_path / "b.jsonl"
     r = run("branch", "--v-from", "0.95", "--v-to", "0.3", "--step", "0.01", "--output", out,

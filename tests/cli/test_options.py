@@ -67,7 +67,10 @@ BAD = [
     (["--v", "0.8", "--c0", "1e200"], "c0"),
     (["--volume", "1e-300", "--excess-area", "0.1"], "c0"),
     ([*PROLATE, "--neck-guess", "0.1"], "neck-guess"),
-    (["--model", "da", "--v", "0.9", "--delta-a", "1.05", "--branch", "necked"], "sc"),
+    (["--model", "ade", "--v", "0.85", "--m0", "18", "--alpha", "2", "--neck-guess", "0.1",
+      "--branch", "necked"], "--neck-guess"),
+    (["--model", "da", "--volume", "272", "--excess-area", "0.08", "--m", "14", "--branch",
+      "necked"], "--v"),
     (["--volume", "272", "--excess-area", "0", "--branch", "necked"], "Δ > 0"),
     (["--v", "1", "--c0", "4", "--branch", "necked"], "Δ > 0"),
 ]

@@ -78,6 +78,25 @@ def test_solve_necked_branch_json():
     assert out["sigma_c0"] > 0.5
 
 
+@pytest.mark.slow
+def test_ade_necked_is_the_pear_with_the_narrowest_neck():
+    """In the wing of D^pear (v = 0.85, α = 2) two ADE pears share m0: --branch pear gives
+    the lower, necked the one with the narrower neck; both solve the ADE equations at
+    the requested m0."""
+    state = ["--model", "ade", "--v", "0.85", "--c0", "0", "--m0", "18.1", "--alpha", "2",
+             "--json"]
+    pear = json.loads(run("solve", *state, "--branch", "pear").stdout)
+    necked = run("solve", *state, "--branch", "necked")
+    assert necked.exit_code == 0, necked.output
+    necked = json.loads(necked.stdout)
+    shapes = [pear, *pear["other_pears"]]
+    assert len(shapes) >= 2
+    narrowest = min(shapes, key=lambda s: s["neck_radius"])
+    assert necked["neck_radius"] == pytest.approx(narrowest["neck_radius"], rel=1e-6)
+    assert necked["energy"] == pytest.approx(narrowest["energy"], rel=1e-9)
+    assert necked["m0"] == pytest.approx(18.1, rel=1e-12)
+
+
 # --------------------------------------------------------------------------
 # bad input: one line naming the parameter, exit status 2, nothing written
 # --------------------------------------------------------------------------

@@ -19,7 +19,7 @@ from vesfem.fem.stability import (
     locate_instability,
     lowest_eigenvalue,
     pear_seed,
-    prolate_branch,
+    symmetric_branch,
 )
 from vesfem.solver.branches import solve_shape
 from vesfem.solver.continuation import follow
@@ -37,7 +37,7 @@ PEAR_CASES = {
 def pear_case(request):
     v = request.param
     case = PEAR_CASES[v]
-    branch = prolate_branch(v, case["grid"])
+    branch = symmetric_branch(v, case["grid"])
     model = Model("sc", v=v, c0=case["grid"][0])
     classified = classify_branch(branch, "c0", n_modes=6)
     ins = locate_instability(branch, "c0", model=model, classified=classified, xtol=1e-7)

@@ -15,6 +15,7 @@ from vesfem.core.errors import ParameterError
 from vesfem.theory.kissing import kissing_bracket
 from vesfem.theory.vesiculation import (
     end_point,
+    inner_limit_volume,
     limit_area_difference,
     limit_m0,
     limit_multiplier,
@@ -204,3 +205,12 @@ def test_series_converges_on_the_whole_branch():
 def test_bad_input(call, name):
     with pytest.raises(ParameterError, match=rf"^{name} must"):
         call()
+
+
+def test_both_vesiculation_limits_are_one_cubic():
+    """L^pear (4.26) at Δa > 1 and L^sto at Δa < 1 meet at the sphere (1, 1) with the same
+    curve, v = (3Δa − Δa³)/2, whose derivative vanishes there."""
+    assert inner_limit_volume(1.0) == pytest.approx(limit_volume(1.0), abs=0)
+    h = 1e-4
+    assert (1 - inner_limit_volume(1 - h)) == pytest.approx(1 - limit_volume(1 + h), rel=1e-3)
+    assert inner_limit_volume(0.0) == 0.0

@@ -167,11 +167,13 @@ class _Watchdog:
     def __init__(self, seconds: float):
         self.seconds = seconds
         self.active = False
+        self.fired = False
         self.previous = None
 
     def _expire(self, signum, frame):
         if not self.active:
             return
+        self.fired = True
         signal.setitimer(signal.ITIMER_REAL, 0.5)
         raise BudgetExceeded(f"time budget of {self.seconds:g} s exceeded")
 
@@ -204,8 +206,20 @@ def budget(seconds: float | None):
     if seconds is None:
         yield
         return
-    with time_budget(seconds), _Watchdog(seconds):
-        yield
+    dog = _Watchdog(seconds)
+    try:
+        with time_budget(seconds), dog:
+            yield
+    except BudgetExceeded:
+        raise
+    except Exception as e:
+        # the watchdog interrupts whatever runs; code that turns its BudgetExceeded into
+        # another exception (an import inside a lazy loader: ModuleNotFoundError) ends
+        # on the budget all the same
+        if dog.fired:
+            raise BudgetExceeded(f"time budget of {seconds:g} s exceeded (it interrupted: "
+                                 f"{type(e).__name__}: {e})") from e
+        raise
 
 
 @contextlib.contextmanager

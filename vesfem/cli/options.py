@@ -62,7 +62,8 @@ class SolveRequest:
     model: Any = _option("sc", "sc (spontaneous curvature), da (ΔA, bilayer couple), ade",
                          ModelName)
     branch: Any = _option("prolate", "shape branch; necked: the budded N shape of section 3.4 "
-                          "at --volume/--excess-area (SC)", BranchName)
+                          "at --volume/--excess-area (SC), the pear with the narrowest neck "
+                          "(ΔA, ADE)", BranchName)
     v: float | None = _option(None, "reduced volume v, 0 < v <= 1 (R_A = 1 units)")
     c0: float | None = _option(None, "reduced spontaneous curvature c0 = C0 R_A (default 0)")
     volume: float | None = _option(None, "volume V > 0 in C0 = 1 units (chapter 3); with "
@@ -111,8 +112,11 @@ class SolveRequest:
         if self.neck_guess is not None and not (math.isfinite(self.neck_guess)
                                                 and self.neck_guess > 0):
             raise ParameterError(f"neck-guess must be a neck radius > 0, got {self.neck_guess}")
-        if self.branch_name == "necked" and name != "sc":
-            raise ParameterError("the necked branch is an SC shape (--model sc)")
+        if self.branch_name == "necked" and name != "sc" and self.volume is not None:
+            raise ParameterError("the ΔA and ADE necked shapes are given by --v (R_A = 1 "
+                                 "units); --volume/--excess-area belong to --model sc")
+        if self.neck_guess is not None and name != "sc":
+            raise ParameterError("--neck-guess belongs to the SC necked branch (--model sc)")
         if (self.volume is None) != (self.excess_area is None):
             raise ParameterError("--volume and --excess-area go together "
                                  "(C0 = 1 units of chapter 3)")
@@ -175,7 +179,8 @@ class SolveRequest:
         if seed is not None:
             shapes = [_solve_from_seed(model, self.branch_name, seed, self.tol)]
         elif self.branch_name == "necked":
-            shapes = [self._necked(model)]
+            shapes = [self._necked(model) if model.name == "sc" else
+                      _narrowest_neck(model, self.tol)]
         elif self.branch_name == "pear":
             shapes = _pears(model, self.tol)
         else:
@@ -185,7 +190,8 @@ class SolveRequest:
     @property
     def check_tol(self) -> float:
         """The tolerance the solve ran at (the necked solve has its own)."""
-        return max(self.tol, NECKED_TOL) if self.branch_name == "necked" else self.tol
+        necked = self.branch_name == "necked" and self.model_name == "sc"
+        return max(self.tol, NECKED_TOL) if necked else self.tol
 
     def summary(self, shape) -> dict:
         """``shape.summary()`` with ``converged`` set by the checks (a shape that fails
@@ -219,6 +225,20 @@ def _pears(model: Model, tol: float) -> list:
             return [solve_shape(model, "pear", tol=tol)]
         except ConvergenceError as again:
             raise ConvergenceError(f"{e}; by continuation: {again}") from None
+
+
+def _narrowest_neck(model: Model, tol: float):
+    """ΔA and ADE necked shape: of the pears at the state on the ΔA pear branch of the
+    vesiculation limit, the one with the narrowest neck (the budded one where there
+    are several, as in the wing of D^pear)."""
+    from vesfem.solver.area_difference import pears
+
+    found = pears(model, tol=tol)
+    necked = [p for p in found if p.neck_radius is not None]
+    if not necked:
+        raise ConvergenceError(f"no necked shape at this state: the {len(found)} pear(s) "
+                               "on the branch of the vesiculation limit have no neck")
+    return min(necked, key=lambda p: p.neck_radius)
 
 
 def _seed_is_symmetric(c) -> bool:

@@ -150,9 +150,12 @@ def _polish(prob: _Problem, x, R, res, iters, history):
     return x, iters, res, history
 
 
-def _newton(prob: _Problem, x, tol, maxiter):
+def _newton(prob: _Problem, x, tol, maxiter, project=None):
     """Newton on ∇ℓ = 0 over the free dofs, backtracking on ‖∇ℓ‖; returns
-    (x, iterations, residual norm, residual history)."""
+    (x, iterations, residual norm, residual history).  ``project`` (the mirror
+    symmetrisation, for a symmetric solve) is applied to every trial state: next to a
+    symmetry-breaking instability the Newton matrix is nearly singular in the
+    antisymmetric direction, and round-off would otherwise send the iterate along it."""
     free = prob.free
     R = prob.residual(x)
     res = float(np.linalg.norm(R[free]))
@@ -176,6 +179,8 @@ def _newton(prob: _Problem, x, tol, maxiter):
         while True:
             xt = x.copy()
             xt[free] += alpha * dx
+            if project is not None:
+                xt = project(xt)
             if prob.valid(xt):
                 Rt = prob.residual(xt)
                 rt = float(np.linalg.norm(Rt[free]))
@@ -286,7 +291,8 @@ def fem_solve(shape_guess: Shape, n_elements: int = 64, model: str | None = None
     x = _initial_state(prob, shape_guess, mult)
     if fit_multipliers:
         x = _fit_multipliers(prob, x, keep=tuple(fixed) + ("mb",))
-    x, iters, res, _ = _newton(prob, x, tol, maxiter)
+    project = None if maps is None else (lambda y: symmetrise_state(prob, y, maps))
+    x, iters, res, _ = _newton(prob, x, tol, maxiter, project)
     if maps is not None:
         x, iters, res = _symmetric_polish(prob, x, maps, iters)
     return _make_result(prob, x, iters, res, shape_guess.branch)

@@ -59,7 +59,8 @@ SYMMETRY_TOL = 1e-5
 __all__ = [
     "PointStability", "Instability", "Bifurcation", "analyse_point",
     "classify_branch", "lowest_eigenvalue", "locate_instability", "asymmetry",
-    "locate_bifurcation_by_continuation", "prolate_branch", "pear_instability", "pear_seed",
+    "locate_bifurcation_by_continuation", "symmetric_branch", "pear_instability",
+    "stomatocyte_instability", "pear_seed",
 ]
 
 
@@ -393,15 +394,17 @@ def locate_bifurcation_by_continuation(start: Shape, parameter: str = "c0", *,
 
 
 # ---------------------------------------------------------------------------
-# the SC prolate → pear instability C^pear at fixed v
+# the SC prolate → pear (C^pear) and oblate → stomatocyte (C^sto) instabilities at fixed v
 # ---------------------------------------------------------------------------
-def prolate_branch(v: float, c0_values: Iterable[float], solve_kwargs: dict | None = None
-                   ) -> list[Shape]:
-    """The SC prolate branch at reduced volume ``v`` on the given c0 grid."""
+def symmetric_branch(v: float, c0_values: Iterable[float], branch: str = "prolate",
+                     solve_kwargs: dict | None = None, on_failure: str = "raise"
+                     ) -> list[Shape]:
+    """The up/down-symmetric SC ``branch`` (prolate or oblate) at reduced volume ``v``
+    on the given c0 grid (with ``on_failure="stop"``: up to where it could be followed)."""
     c0_values = [float(c) for c in c0_values]
     model = Model("sc", v=v, c0=c0_values[0])
-    first = solve_shape(model, "prolate", **(solve_kwargs or {}))
-    return [first] + list(follow(first, model, "c0", c0_values[1:], on_failure="raise",
+    first = solve_shape(model, branch, **(solve_kwargs or {}))
+    return [first] + list(follow(first, model, "c0", c0_values[1:], on_failure=on_failure,
                                  solve_kwargs=solve_kwargs))
 
 
@@ -410,7 +413,19 @@ def pear_instability(v: float, c0_values: Iterable[float], *,
                      ) -> Instability:
     """C^pear of the SC model at fixed ``v``: the c0 where the prolate branch
     (computed on ``c0_values``) loses stability to an up/down-antisymmetric mode."""
-    shapes = prolate_branch(v, c0_values)
+    shapes = symmetric_branch(v, c0_values)
+    return locate_instability(shapes, "c0", model=Model("sc", v=v, c0=shapes[0].c0),
+                              parity=-1, xtol=xtol, n_elements=n_elements)
+
+
+def stomatocyte_instability(v: float, c0_values: Iterable[float] = np.arange(0.0, -20.01, -0.5),
+                            *, n_elements: int | None = None, xtol: float = 1e-7
+                            ) -> Instability:
+    """C^sto at fixed ``v``: the c0 < 0 where the oblate branch (followed on the
+    decreasing ``c0_values`` as far as it goes) loses stability to an
+    up/down-antisymmetric mode, the stomatocyte (Fig. 4.1); its m/4π is Δa on C^sto of
+    the ΔA model (an SC shape at c0 is the ΔA shape at its own m with c̄0 = c0)."""
+    shapes = symmetric_branch(v, c0_values, "oblate", on_failure="stop")
     return locate_instability(shapes, "c0", model=Model("sc", v=v, c0=shapes[0].c0),
                               parity=-1, xtol=xtol, n_elements=n_elements)
 

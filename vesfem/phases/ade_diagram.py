@@ -3,16 +3,15 @@ shift (4.35)–(4.41)), assembled from the ΔA branches (:mod:`vesfem.phases.bud
 the bifurcation C by branch switching (:mod:`vesfem.phases.tricritical`)."""
 from __future__ import annotations
 
-from vesfem.core.errors import ConvergenceError
 from vesfem.phases.budding import budding_point, end_of, pear_energy_branch
-from vesfem.phases.tricritical import bifurcation
+from vesfem.phases.tricritical import bifurcation_or_end
 from vesfem.theory.vesiculation import end_point, limit_area_difference, limit_m0
 
-__all__ = ["budding_diagram"]
+__all__ = ["budding_diagram", "budding_row"]
 
 
-def budding_diagram(volumes, alpha: float, c0: float = 0.0, progress=None,
-                    **solve_kwargs) -> dict:
+def budding_diagram(volumes, alpha: float, c0: float = 0.0, progress=None, *,
+                    workers: int | None = None, **solve_kwargs) -> dict:
     """The (v, m0) section at (α, c0), each line a list of [v, m0], from the branches
     computed at every v of ``volumes``:
 
@@ -26,27 +25,15 @@ def budding_diagram(volumes, alpha: float, c0: float = 0.0, progress=None,
     ``rows`` has the numbers per v; ``lower_end`` says how the pear branch that reaches
     the vesiculation limit ends at smaller m: on the symmetric branch ("bifurcation", it
     is then the branch of C) or in a fold of an asymmetric shape ("fold", v ≳ 0.835).
+    The volumes are independent and run in parallel on ``workers`` processes (default
+    one per core; :func:`vesfem.sweeps.pool.run_tasks`); ``progress`` receives each row
+    as it is done.
     """
-    rows = []
-    for v in volumes:
-        v = float(v)
-        pear = pear_energy_branch(v, **solve_kwargs)
-        point = budding_point(v, alpha, c0, pear=pear, **solve_kwargs)
-        end = end_of(pear)
-        try:
-            c = bifurcation(v, **solve_kwargs)
-        except ConvergenceError:
-            if end["kind"] != "bifurcation":
-                raise
-            c = end
-        rows.append({"v": v, "lower_end": end["kind"], "m_C": c["m_C"],
-                     "c0_bar_C": c["c0_bar_C"], "g2_C": c["g2_C"],
-                     "m0_C": c["m_C"] + (2.0 * c["c0_bar_C"] - 2.0 * c0) / alpha,
-                     "D": point.m0_discontinuous, "M_pear": point.m0_pear_spinodal,
-                     "L": float(limit_m0(limit_area_difference(v), alpha, c0)),
-                     "L_computed": point.m0_limit_extrapolated})
-        if progress is not None:
-            progress(rows[-1])
+    from vesfem.sweeps.pool import run_tasks
+
+    tasks = [(float(v), alpha, c0, solve_kwargs) for v in volumes]
+    rows = run_tasks(budding_row, tasks, workers=workers, on_message=progress,
+                     preload=("vesfem.phases.ade_diagram",))
 
     def line(key, keep=lambda r: True):
         return [[r["v"], r[key]] for r in rows if r[key] is not None and keep(r)]
@@ -64,3 +51,21 @@ def budding_diagram(volumes, alpha: float, c0: float = 0.0, progress=None,
             "D_pear": line("D"), "M_pear": line("M_pear"), "L_pear": line("L"),
             "L_pear_computed": line("L_computed"), "tricritical": tricritical,
             "E": list(end_point(alpha, c0))}
+
+
+def budding_row(v: float, alpha: float, c0: float, solve_kwargs: dict) -> dict:
+    """The numbers of :func:`budding_diagram` at one ``v`` (a pool task: the row also
+    goes to the parent's progress through :func:`vesfem.sweeps.pool.emit`)."""
+    from vesfem.sweeps.pool import emit
+
+    pear = pear_energy_branch(v, **solve_kwargs)
+    point = budding_point(v, alpha, c0, pear=pear, **solve_kwargs)
+    end = end_of(pear)
+    c = bifurcation_or_end(v, pear, **solve_kwargs)
+    row = {"v": v, "lower_end": end["kind"], "m_C": c["m_C"], "c0_bar_C": c["c0_bar_C"],
+           "g2_C": c["g2_C"], "m0_C": c["m_C"] + (2.0 * c["c0_bar_C"] - 2.0 * c0) / alpha,
+           "D": point.m0_discontinuous, "M_pear": point.m0_pear_spinodal,
+           "L": float(limit_m0(limit_area_difference(v), alpha, c0)),
+           "L_computed": point.m0_limit_extrapolated}
+    emit(row)
+    return row

@@ -36,7 +36,7 @@ SYMMETRIC_END = 0.02
 
 __all__ = ["EnergyBranch", "prolate_energy_branch", "pear_energy_branch", "BuddingPoint",
            "budding_point", "end_of", "lower_part", "symmetric_c0_needed",
-           "lowest"]
+           "lowest", "smooth"]
 
 
 @dataclass(frozen=True)
@@ -161,7 +161,7 @@ def _monotone_pieces(x: np.ndarray) -> list[slice]:
     return [slice(a, b + 1) for a, b in zip(edges[:-1], edges[1:], strict=True) if b > a]
 
 
-def _smooth(x: np.ndarray, y: np.ndarray):
+def smooth(x: np.ndarray, y: np.ndarray):
     """y(x) through increasing ``x``: a cubic spline from 4 points on (W is smooth in
     m0 and curved: linear interpolation would be off by W''h²/8, as much as the energy
     differences that decide D^pear), else linear."""
@@ -172,18 +172,27 @@ def _smooth(x: np.ndarray, y: np.ndarray):
     return lambda t: np.interp(t, x, y)
 
 
-def lowest(m0: np.ndarray, w: np.ndarray, grid: np.ndarray) -> np.ndarray:
+def lowest(m0: np.ndarray, w: np.ndarray, grid: np.ndarray, also: np.ndarray | None = None):
     """The lowest W over the monotonic pieces of a mapped branch on the m0 ``grid``
-    (NaN where no piece reaches)."""
+    (NaN where no piece reaches); with ``also``, a quantity along the branch, also its
+    value on the lowest piece: (W, also)."""
     out = np.full(grid.size, np.inf)
+    other = np.full(grid.size, np.nan)
     for piece in _monotone_pieces(m0):
         x, y = m0[piece], w[piece]
+        z = None if also is None else also[piece]
         if x[0] > x[-1]:
             x, y = x[::-1], y[::-1]
+            z = None if z is None else z[::-1]
         inside = (grid >= x[0]) & (grid <= x[-1])
-        out[inside] = np.minimum(out[inside], _smooth(x, y)(grid[inside]))
+        here = smooth(x, y)(grid[inside])
+        if z is not None:
+            take = here < out[inside]
+            idx = np.flatnonzero(inside)[take]
+            other[idx] = np.interp(grid[idx], x, z)
+        out[inside] = np.minimum(out[inside], here)
     out[~np.isfinite(out)] = np.nan
-    return out
+    return out if also is None else (out, other)
 
 
 @dataclass(frozen=True)
@@ -238,7 +247,7 @@ def budding_point(v: float, alpha: float, c0: float = 0.0, *, prolate=None, pear
         t = (-alpha - g2[i]) / (g2[i + 1] - g2[i])
         spin = float(ma[i] + t * (ma[i + 1] - ma[i]))
         grid = np.linspace(max(ms[0], ma.min()), min(ms[-1], ma.max()), grid_points)
-        symmetric = _smooth(ms, ws)
+        symmetric = smooth(ms, ws)
         below = lowest(ma, wa, grid) < symmetric(grid)
         k = int(np.argmax(below)) if grid.size and below.any() else 0
         if k > 0:

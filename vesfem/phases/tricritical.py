@@ -19,9 +19,9 @@ import numpy as np
 from vesfem.core.errors import ConvergenceError
 from vesfem.phases.budding import EnergyBranch, end_of, lower_part
 
-__all__ = ["bifurcation", "lower_end", "tricritical_line", "tricritical_point",
-           "trajectory_m0", "special_trajectories", "alpha_2", "scenario",
-           "ON_THE_SYMMETRIC_BRANCH"]
+__all__ = ["bifurcation", "bifurcation_or_end", "lower_end", "tricritical_line",
+           "tricritical_point", "trajectory_m0", "special_trajectories", "alpha_2",
+           "scenario", "ON_THE_SYMMETRIC_BRANCH"]
 
 #: The asymmetry (vesfem.fem.stability.asymmetry) of a shape on the symmetric branch.
 ON_THE_SYMMETRIC_BRANCH = 1e-6
@@ -81,20 +81,32 @@ def bifurcation(v: float, c0_values=None, offsets=(0.005, 0.01, 0.015, 0.02),
     return out
 
 
-def tricritical_line(volumes, **solve_kwargs) -> list[dict]:
-    """:func:`bifurcation` at every v (or, where no seed converges, :func:`lower_end`
-    when that end is the bifurcation): α_T(v), the α at which v is the tricritical
-    point (4.25), and m0_T (Fig. 4.4, c0 = 0)."""
-    out = []
-    for v in volumes:
-        try:
-            out.append(bifurcation(float(v), **solve_kwargs))
-        except ConvergenceError:
-            end = lower_end(float(v), **solve_kwargs)
-            if end["kind"] != "bifurcation":
-                raise
-            out.append(end)
-    return out
+def tricritical_line(volumes, *, workers: int | None = None, **solve_kwargs) -> list[dict]:
+    """:func:`bifurcation_or_end` at every v: α_T(v), the α at which v is the tricritical
+    point (4.25), and m0_T (Fig. 4.4, c0 = 0).  The volumes run in parallel on
+    ``workers`` processes (default one per core; :func:`vesfem.sweeps.pool.run_tasks`)."""
+    from vesfem.sweeps.pool import run_tasks
+
+    return run_tasks(_line_point, [(float(v), solve_kwargs) for v in volumes],
+                     workers=workers, preload=("vesfem.phases.tricritical",))
+
+
+def _line_point(v: float, solve_kwargs: dict) -> dict:
+    """One point of :func:`tricritical_line` (a pool task)."""
+    return bifurcation_or_end(v, **solve_kwargs)
+
+
+def bifurcation_or_end(v: float, pear: EnergyBranch | None = None, **solve_kwargs) -> dict:
+    """:func:`bifurcation` at ``v``, or where no seed converges the lower end of the pear
+    branch (``pear``, else :func:`lower_end`) when that end is the bifurcation;
+    ConvergenceError when it is a fold."""
+    try:
+        return bifurcation(v, **solve_kwargs)
+    except ConvergenceError:
+        end = lower_end(v, **solve_kwargs) if pear is None else end_of(pear)
+        if end["kind"] != "bifurcation":
+            raise
+        return end
 
 
 def tricritical_point(alpha: float, line: list[dict]) -> tuple[float, float] | None:

@@ -37,8 +37,9 @@ import numpy as np
 from vesfem.core.errors import ParameterError, finite_array, integer
 from vesfem.theory._arrays import scalar_or_array
 
-__all__ = ["end_point", "limit_area_difference", "limit_m0", "limit_multiplier",
-           "limit_radii", "limit_series", "limit_volume", "series_coefficients"]
+__all__ = ["end_point", "inner_limit_volume", "limit_area_difference", "limit_m0",
+           "limit_multiplier", "limit_radii", "limit_series", "limit_volume",
+           "series_coefficients"]
 
 SQRT2 = math.sqrt(2.0)
 V_END = SQRT2 / 2.0           # v at the end point E, two equal spheres
@@ -84,6 +85,17 @@ def limit_volume(delta_a):
     """
     d = _delta_a("delta_a", delta_a) - 1.0
     return scalar_or_array(1.0 - 0.5 * d * d * (3.0 + d))
+
+
+def inner_limit_volume(delta_a):
+    """v on L^sto, the internal vesiculation of the oblate/stomatocyte side (Fig. 4.1):
+    a sphere r1 holding an inverted sphere r2 on a vanishing neck, r1² + r2² = 1,
+    Δa = r1 − r2 (the inner sphere's M counts −4πr2), v = r1³ − r2³ = (3Δa − Δa³)/2,
+    the cubic of (4.26) on 0 <= Δa <= 1.  Vectorised."""
+    a = finite_array("delta_a", delta_a)
+    if np.any(a < 0.0) or np.any(a > 1.0):
+        raise ParameterError(f"delta_a must lie in [0, 1] on L^sto, got {delta_a!r}")
+    return scalar_or_array(0.5 * a * (3.0 - a * a))
 
 
 def limit_area_difference(v):

@@ -167,7 +167,7 @@ def plot_phase_sequence(result: dict, path, *, excess_area: tuple[float, float] 
 
 def plot_budding_diagram(diagram: dict, path, trajectories: dict | None = None) -> str:
     """The (v, m0) budding diagram of the ADE model (Fig. 4.2) from
-    :func:`vesfem.phases.budding.budding_diagram`: C^pear, M^pro, D^pear, M^pear and
+    :func:`vesfem.phases.ade_diagram.budding_diagram`: C^pear, M^pro, D^pear, M^pear and
     L^pear (computed dots on the closed-form line), T and E; ``trajectories`` maps a
     label to m̂0 of a temperature trajectory m0 = m̂0/v (4.48), drawn thin (Fig. 4.6)."""
     fig = Figure(figsize=(6.4, 4.8))
