@@ -42,9 +42,43 @@ def test_phases_json_from_checkpoint(sweep272, tmp_path):
     (["--volume", "272", "--necks", "2"], "necks"),
     (["--volume", "272", "--picture", "e.jpg"], "--picture"),
     ([], "--volume"),
+    (["--c0", "3"], "--v"),
+    (["--v", "0.8,0.9"], "--c0"),
+    (["--c0", "3", "--v", "0.6:0.9:4"], "--v"),
+    (["--c0", "3", "--v", "0.8"], "--v"),
+    (["--c0", "-1", "--v", "0.8,0.9"], "c0"),
+    (["--c0", "3", "--v", "0.8,0.9", "--volume", "272"], "--volume"),
+    (["--c0", "3", "--v", "0.8,0.9", "--picture", "f.svg"], "--picture"),
 ])
 def test_phases_bad_input(args, word):
     assert_one_line_error(run("phases", *args), 2, word)
+
+
+def test_fixed_c0_section_prints_the_computed_section(monkeypatch, tmp_path):
+    """--c0/--v run fixed_c0_sections at (c0, the parsed volumes) and print what it
+    returns, with the picture of its branches."""
+    from vesfem.phases import section
+
+    section_out = {"model": "sc", "c0": 3.0,
+                   "branches": {"prolate": [[0.8, 0.3], [0.9, 0.2]], "pear": [],
+                                "budded": [[0.8, 0.25], [0.9, 0.3]]},
+                   "transitions": [{"name": "D^pear", "v": 0.85, "from": "prolate",
+                                    "to": "budded", "order": 1, "energy_over_8pi": 0.27}],
+                   "branch_points": [], "rows": []}
+    seen = {}
+
+    def fake(c0_values, volumes, **kwargs):
+        seen["args"] = (list(c0_values), list(volumes))
+        return {3.0: dict(section_out)}
+
+    monkeypatch.setattr(section, "fixed_c0_sections", fake)
+    picture = tmp_path / "s.png"
+    r = run("phases", "--c0", "3", "--v", "0.8:0.9:2", "--picture", picture, "--json")
+    assert r.exit_code == 0, r.output
+    assert seen["args"] == ([3.0], [0.8, 0.9])
+    out = json.loads(r.stdout)
+    assert out["transitions"] == section_out["transitions"]
+    assert out["picture"] == str(picture) and picture.stat().st_size > 0
 
 
 def test_phase_diagram_json():

@@ -42,6 +42,13 @@ def test_fem_report_default_mesh(branch, v, c0):
     assert rep["fem_elements"] == default_elements(col)
 
 
+def test_fem_report_ade_with_c0():
+    """ADE with c0 ≠ 0: the FEM σ is the collocation's σ (ADE's weak form holds c0² A/2
+    as the constant 2πc0² and shifts its σ dof by c0²/2)."""
+    col = solve_shape(Model("ade", v=0.85, c0=1.5, m0=14.0, alpha=4.0), "prolate")
+    _check_report(col, fem_report(col))
+
+
 def test_fem_report_pear():
     """An up/down-asymmetric full-contour shape (the pear branch of the SC model)."""
     col = pear_seed(0.9, 6.5)

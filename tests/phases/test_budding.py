@@ -11,6 +11,7 @@ from vesfem.phases.budding import (
     budding_point,
     lowest,
     pear_energy_branch,
+    prolate_energy_branch,
 )
 from vesfem.theory.vesiculation import limit_area_difference, limit_m0
 
@@ -65,6 +66,14 @@ def test_pear_branch_second_derivative_has_the_properties_of_sec_4_2_1(pear_082)
     g2 = pear_082.second_derivative
     assert g2[0] < 0 < g2[-1]
     assert np.all(np.diff(g2[3:]) > -1e-2)
+
+
+@pytest.mark.slow
+def test_symmetric_branch_has_a_positive_second_derivative():
+    """Property (i) of Sec. 4.2.1: G_s'' = 2 dc̄0/dm > 0 along the up/down-symmetric
+    branch (its m grows with c̄0 = c0), here from c0 = −2 to 6 at v = 0.82."""
+    g2 = prolate_energy_branch(0.82, (-2.0, 6.0)).second_derivative
+    assert np.all(g2 > 0.0)
 
 
 @pytest.mark.slow

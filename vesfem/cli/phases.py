@@ -11,6 +11,7 @@ import typer
 
 from vesfem.cli.common import ModelName, Steps, check_output, dumps, epilog, prepare, ticking
 from vesfem.cli.guard import Failure, exit_status, guarded, stage
+from vesfem.cli.section import SECTION_HELP
 from vesfem.core.errors import ParameterError
 
 __all__ = ["register", "phases", "phase_diagram_command"]
@@ -25,6 +26,8 @@ vesfem phases --volume 272 --excess-area 0:0.35 --checkpoint v272.json --picture
 
 vesfem phases --volume 2723 --excess-area 0:0.3 --step 0.005
 
+vesfem phases --model sc --c0 3 --v 0.72:0.94:12 --picture c0_3.png
+
 The SC model at fixed volume V in C0 = 1 units (chapter 3): the candidate phases S, E, N,
 S+ns, E+ns and S+d2 are computed, the lowest energy is taken at each Δ (3.23) and the
 transitions between phases are located (first order: σ jumps; second order: it does not).
@@ -34,6 +37,8 @@ lowest-energy curve: phase, delta, energy, sigma, p, radii, neck_radius; C0 = 1 
 With --checkpoint every finished candidate is saved at once and a rerun resumes from the
 file; when the time budget runs out the candidates finished so far stay in the checkpoint
 and a rerun goes on from there.
+
+""" + SECTION_HELP + """
 
 """ + exit_status("phases", "done", "a candidate did not converge (the sequence of the others "
                   "is still printed, with complete = false and the messages under failed) or "
@@ -59,7 +64,12 @@ def _delta_range(text: str) -> tuple[float, float]:
 @guarded(max_seconds_default=BUDGET)
 def phases(
     model: ModelName = typer.Option(ModelName.sc, help="only sc: the chapter-3 sequence"),
-    volume: float = typer.Option(..., help="volume V > 0 in C0 = 1 units (V = 272 is R_V = 4.02)"),
+    volume: float | None = typer.Option(None, help="volume V > 0 in C0 = 1 units (V = 272 is "
+                                        "R_V = 4.02)"),
+    c0: float | None = typer.Option(None, help="a fixed-c0 section in v instead (c0 = C0 R_A "
+                                    "> 0, with --v)"),
+    v: str | None = typer.Option(None, help="with --c0: reduced volumes START:STOP:N or "
+                                 "V1,V2,... in (√2/2, 1)"),
     excess_area: str = typer.Option("0:0.35", help="range LO:HI of the excess area Δ"),
     step: float = typer.Option(0.005, help="Δ spacing of the Euler-branch and multiplet samples"),
     necks: int = typer.Option(15, help="neck radii sampled on each necked family, "
@@ -69,12 +79,24 @@ def phases(
     picture: Path | None = typer.Option(None, help="PNG of E(Δ) with the transitions"),
     as_json: bool = typer.Option(False, "--json", help="print one JSON object"),
 ):
-    """The lowest-energy phase sequence at fixed volume as the area grows (Figs. 3.7-3.9)."""
+    """The lowest-energy phase sequence at fixed volume as the area grows (Figs. 3.7-3.9),
+    or with --c0 a fixed-c0 section in v (the classic SC budding diagrams)."""
     from vesfem.phases.sequence import fixed_volume_sequence
 
     if model.value != "sc":
         raise ParameterError("model must be sc for the fixed-volume phase sequence, "
                              f"got {model.value!r}")
+    if c0 is not None or v is not None:
+        if volume is not None:
+            raise ParameterError("give either --volume (the fixed-volume sequence) or --c0 "
+                                 "with --v (a fixed-c0 section), not both")
+        if c0 is None or v is None:
+            raise ParameterError("a fixed-c0 section needs both --c0 and --v")
+        from vesfem.cli.section import run_section
+
+        return run_section(c0, v, picture, as_json)
+    if volume is None:
+        raise ParameterError("--volume is required (or --c0 with --v for a fixed-c0 section)")
     if not (math.isfinite(volume) and volume > 0):
         raise ParameterError(f"volume must be > 0 (C0 = 1 units), got {volume}")
     if not (math.isfinite(step) and 0 < step <= 0.05):

@@ -20,7 +20,7 @@ from vesfem.core.model import MODELS, Model
 from vesfem.core.shape import Shape
 from vesfem.fem.mesh import make_points, shape_points
 from vesfem.fem.mirror import mirror_maps, mirror_symmetrised, symmetrise_state
-from vesfem.fem.weak_form import _Problem
+from vesfem.fem.weak_form import _Problem, sigma_offset
 
 __all__ = ["FEMConvergenceError", "FEMResult", "fem_solve", "fem_solve_shape"]
 
@@ -267,7 +267,7 @@ def fem_solve(shape_guess: Shape, n_elements: int = 64, model: str | None = None
         sigma = float(shape_guess.sigma)
     fixed = {}
     if sigma is not None:
-        fixed["sigma"] = float(sigma)
+        fixed["sigma"] = float(sigma) - sigma_offset(model)
     if pressure is not None:
         fixed["p"] = float(pressure)
     if points is None:
@@ -282,7 +282,8 @@ def fem_solve(shape_guess: Shape, n_elements: int = 64, model: str | None = None
         if maps is None:
             raise ParameterError("mirror_symmetric needs points symmetric about t = 1/2")
         shape_guess = mirror_symmetrised(shape_guess)
-    mult = {"sigma": float(shape_guess.sigma), "p": float(shape_guess.pressure)}
+    mult = {"sigma": float(shape_guess.sigma) - prob.sigma_offset,
+            "p": float(shape_guess.pressure)}
     if model.name in ("da", "ade"):
         mult["Q"] = float(shape_guess.q) - prob.q0 if np.isfinite(shape_guess.q) else 0.0
     if model.name == "ade":
@@ -324,7 +325,7 @@ def _make_result(prob: _Problem, x, iterations, residual, branch: str) -> FEMRes
     symmetric = bool(np.allclose(t + t[::-1], 1.0, rtol=0, atol=1e-13)
                      and np.allclose(psi + psi[::-1], np.pi, atol=1e-8))
     shape = Shape(model=prob.model, branch=branch, contour=contour,
-                  sigma=prob.gval(x, "sigma"), pressure=prob.gval(x, "p"),
+                  sigma=prob.gval(x, "sigma") + prob.sigma_offset, pressure=prob.gval(x, "p"),
                   q=float(prob.q0 + prob.gval(x, "Q")), energy=E, bending_energy=G,
                   area=A, volume=V, mean_curvature_integral=M, nodes=len(t),
                   residual=float(residual),

@@ -71,6 +71,14 @@ def _functional(w):
     return w["c"]
 
 
+def sigma_offset(model: Model) -> float:
+    """σ reported (that of the collocation equations, whose density holds c0² A/2)
+    minus the σ dof of the weak form: −c0²/2 for ADE, whose density leaves c0² A/2 out
+    (held at the target area as the constant 2πc0² of (4.14)), so its σ dof carries
+    the c0²/2 itself; else 0."""
+    return -0.5 * model.c0 ** 2 if model.name == "ade" else 0.0
+
+
 class _Problem:
     """Discrete Lagrangian ℓ on a MeshLine: values, gradient (KKT residual), Hessian.
 
@@ -112,6 +120,9 @@ class _Problem:
         # target area, as the constant 2π c0² of F
         self.q0 = -2.0 * model.c0
         self.cA = 0.0 if model.name == "ade" else 0.5 * model.c0 ** 2
+        # so the σ dof of ADE is the collocation's σ plus c0²/2: the same Lagrangian,
+        # the multiplier shifted (sigma_offset)
+        self.sigma_offset = sigma_offset(model)
         # shape variables (for the second variation) and multipliers
         self.is_mult = np.zeros(self.N, dtype=bool)
         self.is_mult[self.sl_gam] = True

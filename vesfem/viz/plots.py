@@ -15,7 +15,8 @@ from matplotlib.figure import Figure
 from vesfem.core.shape import Shape
 from vesfem.io.surface import resample_contour
 
-__all__ = ["plot_contour", "plot_curve", "plot_phase_sequence", "plot_budding_diagram"]
+__all__ = ["plot_contour", "plot_curve", "plot_phase_sequence", "plot_budding_diagram",
+           "plot_section", "draw_section"]
 
 
 def _save(fig: Figure, path) -> str:
@@ -200,3 +201,36 @@ def plot_budding_diagram(diagram: dict, path, trajectories: dict | None = None) 
     ax.set_title(f"ADE budding, α = {diagram['alpha']:g}, c0 = {diagram['c0']:g}")
     ax.legend(fontsize=8)
     return _save(fig, path)
+
+
+def plot_section(section: dict, path) -> str:
+    """F(v) = E/8π of every branch of a fixed-c0 SC section
+    (:func:`vesfem.phases.section.fixed_c0_sections`) in a file (:func:`draw_section`)."""
+    fig = Figure(figsize=(6.4, 4.8))
+    FigureCanvasAgg(fig)
+    draw_section(fig.add_subplot(), section)
+    return _save(fig, path)
+
+
+def draw_section(ax, section: dict) -> None:
+    """F(v) = E/8π of the prolate, pear and budded branches of a fixed-c0 SC section on
+    the matplotlib axes ``ax``, with its transitions (solid verticals, stars) and branch
+    points (dotted, circles), as in the classic SC diagrams; the L^pear star is the
+    energy of the two limiting spheres."""
+    styles = {"prolate": ("C0", "-o"), "pear": ("C2", "--^"), "budded": ("C3", "-s")}
+    for name, (colour, fmt) in styles.items():
+        pts = np.array(section["branches"][name], float).reshape(-1, 2)
+        if len(pts):
+            ax.plot(pts[:, 0], pts[:, 1], fmt, color=colour, ms=4, label=name)
+    for t in section["transitions"]:
+        ax.axvline(t["v"], color="k", lw=0.8)
+        ax.plot(t["v"], t["energy_over_8pi"], "k*", ms=8)
+        ax.annotate(" " + t["name"], (t["v"], t["energy_over_8pi"]), fontsize=8)
+    for b in section["branch_points"]:
+        ax.axvline(b["v"], color="0.5", lw=0.8, ls=":")
+        ax.plot(b["v"], b["energy_over_8pi"], "o", mfc="white", mec="0.3", ms=6)
+        ax.annotate(" " + b["name"], (b["v"], b["energy_over_8pi"]), fontsize=8, color="0.3")
+    ax.set_xlabel("reduced volume v")
+    ax.set_ylabel("E / 8π")
+    ax.set_title(f"SC model, c0 = {section['c0']:g} (R_A = 1 units)")
+    ax.legend(fontsize=8)

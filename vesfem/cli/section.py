@@ -1,0 +1,63 @@
+"""``vesfem phases --model sc --c0 C --v A:B``: a fixed-c0 section of the SC model in v
+(R_A = 1 units), with its transitions, branch points and F(v) picture."""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import typer
+
+from vesfem.cli.common import check_output, dumps, prepare, ticking
+from vesfem.cli.guard import stage
+from vesfem.core.errors import ParameterError
+
+__all__ = ["run_section", "SECTION_HELP"]
+
+SECTION_HELP = """With --c0 (and --v instead of --volume) it is a fixed-c0 section of the SC
+model in R_A = 1 units: at every v the prolate and the pears of the ΔA pear branch at
+c̄0 = c0 ("pear": the saddle, "budded": the minimum), about 45 s per v, in parallel.
+JSON keys: model, c0, branches (prolate, pear, budded: lists of [v, E/8π]), transitions
+(D^pear first order, L^pear the vesiculation: name, v, from, to, order,
+energy_over_8pi), branch_points (M^pro bifurcation, M^pear fold: name, kind, branch, v,
+energy_over_8pi), rows (per v)."""
+
+
+def run_section(c0: float, v: str, picture: Path | None, as_json: bool) -> None:
+    """Validate, compute and print one section (``vesfem phases --c0``)."""
+    from vesfem.sweeps.grid import parse_values
+
+    if not (math.isfinite(c0) and c0 > 0.0):
+        raise ParameterError(f"c0 must be a finite number > 0 for a budding section, got {c0}")
+    volumes = parse_values(v, "--v")
+    bad = [x for x in volumes if not math.sqrt(0.5) < x < 1.0]
+    if bad:
+        raise ParameterError(f"--v must lie in (√2/2, 1) = (0.7071, 1), got {bad[0]:g}")
+    if len(volumes) < 2:
+        raise ParameterError("--v needs at least two volumes (START:STOP:N or V1,V2,...)")
+    if picture is not None:
+        check_output(picture, (".png",), "picture", "--picture")
+    from vesfem.phases.section import fixed_c0_sections
+
+    with ticking(total=len(volumes), desc="section", leave=False) as bar:
+
+        def progress(done_v):
+            bar.update()
+            bar.set_postfix_str(f"v={done_v:g}")
+            stage(f"section after v = {done_v:g}")
+
+        stage("section")
+        out = fixed_c0_sections([c0], volumes, progress=progress)[c0]
+    if picture is not None:
+        from vesfem.viz.plots import plot_section
+
+        out["picture"] = str(plot_section(out, prepare(picture)))
+    if as_json:
+        typer.echo(dumps(out))
+        return
+    typer.echo(f"SC, c0 = {c0:g} (R_A = 1 units), v in [{min(volumes):g}, {max(volumes):g}]")
+    for t in out["transitions"]:
+        typer.echo(f"  {t['name']:<7} v = {t['v']:.5f}  {t['from']} -> {t['to']}  "
+                   f"order {t['order']}  E/8π = {t['energy_over_8pi']:.5f}")
+    for b in out["branch_points"]:
+        typer.echo(f"  {b['name']:<7} v = {b['v']:.5f}  {b['kind']} of the {b['branch']} "
+                   f"branch  E/8π = {b['energy_over_8pi']:.5f}")
