@@ -6,7 +6,7 @@ from pathlib import Path
 
 import typer
 
-from vesfem.cli.common import check_output, dumps, epilog, prepare, ticking
+from vesfem.cli.common import check_output, dumps, epilog, pear_branch_volumes, prepare, ticking
 from vesfem.cli.guard import exit_status, guarded, stage
 from vesfem.core.errors import ParameterError
 
@@ -48,16 +48,11 @@ def budding(
 
 def run_budding(alpha: float, c0: float, v: str, picture: Path | None, as_json: bool) -> None:
     """Validate, compute and print the diagram (also ``phase-diagram --model ade``)."""
-    from vesfem.sweeps.grid import parse_values
-
     if not (math.isfinite(alpha) and alpha > 0):
         raise ParameterError(f"alpha must be a finite number > 0, got {alpha}")
     if not math.isfinite(c0):
         raise ParameterError(f"c0 must be finite, got {c0}")
-    volumes = parse_values(v, "--v")
-    bad = [x for x in volumes if not math.sqrt(0.5) < x < 1.0]
-    if bad:
-        raise ParameterError(f"--v must lie in (√2/2, 1) = (0.7071, 1), got {bad[0]:g}")
+    volumes = pear_branch_volumes(v)
     if picture is not None:
         check_output(picture, (".png",), "picture", "--picture")
     from vesfem.phases.ade_diagram import budding_diagram

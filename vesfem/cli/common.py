@@ -177,6 +177,18 @@ def not_a_directory(path: Path, option: str) -> Path:
     return path
 
 
+def pear_branch_volumes(text: str) -> list[float]:
+    """The --v of the chapter-4 commands (VALUE, START:STOP:N or V1,V2,...), each inside
+    (√2/2, 1) where the pear branch ends at two spheres; ParameterError naming --v."""
+    from vesfem.sweeps.grid import parse_values
+
+    volumes = parse_values(text, "--v")
+    bad = [x for x in volumes if not math.sqrt(0.5) < x < 1.0]
+    if bad:
+        raise ParameterError(f"--v must lie in (√2/2, 1) = (0.7071, 1), got {bad[0]:g}")
+    return volumes
+
+
 def check_output(path: Path, allowed, what: str, option: str = "--output") -> Path:
     """ParameterError unless ``path`` ends in one of ``allowed`` and is not a directory."""
     ext = path.suffix.lower()

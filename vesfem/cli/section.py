@@ -7,7 +7,7 @@ from pathlib import Path
 
 import typer
 
-from vesfem.cli.common import check_output, dumps, prepare, ticking
+from vesfem.cli.common import check_output, dumps, pear_branch_volumes, prepare, ticking
 from vesfem.cli.guard import stage
 from vesfem.core.errors import ParameterError
 
@@ -24,14 +24,9 @@ energy_over_8pi), rows (per v)."""
 
 def run_section(c0: float, v: str, picture: Path | None, as_json: bool) -> None:
     """Validate, compute and print one section (``vesfem phases --c0``)."""
-    from vesfem.sweeps.grid import parse_values
-
     if not (math.isfinite(c0) and c0 > 0.0):
         raise ParameterError(f"c0 must be a finite number > 0 for a budding section, got {c0}")
-    volumes = parse_values(v, "--v")
-    bad = [x for x in volumes if not math.sqrt(0.5) < x < 1.0]
-    if bad:
-        raise ParameterError(f"--v must lie in (√2/2, 1) = (0.7071, 1), got {bad[0]:g}")
+    volumes = pear_branch_volumes(v)
     if len(volumes) < 2:
         raise ParameterError("--v needs at least two volumes (START:STOP:N or V1,V2,...)")
     if picture is not None:

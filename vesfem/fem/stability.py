@@ -408,14 +408,19 @@ def symmetric_branch(v: float, c0_values: Iterable[float], branch: str = "prolat
                                  solve_kwargs=solve_kwargs))
 
 
+def _antisymmetric_onset(v: float, c0_values, branch: str, on_failure: str,
+                         n_elements: int | None, xtol: float) -> Instability:
+    shapes = symmetric_branch(v, c0_values, branch, on_failure=on_failure)
+    return locate_instability(shapes, "c0", model=Model("sc", v=v, c0=shapes[0].c0),
+                              parity=-1, xtol=xtol, n_elements=n_elements)
+
+
 def pear_instability(v: float, c0_values: Iterable[float], *,
                      n_elements: int | None = None, xtol: float = 1e-7
                      ) -> Instability:
     """C^pear of the SC model at fixed ``v``: the c0 where the prolate branch
     (computed on ``c0_values``) loses stability to an up/down-antisymmetric mode."""
-    shapes = symmetric_branch(v, c0_values)
-    return locate_instability(shapes, "c0", model=Model("sc", v=v, c0=shapes[0].c0),
-                              parity=-1, xtol=xtol, n_elements=n_elements)
+    return _antisymmetric_onset(v, c0_values, "prolate", "raise", n_elements, xtol)
 
 
 def stomatocyte_instability(v: float, c0_values: Iterable[float] = np.arange(0.0, -20.01, -0.5),
@@ -425,9 +430,7 @@ def stomatocyte_instability(v: float, c0_values: Iterable[float] = np.arange(0.0
     decreasing ``c0_values`` as far as it goes) loses stability to an
     up/down-antisymmetric mode, the stomatocyte (Fig. 4.1); its m/4π is Δa on C^sto of
     the ΔA model (an SC shape at c0 is the ΔA shape at its own m with c̄0 = c0)."""
-    shapes = symmetric_branch(v, c0_values, "oblate", on_failure="stop")
-    return locate_instability(shapes, "c0", model=Model("sc", v=v, c0=shapes[0].c0),
-                              parity=-1, xtol=xtol, n_elements=n_elements)
+    return _antisymmetric_onset(v, c0_values, "oblate", "stop", n_elements, xtol)
 
 
 def pear_seed(v: float, c0: float, l3_ratio: float = 0.6, **solve_kwargs) -> Shape:

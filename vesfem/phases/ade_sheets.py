@@ -39,11 +39,6 @@ from vesfem.theory.vesiculation import limit_area_difference, limit_m0, limit_mu
 __all__ = ["sc_budding", "budding_sheets"]
 
 
-def _sc_energy(branch: EnergyBranch) -> np.ndarray:
-    """F = G − 2c̄0 m + 2πc̄0²: the SC energy at c0 = c̄0 of each shape of the branch."""
-    return branch.energy - 2.0 * branch.c0_bar * branch.m + 2.0 * math.pi * branch.c0_bar**2
-
-
 def sc_budding(prolate: EnergyBranch, pear: EnergyBranch, grid_points: int = 4001) -> dict:
     """The discontinuous budding of the SC model at the branches' v: ``c0_bar_D``, the
     c0 where the lowest pear's SC energy first falls below the prolate's, with
@@ -52,8 +47,8 @@ def sc_budding(prolate: EnergyBranch, pear: EnergyBranch, grid_points: int = 400
     lo = max(prolate.c0_bar.min(), pear.c0_bar.min())
     hi = min(prolate.c0_bar.max(), pear.c0_bar.max())
     grid = np.linspace(lo, hi, grid_points)
-    symmetric = smooth(prolate.c0_bar, _sc_energy(prolate))
-    f_pear, m_pear = lowest(pear.c0_bar, _sc_energy(pear), grid, also=pear.m)
+    symmetric = smooth(prolate.c0_bar, prolate.sc_energy)
+    f_pear, m_pear = lowest(pear.c0_bar, pear.sc_energy, grid, also=pear.m)
     below = f_pear < symmetric(grid)
     k = int(np.argmax(below))
     if not below.any() or k == 0:

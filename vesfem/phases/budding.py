@@ -82,6 +82,12 @@ class EnergyBranch:
         s = np.arange(self.m.size)
         return 2.0 * np.gradient(self.c0_bar, s) / np.gradient(self.m, s)
 
+    @property
+    def sc_energy(self) -> np.ndarray:
+        """F = G − 2c̄0 m + 2πc̄0²: each shape's energy as the SC shape at c0 = c̄0 (4.3)
+        (the ADE W of :meth:`mapped` as α → 0 at c0 = c̄0)."""
+        return self.energy - 2.0 * self.c0_bar * self.m + 2.0 * math.pi * self.c0_bar**2
+
     def mapped(self, alpha: float, c0: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
         """(m0, W) of the branch's shapes as ADE shapes at (α, c0) (4.13)–(4.14)."""
         m0 = self.m + (2.0 * self.c0_bar - 2.0 * c0) / alpha

@@ -38,11 +38,6 @@ __all__ = ["section_point", "fixed_c0_sections"]
 EIGHT_PI = 8.0 * math.pi
 
 
-def _sc_energy(shape, c0: float) -> float:
-    """E/8π at c0 of a ΔA shape whose c̄0 = c0: G − 2c0 m + 2πc0² (4.3)."""
-    return (shape.bending_energy - 2.0 * c0 * shape.m + 2.0 * math.pi * c0**2) / EIGHT_PI
-
-
 def section_point(v: float, c0_values, solve_kwargs: dict | None = None) -> dict:
     """The shapes at one v for every c0 of ``c0_values`` (a pool task of
     :func:`fixed_c0_sections`): ``c0_bar_C`` (the bifurcation), ``c0_bar_min`` and
@@ -57,7 +52,7 @@ def section_point(v: float, c0_values, solve_kwargs: dict | None = None) -> dict
     g2 = pear.second_derivative
     k_min = int(np.argmin(pear.c0_bar))
     out = {"v": v, "c0_bar_C": c["c0_bar_C"], "c0_bar_min": float(pear.c0_bar[k_min]),
-           "fold_energy": _sc_energy(pear.shapes[k_min], float(pear.c0_bar[k_min])),
+           "fold_energy": float(pear.sc_energy[k_min]) / EIGHT_PI,
            "sections": {}}
     # the prolates by continuation in c0 from c0 = 0 (a guess at large c0 may not converge)
     prolate_at = {}
@@ -109,13 +104,15 @@ def _lowest(roots, kind):
     return min(energies) if energies else math.nan
 
 
-def _limit_volume(c0: float) -> float | None:
-    """v on L^pear where c̄0_L = c0 (4.26), (E.4): 2Δa/(Δa² − 1) = c0; None for
-    c0 < 2√2 (the limit ends at E, Δa = √2)."""
+def _limit_state(c0: float) -> tuple[float, float] | None:
+    """(v, E/8π) on L^pear where c̄0_L = c0 (4.26), (E.4): 2Δa/(Δa² − 1) = c0, and the
+    SC energy 16π − 2c0·4πΔa + 2πc0² of the two spheres; None for c0 < 2√2 (the limit
+    ends at E, Δa = √2)."""
     delta_a = (1.0 + math.sqrt(1.0 + c0 * c0)) / c0 if c0 > 0 else math.inf
     if delta_a > math.sqrt(2.0):
         return None
-    return float(limit_volume(delta_a))
+    energy = 16.0 * math.pi - 8.0 * math.pi * c0 * delta_a + 2.0 * math.pi * c0**2
+    return float(limit_volume(delta_a)), energy / EIGHT_PI
 
 
 def _section(c0: float, points: list[dict]) -> dict:
@@ -134,11 +131,9 @@ def _section(c0: float, points: list[dict]) -> dict:
         transitions.append({"name": "D^pear", "v": float(x), "from": high,
                             "to": "budded" if high == "prolate" else "prolate", "order": 1,
                             "energy_over_8pi": at(prolate, t, k)})
-    v_l = _limit_volume(c0)
-    if v_l is not None and v.min() <= v_l <= v.max():
-        delta_a = (1.0 + math.sqrt(1.0 + c0 * c0)) / c0
-        energy = (16.0 * math.pi - 8.0 * math.pi * c0 * delta_a
-                  + 2.0 * math.pi * c0**2) / EIGHT_PI
+    limit = _limit_state(c0)
+    if limit is not None and v.min() <= limit[0] <= v.max():
+        v_l, energy = limit
         transitions.append({"name": "L^pear", "v": v_l, "from": "budded",
                             "to": "vesiculated", "order": 2, "energy_over_8pi": energy})
     for x, t, k in _crossings(v, np.array([p["c0_bar_C"] for p in points]) - c0):
