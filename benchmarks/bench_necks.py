@@ -13,6 +13,7 @@ from vesfem.core.model import SC_C0_UNITS
 from vesfem.core.state import Ensemble, Guess
 from vesfem.solver.collocation import solve
 from vesfem.solver.necks import kissing_family, prepared
+from vesfem.theory.kissing import kissing_law_ratio
 from vesfem.theory.spheres import sphere_radii
 
 P = 0.3
@@ -58,7 +59,7 @@ def main():
           f"{'nodes 1e-8 adapted':>19} {'nodes 1e-8 uniform':>19}")
     for s in shapes:
         a, sigma = s.neck_radius_c0, s.sigma_c0
-        ratio = ((1 + 2 * sigma) ** 2 - 4 * P) * (-a * np.log(a)) / (4 * (sigma - 0.5))
+        ratio = kissing_law_ratio(a, sigma, P)
         t0 = time.perf_counter()
         neck_solve(s, 1e-6)
         dt = time.perf_counter() - t0

@@ -15,8 +15,9 @@ thesis.  Everything comes from ``vesfem.phases.diagram.phase_diagram``:
   with the thesis's Table 3.1 values as small crosses;
 * coloured dots: transitions of the numerical fixed-volume sweeps
   (``vesfem.phases.sequence.fixed_volume_sequence``), open = first order, filled = second
-  order, at V = 272 (R_V = 4.02) and R_V = 3.0, 3.5, 5.0.  A volume whose sweep
-  fails is listed in the printed report and left out; the legend names the
+  order, at V = 272 (R_V = 4.02), R_V = 3.0, 3.5, 5.0, 6.0 and V = 2723 (R_V = 8.66);
+  first-order transitions are solved crossings (``vesfem.phases.crossings``).  A volume
+  whose sweep fails is listed in the printed report and left out; the legend names the
   candidate phases that did not converge at a volume ("no ...") and the necked
   families that do not close onto their multiplet ("suspect").
 
@@ -43,11 +44,9 @@ def _v(r):
     return round(4.0 * math.pi * r**3 / 3.0, 3)
 
 
-# (V, Δ_max of the sweep[, checkpoint]); the sweep at R_V = 3.0 stops below the σ = p
-# point of S+2s (Δ ≈ 0.44), where the dumbbell solve failed at this volume.  The
-# V = 272 sweep is the one of fig_3_7_energy_v272.py (same Δ_max, step and necks),
-# shared through its checkpoint MESHES/phases_V272.json (phases_V272_quick.json
-# with --quick).
+# (V, Δ_max of the sweep[, checkpoint]).  The V = 272 sweep is the one of
+# fig_3_7_energy_v272.py (same Δ_max, step and necks), shared through its checkpoint
+# MESHES/phases_V272.json (phases_V272_quick.json with --quick).
 QUICK_SWEEP = {"step": 0.01, "necks": np.geomspace(0.3, 1e-3, 8)}
 FULL_SWEEP = {"step": 0.005, "necks": None}
 
@@ -55,11 +54,11 @@ FULL_SWEEP = {"step": 0.005, "necks": None}
 def volumes(meshes, quick):
     if quick:
         return [(272.0, 0.35, meshes / "phases_V272_quick.json")]
-    return [(272.0, 0.35, meshes / "phases_V272.json"), (_v(3.5), 0.35), (_v(3.0), 0.3),
-            (_v(5.0), 0.3)]
+    return [(272.0, 0.35, meshes / "phases_V272.json"), (_v(3.5), 0.35), (_v(3.0), 0.35),
+            (_v(5.0), 0.3), (_v(6.0), 0.3), (2723.0, 0.3)]
 
 
-COLOURS = ["C3", "C0", "C2", "C1", "C4"]
+COLOURS = ["C3", "C0", "C2", "C1", "C4", "C5"]
 
 # phase labels: (text, R_V, left boundary, right boundary, text position or None).
 # The label goes midway between the two boundaries at that R_V (a number is a
@@ -98,7 +97,8 @@ def report(d):
             continue
         print(head, f"{nv.seconds:.0f} s", "" if nv.status == "ok" else f"PARTIAL: {nv.message}")
         for t in nv.transitions:
-            print(f"    Δ = {t.delta:.4f}  {t.before} -> {t.after}  (order {t.order})")
+            print(f"    Δ = {t.delta:.6f}  {t.before} -> {t.after}  (order {t.order}, "
+                  f"{t.located})")
         for t in nv.dropped:
             print(f"    (dropped: Δ = {t.delta:.4f} {t.before} -> {t.after} at the sweep's end)")
         for w in nv.warnings:

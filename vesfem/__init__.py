@@ -42,7 +42,7 @@ _API = {
     "fem_report": "vesfem.fem.cross_check",
     "stability_report": "vesfem.fem.cross_check",
     # phases: the fixed-volume sequence of chapter 3 and the SC phase diagram
-    "necked_shape": "vesfem.phases.candidates",
+    "necked_shape": "vesfem.phases.necked",
     "fixed_volume_sequence": "vesfem.phases.sequence",
     "phase_diagram": "vesfem.phases.diagram",
     # sweeps: many points into a results database

@@ -102,7 +102,7 @@ def test_an_exception_the_watchdog_caused_is_the_budget(monkeypatch):
 
 def test_branch_out_of_budget_keeps_and_prints_what_it_solved(tmp_path):
     out = tmp_path / "b.jsonl"
-    r = run("branch", "--v-from", "0.95", "--v-to", "0.3", "--step", "0.01", "--output", out,
+    r = run("branch", "--v-from", "0.95", "--v-to", "0.3", "--step", "0.001", "--output", out,
             "--json", "--max-seconds", "2")
     assert r.exit_code == 1
     line, = r.stderr.strip().splitlines()

@@ -83,10 +83,10 @@ def test_bad_input_exits_2_with_one_line(args, name):
 
 def test_necked_branch_gets_the_users_volume_and_excess_area(monkeypatch):
     """(V, Δ) from the command line reach necked_shape unchanged (no round trip via v, c0)."""
-    from vesfem.phases import candidates
+    from vesfem.phases import necked
 
     calls = []
-    monkeypatch.setattr(candidates, "necked_shape",
+    monkeypatch.setattr(necked, "necked_shape",
                         lambda volume, delta, **kw: calls.append((volume, delta, kw)) or "N")
     monkeypatch.setattr("vesfem.cli.options.checked", lambda shape, tol, want=None: shape)
     req = SolveRequest(branch="necked", volume=272.1, excess_area=0.0817, neck_guess=0.01)

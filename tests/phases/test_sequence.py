@@ -18,6 +18,7 @@ import pytest
 
 from vesfem.core.units import area_of, excess_area_of
 from vesfem.phases import candidates as landscape
+from vesfem.phases import necked
 from vesfem.phases import sequence as phase
 from vesfem.theory.multiplets import multiplet, multiplet_special_points
 
@@ -142,7 +143,7 @@ def test_necked_shape_at_a_state(sweep272):
     """--branch necked: the N shape at exactly (V, Δ), between its family neighbours."""
     result, _ = sweep272
     family = result["candidates"]["N"]
-    shape = landscape.necked_shape(VOLUME, 0.08, family=family)
+    shape = necked.necked_shape(VOLUME, 0.08, family=family)
     assert excess_area_of(VOLUME, 4 * np.pi * shape.c0**2) == pytest.approx(0.08, abs=1e-9)
     assert shape.volume_c0 == pytest.approx(VOLUME, rel=1e-9)
     below = [q for q in family if q.neck_radius and q.excess_area < 0.08]
@@ -150,4 +151,65 @@ def test_necked_shape_at_a_state(sweep272):
     assert above[0].neck_radius < shape.neck_radius_c0 < below[-1].neck_radius
     assert shape.sigma_c0 > 0.5          # the near side of the σ = 1/2 kissing line
     with pytest.raises(landscape.ConvergenceError, match="spans"):
-        landscape.necked_shape(VOLUME, 0.2, family=family)
+        necked.necked_shape(VOLUME, 0.2, family=family)
+
+
+@pytest.mark.slow
+def test_near_kissing_solve_is_the_family_member(sweep272):
+    """The direct solve from the asymptotics of Appendix C and Brent's method along the
+    continued family give the same N shape at a Δ between the family's narrowest necks."""
+    result, _ = sweep272
+    family = sorted((q for q in result["candidates"]["N"] if q.neck_radius),
+                    key=lambda q: q.neck_radius)
+    delta = 0.5 * (family[0].excess_area + family[1].excess_area)
+    via_family = necked.necked_shape(VOLUME, delta, family=family)
+    direct = necked.necked_near_kissing(VOLUME, delta)
+    assert direct.energy == pytest.approx(via_family.energy, rel=1e-9)
+    assert direct.neck_radius == pytest.approx(via_family.neck_radius_c0, rel=1e-5)
+    assert direct.sigma == pytest.approx(via_family.sigma_c0, rel=1e-7)
+
+
+@pytest.mark.slow
+def test_first_order_transitions_are_solved(sweep272):
+    """E → N, E+s → S+d2 (and every other first-order crossing of Euler shapes) are
+    located on solved shapes: both phases have a solved state there, of equal energy,
+    and the energy difference changes sign across it on the solved samples."""
+    result, _ = sweep272
+    candidates = result["candidates"]
+    first_order = [t for t in result["transitions"]
+                   if t.order == 1 and t.located != "end point"]
+    assert {(t.before, t.after) for t in first_order} == {("E", "N"), ("E+s", "S+d2")}
+    for t in first_order:
+        assert t.located == "solved"
+        at = {label: [q for q in candidates[label] if abs(q.excess_area - t.delta) < 1e-7]
+              for label in (t.before, t.after)}
+        (a,), (b,) = at[t.before], at[t.after]
+        assert a.shape is not None and b.shape is not None
+        assert a.energy == pytest.approx(b.energy, rel=1e-10)
+        # the samples either side: the phase before is the lower one below the crossing
+        refs = phase.energy_references(VOLUME)
+        for side in (-1, 1):
+            d = t.delta + side * 0.005
+            pieces = {label: [p for p in phase._pieces(candidates[label], refs.get(label))
+                              if p.covers(d)] for label in (t.before, t.after)}
+            ea, eb = (min(p(d)[0] for p in pieces[label]) for label in (t.before, t.after))
+            assert side * (ea - eb) > 0
+
+
+@pytest.mark.slow
+def test_v2723_sequence_from_solved_shapes():
+    """V = 2723 (R_V = 8.66) from scratch: E → N is a solved crossing next to the
+    quasi-analytic necking boundary Δ = 0.014874 (Fig. 3.11), N closes onto S+s on the
+    σ = ½ line, and S+s → S+d2 is solved too."""
+    volume = 2723.0
+    result = phase.fixed_volume_sequence(volume, 0.1, workers=2)
+    by_pair = {(t.before, t.after): t for t in result["transitions"]}
+    budding = by_pair[("E", "N")]
+    assert budding.located == "solved"
+    assert budding.delta == pytest.approx(0.014874, abs=2e-5)
+    assert budding.neck_after < 0.01
+    half = multiplet_special_points(volume, 1)["sigma_half"][0]
+    assert by_pair[("N", "S+s")].delta == pytest.approx(half.excess_area, abs=1e-12)
+    assert by_pair[("S+s", "S+d2")].located == "solved"
+    necks = [q.neck_radius for q in result["candidates"]["N"] if q.neck_radius]
+    assert min(necks) < 1e-4            # the family reaches the kissing point

@@ -22,8 +22,8 @@ import pytest
 import vesfem
 from vesfem.core.errors import ConvergenceError
 from vesfem.phases import candidates as landscape
+from vesfem.phases import necked, store
 from vesfem.phases import sequence as phase
-from vesfem.phases import store
 from vesfem.phases.candidates import PhasePoint, multiplet_points
 from vesfem.phases.store import CheckpointWarning, code_hash, load_candidates, save_candidates
 
@@ -188,19 +188,19 @@ def test_sequence_resumes_and_does_not_rewrite_a_complete_checkpoint(tmp_path, m
     def fail(*args, **kwargs):
         raise ConvergenceError("N stopped")
 
-    monkeypatch.setattr(landscape, "necked_branch", fail)
+    monkeypatch.setattr(necked, "necked_branch", fail)
     first = phase.fixed_volume_sequence(VOLUME, 0.12, **kw)
     assert set(first["failed"]) == {"N"}
-    assert set(load_candidates(path, VOLUME)) == {"S", "S+s", "E"}
+    assert set(load_candidates(path, VOLUME)) == {"S", "S+s", "S+2s", "E"}
 
     monkeypatch.setattr(landscape, "ellipse_branch", _refuse)         # E comes from the file
-    monkeypatch.setattr(landscape, "necked_branch", _fake_necked)
+    monkeypatch.setattr(necked, "necked_branch", _fake_necked)
     second = phase.fixed_volume_sequence(VOLUME, 0.12, **kw)
     assert not second["failed"]
-    assert set(load_candidates(path, VOLUME)) == {"S", "S+s", "E", "N"}
+    assert set(load_candidates(path, VOLUME)) == {"S", "S+s", "S+2s", "E", "N"}
 
     before, stat = path.read_bytes(), path.stat()
-    monkeypatch.setattr(landscape, "necked_branch", _refuse)
+    monkeypatch.setattr(necked, "necked_branch", _refuse)
     monkeypatch.setattr(phase, "save_candidates", _refuse)
     third = phase.fixed_volume_sequence(VOLUME, 0.12, **kw)
     assert path.read_bytes() == before and path.stat().st_mtime_ns == stat.st_mtime_ns
@@ -212,9 +212,9 @@ def test_sequence_resumes_and_does_not_rewrite_a_complete_checkpoint(tmp_path, m
 @pytest.mark.slow
 def test_checkpoint_resumes_without_solving(sweep272, monkeypatch):
     result, path = sweep272
-    for name in ("ellipse_branch", "necked_branch", "ellipse_plus_spheres",
-                 "dumbbell_plus_sphere"):
+    for name in ("ellipse_branch", "ellipse_plus_spheres", "dumbbell_plus_sphere"):
         monkeypatch.setattr(landscape, name, _refuse)
+    monkeypatch.setattr(necked, "necked_branch", _refuse)
     before, mtime = path.read_bytes(), path.stat().st_mtime_ns
     again = phase.fixed_volume_sequence(VOLUME, 0.35, checkpoint=path, step=0.01,
                                         necks=np.geomspace(0.3, 1e-3, 8))
@@ -232,3 +232,26 @@ def test_checkpoint_of_other_settings_is_not_reused(sweep272):
     with pytest.warns(CheckpointWarning, match="made for V = 272"):
         assert load_candidates(path, 2723.0) == {}
     assert set(load_candidates(path, VOLUME)) >= set(SEQUENCE) - {"S+2s"}
+
+
+@pytest.mark.slow
+def test_resume_before_the_crossings_were_solved(tmp_path):
+    """A run stopped after its last candidate was saved but before its crossings were
+    solved resumes to the same transitions: the candidates of an unsolved crossing come
+    back without warm starts, so they are recomputed and the crossing is solved."""
+    path = tmp_path / "ck.json"
+    kw = {"step": 0.04, "necks": [float(a) for a in np.geomspace(0.3, 1e-3, 4)],
+          "checkpoint": path}
+    first = phase.fixed_volume_sequence(VOLUME, 0.12, **kw)
+    budding = next(t for t in first["transitions"] if (t.before, t.after) == ("E", "N"))
+    assert budding.located == "solved"
+    settings = {"delta_max": 0.12, "step": 0.04, "necks": kw["necks"]}
+    stored = load_candidates(path, VOLUME, settings)
+    unsolved = {label: [q for q in pts if abs(q.excess_area - budding.delta) > 1e-7]
+                for label, pts in stored.items()}
+    assert sum(map(len, unsolved.values())) == sum(map(len, stored.values())) - 2
+    path.unlink()
+    save_candidates(path, VOLUME, unsolved, settings)
+    again = phase.fixed_volume_sequence(VOLUME, 0.12, **kw)
+    assert [t.summary() for t in again["transitions"]] == [
+        t.summary() for t in first["transitions"]]

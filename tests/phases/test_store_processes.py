@@ -136,5 +136,5 @@ def test_killed_runs_resume_to_the_uninterrupted_transitions(tmp_path):
     assert done["transitions"] == expected["transitions"]
     for run in ("killed0", "killed1", "final"):
         assert "ignoring checkpoint" not in (tmp_path / f"{run}.err").read_text()
-    assert _valid(path) == ["E", "N", "S", "S+s"]
+    assert _valid(path) == ["E", "N", "S", "S+2s", "S+s"]   # S+2s: multiplet_count
     assert _leftovers(path) == [] and _leftovers(tmp_path / "reference" / "phases.json") == []

@@ -156,3 +156,29 @@ def test_ade_shape_is_the_same_in_c0_units():
 def test_c0_units_need_explicit_targets():
     with pytest.raises(ParameterError, match="targets"):
         solve(SC_C0_UNITS, initial_guess("prolate", 0.8, 1.0))
+
+
+@pytest.mark.parametrize("length_scale", [0.5, 3.0])
+def test_integral_scaling_leaves_the_solution_unchanged(length_scale, prolate08):
+    """A, V and M are collocated divided by a sphere's (the round-off floor of a large
+    vesicle with a narrow neck, module docstring); the solution does not depend on
+    the factor: another length scale gives the same shape to the solver's accuracy."""
+    from scipy.integrate import solve_bvp
+
+    from vesfem.solver.collocation import AREA_AND_VOLUME, _BoundaryValueProblem
+
+    # the ΔA model at the prolate's own m: A, V and M are all collocated
+    model = Model("da", v=0.8, m=1.001 * prolate08.mean_curvature_integral)
+    guess = prolate08.state.warm
+    out = []
+    for scale in (None, length_scale):
+        prob = _BoundaryValueProblem(model, AREA_AND_VOLUME, True, 0.5, scale)
+        sol = solve_bvp(prob.fun, prob.bc, guess.x, prob.active(guess.y), p=prob.pack(guess),
+                        fun_jac=prob.fun_jac, bc_jac=prob.bc_jac, tol=1e-8)
+        assert sol.status == 0
+        full = prob.full_state(sol)
+        assert full[5, -1] == pytest.approx(2 * math.pi, rel=1e-10)      # A/2 on the half
+        assert full[6, -1] == pytest.approx(2 * math.pi * 0.8 / 3, rel=1e-10)
+        out.append((sol.p, full[8, -1]))
+    np.testing.assert_allclose(out[0][0], out[1][0], rtol=1e-7)
+    assert out[0][1] == pytest.approx(out[1][1], rel=1e-9)              # G

@@ -237,9 +237,12 @@ def test_bordered_jacobians_match_central_differences(name, model, ensemble, geo
         lengths, sigma_hat, p, q = prob.unpack(pp)
         return Guess(x, full, tuple(lengths), sigma_hat, p, q)
 
-    base = guess(y + 0.1 * rng.standard_normal(y.shape), params * 1.1)
-    tangent = guess(rng.standard_normal(y.shape), rng.standard_normal(params.size))
-    cond = ArclengthCondition(base, value * 0.99, tangent, 0.7, 0.3, rows, prob.pack)
+    # full-state guesses whose collocated (scaled) rows are y + noise and N(0, 1)
+    scale = prob.scale[:, None]
+    base = guess((y + 0.1 * rng.standard_normal(y.shape)) / scale, params * 1.1)
+    tangent = guess(rng.standard_normal(y.shape) * scale, rng.standard_normal(params.size))
+    cond = ArclengthCondition(base, value * 0.99, tangent, 0.7, 0.3, rows, prob.pack,
+                              prob.scale)
     bordered = _BorderedProblem(family, cond, 0.05)
     yw = np.vstack([y, rng.uniform(-1.0, 1.0, m)])
     pw = np.append(params, value)

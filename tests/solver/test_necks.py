@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from vesfem.solver.necks import kissing_family
+from vesfem.theory.kissing import kissing_law_ratio
 from vesfem.theory.multiplets import two_sphere_partition
 from vesfem.theory.spheres import sphere_radii
 
@@ -62,7 +63,7 @@ def test_sigma_half_kissing_line(unequal):
     necks = np.array([s.neck_radius_c0 for s in shapes])
     np.testing.assert_allclose(necks, NECKS, rtol=1e-6)   # the family is pinned at these a
     sigma = np.array([sigma_of(s) for s in shapes])
-    ratios = ((1 + 2 * sigma) ** 2 - 4 * p) * (-necks * np.log(necks)) / (4 * (sigma - 0.5))
+    ratios = kissing_law_ratio(necks, sigma, p)
     report("sigma = 1/2 kissing (C.16)", [(a, s_, p, r, sh.nodes)
                                           for a, s_, r, sh in zip(necks, sigma, ratios, shapes,
                                                                   strict=True)])

@@ -13,6 +13,8 @@ from vesfem.theory.kissing import (
     kissing_bracket,
     kissing_condition,
     kissing_defect_prediction,
+    kissing_law_ratio,
+    kissing_neck_radius,
     neck_coefficient,
     sphere_alpha,
 )
@@ -71,11 +73,25 @@ def test_sphere_alpha_is_vectorised():
         [sphere_alpha(r, q) for r, q in zip(radii, ps, strict=True)], rel=1e-15)
 
 
+@pytest.mark.parametrize("sigma, p", [(0.5001, 0.3), (0.52, 0.377), (0.6, -0.2)])
+def test_neck_radius_solves_the_kissing_law(sigma, p):
+    """kissing_neck_radius inverts (C.16): the law ratio is 1 there, on the branch a < 1/e."""
+    a = kissing_neck_radius(sigma, p)
+    assert 0 < a < 1 / np.e
+    assert kissing_law_ratio(a, sigma, p) == pytest.approx(1.0, rel=1e-10)
+    # (C.16) to leading order: σ − ½ = (1 − p)(−a ln a) near σ = ½
+    if sigma - 0.5 < 1e-3:
+        assert (sigma - 0.5) / ((1 - p) * -a * np.log(a)) == pytest.approx(1.0, rel=1e-3)
+
+
 @pytest.mark.parametrize(
     "call, name",
     [
         (lambda: kissing_bracket(0.0, 1.0), "R_A"),
         (lambda: kissing_condition(0.5, float("nan")), "C_B"),
+        (lambda: kissing_law_ratio(0.0, 0.6, 0.3), "neck"),
+        (lambda: kissing_neck_radius(0.4, 0.3), "sigma"),    # left of the σ = ½ line
+        (lambda: kissing_neck_radius(0.6, 1.15), "sigma"),   # no a < 1/e
     ],
 )
 def test_bad_input_raises(call, name):

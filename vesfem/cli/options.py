@@ -27,7 +27,7 @@ from vesfem.solver.collocation import DEFAULT_TOL
 __all__ = ["SOLVE_OPTIONS", "SOLVE_NAMES", "SOLVE_BRANCHES", "SolveRequest", "solve_options",
            "BranchName", "ShapeBranchName", "check_c0"]
 
-# "necked" is solved at fixed volume in C0 = 1 units (vesfem.phases.candidates.necked_shape)
+# "necked" is solved at fixed volume in C0 = 1 units (vesfem.phases.necked.necked_shape)
 SOLVE_BRANCHES = BRANCHES + ("necked",)
 BranchName = Enum("BranchName", {b: b for b in SOLVE_BRANCHES}, type=str)
 ShapeBranchName = Enum("ShapeBranchName", {b: b for b in BRANCHES}, type=str)
@@ -200,7 +200,7 @@ class SolveRequest:
 
     def _necked(self, model: Model):
         """The N shape at the user's (V, Δ), C0 = 1 units (from --v/--c0 when given so)."""
-        from vesfem.phases.candidates import necked_shape
+        from vesfem.phases.necked import necked_shape
 
         if self.volume is not None:
             volume, delta = self.volume, self.excess_area

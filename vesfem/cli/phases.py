@@ -117,7 +117,7 @@ def phases(
 
         result = fixed_volume_sequence(
             volume, hi, step=step, necks=np.geomspace(0.3, 1e-3, necks), checkpoint=checkpoint,
-            progress=progress)
+            progress=progress, workers=None)     # the candidates on every core
     transitions = [t.summary() for t in result["transitions"] if lo <= t.delta <= hi]
     points = [q.summary() for q in result["points"] if lo <= q.excess_area <= hi]
     out = {"model": "sc", "volume": result["volume"], "radius_v": result["radius_v"],

@@ -55,6 +55,12 @@ def remaining() -> float | None:
     return None if current is None else current[0] - time.monotonic()
 
 
+def budget_seconds() -> float | None:
+    """The whole current budget in seconds (what its message names), None without one."""
+    current = _DEADLINE.get()
+    return None if current is None else current[1]
+
+
 def check_budget() -> None:
     """Raise BudgetExceeded when the current budget is spent."""
     current = _DEADLINE.get()

@@ -6,8 +6,7 @@ sphere multiplets are analytic (3.25)–(3.34).
 
 * ``S``: the sphere, Δ = 0.
 * ``E``: the up/down-symmetric prolate "ellipse", continued in Δ.
-* ``N``: the necked (budded) branch, a family at fixed V followed in its neck
-  radius a; a → 0 is the vesiculation into S+s on the σ = 1/2 line.
+* ``N``: the necked (budded) branch, in :mod:`vesfem.phases.necked`.
 * ``S+ns``: one large and n equal small spheres (analytic).
 * ``E+ns``: an ellipse and n spheres that share its (σ, p), the spheres
   carried as companions of the Euler body (collocation ``Ensemble``).
@@ -20,11 +19,9 @@ records of the Euler bodies are in their own R_A = 1 units as everywhere.
 from __future__ import annotations
 
 from collections.abc import Iterable, Iterator
-from dataclasses import dataclass, replace
-from itertools import pairwise
+from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import brentq
 
 from vesfem.core.budget import BudgetExceeded
 from vesfem.core.errors import ConvergenceError, ParameterError
@@ -35,8 +32,11 @@ from vesfem.core.units import area_of, excess_area_of, from_chapter3, radius_of_
 from vesfem.solver.branches import solve_shape
 from vesfem.solver.collocation import DEFAULT_TOL, solve
 from vesfem.solver.continuation import follow_path
-from vesfem.solver.necks import follow_necks, kissing_family
-from vesfem.theory.boundaries import necking_boundary
+from vesfem.solver.necks import (
+    catenoid_neck_guess,
+    follow_necks,
+    solve_staged,
+)
 from vesfem.theory.multiplets import (
     Multiplet,
     max_multiplet_excess_area,
@@ -200,44 +200,6 @@ def _follow_delta(shape: Shape, phase: str, volume: float, first: float, deltas,
         yield from_shape(phase, volume, s)
 
 
-def necked_branch(volume: float, necks: Iterable[float], *, start: float = 0.07
-                  ) -> list[PhasePoint]:
-    """N: the budded branch at fixed V (section 3.4), in order along the branch.
-
-    First route: the pear of the state (V, Δ = ``start``) (:mod:`vesfem.solver.branches`)
-    is followed in its neck radius through ``necks`` at fixed V (the
-    ``neck_V`` ensemble), which passes the fold in Δ between pear and budded
-    shapes.  Where the pear cannot be reached (large V: the continuation of
-    the pear in c0 stalls) or its family does not close onto S+s
-    (:func:`closes_onto`), :func:`necked_branch_near_kissing` is used.
-    Raises ConvergenceError when neither route gives a family that closes
-    (volumes without an S+s point on σ = 1/2 have nothing to close onto).
-    """
-    volume = _check_volume(volume)
-    if not multiplet_special_points(volume, 1)["sigma_half"]:
-        return _necked_branch_from_pear(volume, necks, start)  # nothing to close onto
-    kiss = kissing_point(volume, 1)
-    try:
-        points = _necked_branch_from_pear(volume, necks, start)
-        closes_onto(points, kiss)
-    except BudgetExceeded:
-        raise
-    except ConvergenceError:
-        points = necked_branch_near_kissing(volume, start)
-        closes_onto(points, kiss)
-    return points
-
-
-def _necked_branch_from_pear(volume: float, necks: Iterable[float], start: float
-                             ) -> list[PhasePoint]:
-    guess = _c0_units_guess(Model("sc", *from_chapter3(volume, start)), "pear")
-    shape = solve(SC_C0_UNITS, guess, branch="pear", junction="neck",
-                  ensemble=_av(volume, start))
-    family = follow_necks(shape, lambda a: Ensemble("neck_V", neck_radius=a, volume=volume),
-                          necks)
-    return [from_shape("N", volume, s) for s in family]
-
-
 def kissing_point(volume: float, n: int) -> Multiplet:
     """Where the necked family of S+ns closes: S+s on σ = 1/2, S+2s on σ = p."""
     key = "sigma_half" if n == 1 else "sigma_eq_p"
@@ -272,40 +234,6 @@ def closes_onto(points: list[PhasePoint], kiss: Multiplet) -> None:
             f"the {last.phase} family does not close onto {phase_label(kiss.n)}: at neck "
             f"{last.neck_radius:.3g} its energy is {gap:+.3g} from the multiplet's and "
             f"sigma = {last.sigma:.4g} (kissing value {kiss.sigma:.4g})")
-
-
-def necked_branch_near_kissing(volume: float, start: float, samples: int = 12
-                               ) -> list[PhasePoint]:
-    """N between Δ = ``start`` and the σ = 1/2 kissing point, in order of Δ.
-
-    A neck of radius 0.01 is opened at fixed p between the two spheres of the
-    S+s kissing point (:func:`vesfem.solver.necks.kissing_family`), carried in
-    (A, V) to the volume V at Δ = ``start`` less 1.5 times the width of the
-    window up to the kissing point, where the neck is still wide, and followed in Δ at
-    fixed V towards the kissing point, ending where a step fails.  Slower than the
-    pear route, but it needs no pear.
-    """
-    k = kissing_point(volume, 1)
-    opened = next(kissing_family(k.p, (k.R1, k.R2), [0.01], start_neck=0.01, sigma_guess=0.52))
-    if opened.sigma_c0 <= 0.5:
-        raise ConvergenceError("the neck opened on the wrong side of the sigma = 1/2 line")
-    model = SC_C0_UNITS
-    a0, v0 = 4.0 * np.pi * opened.c0**2, opened.volume_c0
-    # carried to 1.5 window-widths below ``start``, where the neck is still
-    # wide, then followed up towards the kissing point
-    deltas = np.linspace(start - 1.5 * (k.excess_area - start), k.excess_area, samples + 1)[:-1]
-    a1 = area_of(volume, deltas[0])
-
-    def carried(t: float, guess: Guess) -> Shape:
-        ensemble = Ensemble("AV", area=a0 + (a1 - a0) * t, volume=v0 + (volume - v0) * t)
-        return solve(model, guess, junction="neck", ensemble=ensemble,
-                     tol=1e-6, max_nodes=8000)
-
-    path = list(follow_path(opened, carried, 0.0, np.linspace(0.125, 1.0, 8), name="(A, V) path"))
-    if len(path) < 8:
-        raise ConvergenceError(f"could not carry the neck to V = {volume}")
-    shape = replace(path[-1], branch="pear")
-    return list(_follow_delta(shape, "N", volume, deltas[0], list(deltas), {}, tol=1e-6))
 
 
 def ellipse_plus_spheres(volume: float, deltas: Iterable[float], n: int = 1, *,
@@ -348,40 +276,44 @@ def _ellipse_onset(volume: float, n: int, label: str) -> PhasePoint:
     return PhasePoint(label, volume, d_equal, m.energy, float(sigma), float(p), (m.R2,) * n)
 
 
-def _open_dumbbell(p: float, start_neck: float) -> Shape:
-    """A symmetric dumbbell of two Helfrich-size spheres at pressure p, on the
-    σ > p side of the kissing line; the guesses tried in turn differ in σ
-    and in the neck radius (one of them converges in every case seen)."""
+def _open_chain(p: float, parts: int, start_neck: float) -> Shape:
+    """A chain of ``parts`` Helfrich-size spheres joined by catenoid necks (C.26) at
+    pressure p, on the σ > p side of the kissing line; the guesses tried in turn differ
+    in σ and in the neck radius.  (Two spheres joined by a torus neck, the guess of
+    :func:`vesfem.solver.necks.kissing_family`, opened the S+d₂ family of R_V = 3.5 on
+    another sheet, σ → 0.50 instead of p = 0.334.)"""
     message = ""
     for neck in (start_neck, 2 * start_neck):
         for offset in (0.02, 0.01, 0.005):
+            guess = catenoid_neck_guess((2.0,) * parts, neck, p + offset + 0.5, p, -2.0)  # q = −2c0
             try:
-                shape = next(kissing_family(p, (2.0, 2.0), [neck], sigma_kiss=p,
-                                            start_neck=neck, sigma_guess=p + offset))
+                shape = solve_staged(SC_C0_UNITS, guess,
+                                     ensemble=Ensemble("neck", p=p, neck_radius=neck))
             except BudgetExceeded:
                 raise
-            except (ConvergenceError, StopIteration) as e:
+            except ConvergenceError as e:
                 message = str(e)
                 continue
             if shape.sigma_c0 > p:
                 return shape
-    raise ConvergenceError(f"no dumbbell opened at p = {p:.6g}: {message}")
+    raise ConvergenceError(f"no {parts}-part dumbbell opened at p = {p:.6g}: {message}")
 
 
-def dumbbell_plus_sphere(volume: float, necks: Iterable[float], *, start_neck: float = 0.05
-                         ) -> list[PhasePoint]:
-    """S+d₂: a large sphere and a two-part dumbbell sharing (σ, p), per neck radius.
+def dumbbell_plus_sphere(volume: float, necks: Iterable[float], *, parts: int = 2,
+                         start_neck: float = 0.05) -> list[PhasePoint]:
+    """S+d_n: a large sphere and an n-part dumbbell (``parts`` spheres in a chain, n − 1
+    equal necks) sharing (σ, p), per neck radius (section 3.5, Fig. 3.10).
 
-    The dumbbell of two Helfrich-size spheres is first solved alone at the p
-    of the S+2s point on σ = p (where its neck closes, section 3.4), then the
-    large sphere is attached as a companion (larger root of (3.28)) and the
-    family is followed in the neck radius at fixed V; it must close onto
-    S+2s (:func:`closes_onto`).  Returns the points in order of decreasing
-    neck radius.
+    The dumbbell of Helfrich-size spheres is first solved alone at the p of the S+ns
+    point on σ = p (where its necks close, section 3.4) (:func:`_open_chain`).  Then
+    the large sphere is attached as a companion (larger root of (3.28)) and the family
+    is followed in the radius of the first neck at fixed V; it must close onto S+ns
+    (:func:`closes_onto`).  Returns the points in order of decreasing neck radius.
     """
     volume = _check_volume(volume)
-    kiss = kissing_point(volume, 2)
-    dumbbell = _open_dumbbell(kiss.p, start_neck)
+    kiss = kissing_point(volume, parts)
+    dumbbell = _open_chain(kiss.p, parts, start_neck)
+    label = f"S+d{parts}"
     start_neck = float(dumbbell.state.warm.y[R, -1])
     ensemble = lambda a: Ensemble("neck_V", neck_radius=a, volume=volume,  # noqa: E731
                                   companions=1, companion_root=1)
@@ -389,70 +321,8 @@ def dumbbell_plus_sphere(volume: float, necks: Iterable[float], *, start_neck: f
     necks = sorted(necks, reverse=True)
     wider = [a for a in necks if a > start_neck][::-1]
     narrower = [a for a in necks if a <= start_neck]
-    out = [from_shape("S+d2", volume, s) for s in follow_necks(attached, ensemble, wider)]
-    out = out[::-1] + [from_shape("S+d2", volume, s)
+    out = [from_shape(label, volume, s) for s in follow_necks(attached, ensemble, wider)]
+    out = out[::-1] + [from_shape(label, volume, s)
                        for s in follow_necks(attached, ensemble, narrower)]
     closes_onto(out, kiss)
     return out
-
-
-def _necked_between(volume: float, excess_area: float, q0: PhasePoint, q1: PhasePoint
-                    ) -> Shape | None:
-    """The N shape of Δ = ``excess_area`` between the family neighbours q0, q1 (Brent's
-    method on Δ(ln a) − Δ at fixed V), or None where the solves fail."""
-    solved = {}
-
-    def mismatch(log_a: float) -> float:
-        if log_a in solved:
-            return from_shape("N", volume, solved[log_a]).excess_area - excess_area
-        warm = min((q0, q1), key=lambda q: abs(np.log(q.neck_radius) - log_a))
-        shape = solve(SC_C0_UNITS, warm.shape.state.warm, branch="necked", junction="neck",
-                      tol=1e-6, max_nodes=20000,
-                      ensemble=Ensemble("neck_V", neck_radius=float(np.exp(log_a)),
-                                        volume=volume))
-        solved[log_a] = shape
-        return from_shape("N", volume, shape).excess_area - excess_area
-
-    lo, hi = np.log(q0.neck_radius), np.log(q1.neck_radius)
-    try:
-        if np.sign(mismatch(lo)) == np.sign(mismatch(hi)):
-            return None   # the family does not pass this Δ between these members
-        root = brentq(mismatch, lo, hi, xtol=1e-10)
-    except BudgetExceeded:
-        raise
-    except ConvergenceError:
-        return None
-    return solved[root] if root in solved else solved[min(solved, key=lambda x: abs(x - root))]
-
-
-def necked_shape(volume: float, excess_area: float, *, neck_guess: float | None = None,
-                 family: list[PhasePoint] | None = None) -> Shape:
-    """The necked (N) shape of the state (V, Δ), C0 = 1 units (section 3.4).
-
-    Along the N family at fixed V (:func:`necked_branch`, or ``family`` if
-    given), each pair of neighbours whose Δ brackets ``excess_area`` is
-    refined by Brent's method on Δ(ln a) − Δ, each evaluation a solve at fixed
-    V and neck radius a.  Where the branch folds there are two such shapes (a
-    wide pear-like neck and a narrow bud): ``neck_guess`` (a neck radius,
-    C0 = 1 units) picks the one with the closer neck, by default the lower
-    energy.  Raises ConvergenceError when no necked shape exists there.
-    """
-    volume = _check_volume(volume)
-    if family is None:
-        start = float(necking_boundary(radius_of_volume(volume)))
-        family = necked_branch(volume, np.geomspace(0.3, 1e-3, 15), start=start)
-    family = [q for q in family if q.shape is not None and q.neck_radius]
-    found = []
-    for q0, q1 in pairwise(family):
-        lo, hi = sorted((q0.excess_area, q1.excess_area))
-        if lo <= excess_area <= hi:
-            shape = _necked_between(volume, excess_area, q0, q1)
-            if shape is not None:
-                found.append(shape)
-    if not found:
-        span = [q.excess_area for q in family]
-        where = f"; the necked family spans Δ in [{min(span):.5g}, {max(span):.5g}]" if span else ""
-        raise ConvergenceError(f"no necked shape at V = {volume:g}, Δ = {excess_area:g}{where}")
-    if neck_guess is None:
-        return min(found, key=lambda s: s.energy)
-    return min(found, key=lambda s: abs(np.log(s.neck_radius_c0 / neck_guess)))

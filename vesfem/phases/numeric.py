@@ -34,11 +34,12 @@ class NumericTransition:
     after: str
     order: int
     energy: float
+    located: str = "interpolated"   # as Transition.located
 
     def summary(self) -> dict:
         return {"radius_v": self.radius_v, "volume": self.volume, "delta": self.delta,
                 "from": self.before, "to": self.after, "order": self.order,
-                "energy": self.energy}
+                "energy": self.energy, "located": self.located}
 
 
 @dataclass
@@ -163,7 +164,7 @@ def _one_volume(item, delta_max: float, sweep_options: dict, checkpoint_dir) -> 
         if t.delta <= 0.0:
             continue
         nt = NumericTransition(R, V, float(t.delta), t.before, t.after, int(t.order),
-                               float(t.energy))
+                               float(t.energy), t.located)
         (dropped if t.delta > dmax - 0.5 * step else keep).append(nt)
     status = "partial" if missing else "ok"
     message = f"candidates not computed: {', '.join(missing)}" if missing else ""

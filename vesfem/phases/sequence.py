@@ -9,7 +9,6 @@ volume (Sec. 3.4), checkpointed with :mod:`vesfem.phases.store`.  C0 = 1 units
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
-from functools import partial
 from itertools import pairwise
 
 import numpy as np
@@ -22,7 +21,16 @@ from vesfem.core.model import Model
 from vesfem.core.shape import Shape
 from vesfem.core.units import radius_of_volume
 from vesfem.phases import candidates as landscape
+from vesfem.phases import necked as necked_phase
 from vesfem.phases.candidates import PhasePoint
+from vesfem.phases.crossings import (
+    SOLVED_TOL,
+    insert_crossing,
+    is_solved,
+    multiplet_spheres,
+    solved_crossing,
+    without_warm_starts,
+)
 from vesfem.phases.store import load_candidates, save_candidates
 from vesfem.solver.collocation import solve
 from vesfem.theory.boundaries import necking_boundary
@@ -80,7 +88,10 @@ class Transition:
     ``order`` is 1 when σ (the slope −∂E/∂A, (3.22)) jumps by more than
     ``SIGMA_JUMP`` across it, else 2 (Fig. 3.7: open and solid circles).
     The neck radii (C0 = 1 units) are those of the phases on either side,
-    None for phases without a neck.
+    None for phases without a neck.  ``located`` says how Δ was found: "solved" (the
+    energy crossing of solved shapes, :mod:`vesfem.phases.crossings`), "analytic" (of
+    two multiplets), "interpolated" (of the interpolated samples) or "end point" (where
+    a phase starts or ends: a kissing point, the sphere, equal spheres).
     """
 
     delta: float
@@ -92,12 +103,14 @@ class Transition:
     sigma_after: float
     neck_before: float | None = None
     neck_after: float | None = None
+    located: str = "interpolated"
 
     def summary(self) -> dict:
         return {"delta": self.delta, "from": self.before, "to": self.after,
                 "order": self.order, "energy": self.energy,
                 "sigma_from": self.sigma_before, "sigma_to": self.sigma_after,
-                "neck_radius_from": self.neck_before, "neck_radius_to": self.neck_after}
+                "neck_radius_from": self.neck_before, "neck_radius_to": self.neck_after,
+                "located": self.located}
 
 
 SIGMA_JUMP = 0.02
@@ -239,81 +252,134 @@ def kissing_limit(phase: str, multiplet) -> PhasePoint:
 
 def fixed_volume_candidates(volume: float, delta_max: float, *, step: float = 0.005,
                             necks=None, progress=None, known: dict | None = None,
-                            failures: dict | None = None) -> dict[str, list[PhasePoint]]:
+                            failures: dict | None = None, workers: int | None = 1
+                            ) -> dict[str, list[PhasePoint]]:
     """All candidate phases at volume V up to Δ = ``delta_max`` (section 3.4).
 
-    S, E, N, S+ns, E+ns and S+d₂ (:mod:`vesfem.phases.candidates`); the necked
-    families N and S+d₂ end at their kissing limits, the S+s point on σ = 1/2
-    and the S+2s point on σ = p.  ``progress(label, points)`` is called as
-    each candidate is done; candidates already in ``known`` (a checkpoint,
-    :func:`vesfem.phases.store.load_candidates`) are taken from there instead of recomputed.  A
-    candidate that does not converge raises ConvergenceError, or, given a
-    ``failures`` dict, is left out and its message recorded there.
+    S, E, N (:mod:`vesfem.phases.necked`), S+ns for n up to :func:`multiplet_count`,
+    E+ns and S+d_n for n ≤ ``MAX_DUMBBELL_PARTS`` (:mod:`vesfem.phases.candidates`)
+    wherever their σ = p point lies within 0.1 of the range; the necked families N
+    and S+d_n end at their kissing limits, the S+s point on σ = 1/2 and the S+ns
+    points on σ = p.  E+ns is left out where it starts ``ELLIPSE_MARGIN`` above the
+    lowest multiplet (it is followed no further than that, like E).  The Euler
+    candidates are independent and run on ``workers`` processes
+    (:func:`vesfem.sweeps.pool.run_tasks`; 1: here, one after the other; None: one per
+    core), with the same results.
+    ``progress(label, points)`` is called here as each candidate is done; candidates
+    already in ``known`` (a checkpoint, :func:`vesfem.phases.store.load_candidates`) are
+    taken from there instead of recomputed.  A candidate that does not converge raises
+    ConvergenceError, or, given a ``failures`` dict, is left out and its message
+    recorded there.
     """
+    from vesfem.sweeps.pool import run_tasks
+
     necks = np.geomspace(0.3, 1e-3, 15) if necks is None else necks
-    grid = step * np.arange(1, int(round(delta_max / step)) + 1)
-    grid = grid[grid <= delta_max + 1e-12]
+    grid = _grid(delta_max, step)
+    known = known or {}
     out: dict[str, list[PhasePoint]] = {}
 
-    known = known or {}
-
-    def done(label, compute):
-        try:
-            out[label] = known[label] if label in known else compute()
-        except BudgetExceeded:
-            raise
-        except ConvergenceError as e:
+    def finished(label, points):
+        if isinstance(points, str):         # the message of a ConvergenceError
             if failures is None:
-                raise
-            failures[label] = str(e)
+                raise ConvergenceError(points)
+            failures[label] = points
             return
+        out[label] = points
         if progress is not None:
-            progress(label, out[label])
+            progress(label, points)
 
-    done("S", lambda: [landscape.sphere_point(volume)])
+    finished("S", known.get("S") or [landscape.sphere_point(volume)])
+    n_max = multiplet_count(volume, delta_max)
+    for n in range(1, n_max + 1):
+        label = landscape.phase_label(n)
+        finished(label, known.get(label) or landscape.multiplet_points(volume, grid, n))
+    euler = ["E", "N"]
+    for n in range(1, n_max):
+        onset = max_multiplet_excess_area(n)   # E+ns grows out of n + 1 equal spheres
+        # like E, E+ns is left where it lies ELLIPSE_MARGIN above the lowest multiplet
+        if onset < delta_max and (multiplet(volume, onset, n).energy
+                                  < _floor(volume, n_max, onset) + ELLIPSE_MARGIN):
+            euler.append(landscape.phase_label(n, "E"))
+    for n in range(2, min(n_max, MAX_DUMBBELL_PARTS) + 1):   # S+d_n closes onto S+ns
+        eqp = multiplet_special_points(volume, n)["sigma_eq_p"]
+        if eqp and eqp[0].excess_area < delta_max + 0.1:
+            euler.append(f"S+d{n}")
+    for label in euler:
+        if label in known:
+            finished(label, known[label])
+    todo = [label for label in euler if label not in known]
+    run_tasks(euler_candidate, [(label, volume, delta_max, step, necks) for label in todo],
+              workers=workers, preload=("vesfem.phases.sequence",),
+              on_result=lambda i, points: finished(todo[i], points))
+    order = ["S"] + [landscape.phase_label(n) for n in range(1, n_max + 1)] + euler
+    return {label: out[label] for label in order if label in out}
+
+
+def _grid(delta_max: float, step: float) -> np.ndarray:
+    grid = step * np.arange(1, int(round(delta_max / step)) + 1)
+    return grid[grid <= delta_max + 1e-12]
+
+
+def _floor(volume: float, n_max: int, delta: float) -> float:
+    """The lowest multiplet S+ns (n ≤ n_max) at Δ."""
+    return min(multiplet(volume, delta, n).energy for n in range(1, n_max + 1)
+               if delta <= max_multiplet_excess_area(n))
+
+
+def euler_candidate(label: str, volume: float, delta_max: float, step: float, necks
+                    ) -> list[PhasePoint] | str:
+    """The samples of one Euler candidate of :func:`fixed_volume_candidates` ("E", "N",
+    "E+ns" or "S+dn"), or the message of its ConvergenceError (a pool task)."""
+    grid = _grid(delta_max, step)
+    try:
+        if label == "E":
+            n_max = multiplet_count(volume, delta_max)
+            points = []
+            near_sphere = [d for d in (0.0005, 0.001, 0.002, 0.0035) if d < step]
+            for q in landscape.ellipse_branch(volume, near_sphere + list(grid)):
+                points.append(q)
+                if q.energy > _floor(volume, n_max, q.excess_area) + ELLIPSE_MARGIN:
+                    break
+            return points
+        if label == "N":
+            half = multiplet_special_points(volume, 1)["sigma_half"]
+            if not half:
+                raise ConvergenceError(f"no S+s point on sigma = 1/2 at V = {volume:g}")
+            start = float(necking_boundary(radius_of_volume(volume)))
+            return (necked_phase.necked_branch(volume, necks, start=start)
+                    + [kissing_limit("N", half[0])])
+        if label.startswith("S+d"):
+            parts = int(label[3:])
+            closing = multiplet_special_points(volume, parts)["sigma_eq_p"][0]
+            return (landscape.dumbbell_plus_sphere(volume, necks, parts=parts)
+                    + [kissing_limit(label, closing)])
+        n = 1 if label == "E+s" else int(label[2:-1])
+        return landscape.ellipse_plus_spheres(volume, grid, n)
+    except BudgetExceeded:
+        raise
+    except ConvergenceError as e:
+        return str(e)
+
+
+def multiplet_count(volume: float, delta_max: float) -> int:
+    """The largest n of the S+ns multiplets that can be lowest up to Δ = ``delta_max``.
+
+    Enough that S+(n−1)s has run out of area (its small spheres are equal at
+    Δ = n^(1/3) − 1), and enough to shed the whole excess area 4πR_V²Δ as Helfrich
+    spheres (R = 2, area 16π): at large V the successive vesiculations come every
+    ΔΔ ≈ 4/R_V² (section 3.5), so V = 2723 needs S+7s by Δ = 0.3.
+    """
     n_max = 1
     while max_multiplet_excess_area(n_max) < delta_max:
         n_max += 1
-    for n in range(1, n_max + 1):
-        done(landscape.phase_label(n), partial(landscape.multiplet_points, volume, grid, n))
-
-    def floor(d):
-        return min(multiplet(volume, d, n).energy for n in range(1, n_max + 1)
-                   if d <= max_multiplet_excess_area(n))
-
-    def ellipse():
-        out = []
-        near_sphere = [d for d in (0.0005, 0.001, 0.002, 0.0035) if d < step]
-        for q in landscape.ellipse_branch(volume, near_sphere + list(grid)):
-            out.append(q)
-            if q.energy > floor(q.excess_area) + ELLIPSE_MARGIN:
-                break
-        return out
-
-    done("E", ellipse)
-
-    half = multiplet_special_points(volume, 1)["sigma_half"]
-    eqp = multiplet_special_points(volume, 2)["sigma_eq_p"]
-
-    def necked():
-        if not half:
-            raise ConvergenceError(f"no S+s point on sigma = 1/2 at V = {volume:g}")
-        start = float(necking_boundary(radius_of_volume(volume)))
-        return landscape.necked_branch(volume, necks, start=start) + [kissing_limit("N", half[0])]
-
-    def dumbbell():
-        return landscape.dumbbell_plus_sphere(volume, necks) + [kissing_limit("S+d2", eqp[0])]
-
-    done("N", necked)
-    for n in range(1, n_max):
-        if max_multiplet_excess_area(n) < delta_max:
-            done(landscape.phase_label(n, "E"),
-                 partial(landscape.ellipse_plus_spheres, volume, grid, n))
-    if eqp and eqp[0].excess_area < delta_max + 0.1:
-        done("S+d2", dumbbell)
-    return out
+    return max(n_max, int(np.ceil(delta_max * radius_of_volume(volume) ** 2 / 4.0)) + 1)
 
 
+# S+d_n is a candidate for n up to this.  S+d4 is a phase only above R_V ≈ 10 (the point
+# D_4^(u) of Table 3.1, Fig. 3.11; S+d3 above D_3^(u), R_V ≈ 7.3), beyond the volumes
+# swept here; each further part adds a neck inside a solver segment and costs more
+# (V = 2723: S+d3 8 s, S+d4 18 s, S+d5 74 s).
+MAX_DUMBBELL_PARTS = 3
 # The ellipse branch is followed until it lies this far above the lowest multiplet.
 ELLIPSE_MARGIN = 2.0
 
@@ -322,30 +388,64 @@ def energy_references(volume: float, n_max: int = 4) -> dict:
     """Analytic energy curves that candidates are interpolated against.
 
     The multiplets S+ns are their own references (so they are evaluated
-    exactly between samples); the necked families N and S+d₂ use the
-    multiplets they close onto, S+s and S+2s.
+    exactly between samples); the necked families N and S+d_n use the
+    multiplets they close onto, S+s and S+ns.
     """
     def curve(n):
         return lambda d: multiplet_energies(volume, d, n)
 
     out = {landscape.phase_label(n): curve(n) for n in range(1, n_max + 1)}
-    out.update({"N": out["S+s"], "S+d2": out["S+2s"]})
+    out.update({f"S+d{n}": out[landscape.phase_label(n)] for n in range(2, n_max + 1)})
+    out["N"] = out["S+s"]
     return out
 
 
+def _solve_crossings(volume: float, candidates: dict[str, list[PhasePoint]],
+                     transitions: list[Transition]) -> bool:
+    """Solve each first-order transition not yet solved (:mod:`vesfem.phases.crossings`)
+    and add its two states to the candidates; whether any was added."""
+    added = False
+    for t in transitions:
+        if t.order != 1 or is_solved(candidates, t.before, t.after, t.delta):
+            continue
+        neck = t.neck_after if t.neck_after else t.neck_before
+        pair = solved_crossing(volume, candidates, t.before, t.after, t.delta, neck)
+        for state in pair or ():
+            if state.shape is not None:        # the Euler phases; multiplets are analytic
+                candidates[state.phase] = insert_crossing(candidates[state.phase], state)
+                added = True
+    return added
+
+
+def _located(candidates: dict[str, list[PhasePoint]], t: Transition) -> str:
+    """How the transition's Δ was found (:class:`Transition`); an analytic state of both
+    phases there (the onset of E+ns at equal spheres) is an end point too."""
+    if all(multiplet_spheres(label) is not None for label in (t.before, t.after)):
+        return "analytic"     # two multiplets: the crossing of their exact energies
+    if not is_solved(candidates, t.before, t.after, t.delta):
+        return "end point" if t.order == 2 else "interpolated"
+    at = [q for label in (t.before, t.after) for q in candidates[label]
+          if abs(q.excess_area - t.delta) < SOLVED_TOL]
+    return "solved" if any(q.shape is not None for q in at) else "end point"
+
+
 def fixed_volume_sequence(volume: float, delta_max: float, *, step: float = 0.005,
-                          necks=None, progress=None, checkpoint=None) -> dict:
+                          necks=None, progress=None, checkpoint=None,
+                          workers: int | None = 1) -> dict:
     """The lowest-energy sequence of phases at fixed V for 0 ≤ Δ ≤ ``delta_max``.
 
     Returns ``{"volume", "radius_v", "transitions", "points", "candidates",
     "failed"}`` with the transitions and points of :func:`lowest_sequence`,
     the samples of every candidate (Figs. 3.7–3.9) and the messages of the
-    candidates that did not converge (the sequence is then incomplete).  With ``checkpoint`` (a JSON
-    path) every newly computed candidate is saved at once and a rerun resumes
-    from it, so an interrupted sweep loses nothing computed; a rerun that
-    computes nothing leaves the file untouched.  A checkpoint made with other
-    ``delta_max``, ``step`` or ``necks``, or a stale or corrupt one
-    (:mod:`vesfem.phases.store`), is ignored with a warning and overwritten.
+    candidates that did not converge (the sequence is then incomplete).  The Euler
+    candidates run on ``workers`` processes (:func:`fixed_volume_candidates`).  Each
+    first-order transition is then solved (:mod:`vesfem.phases.crossings`): its two
+    states join the candidates' samples, and the sequence is selected again.  With
+    ``checkpoint`` (a JSON path) every newly computed candidate, and the solved
+    transitions, are saved at once and a rerun resumes from it, so an interrupted sweep
+    loses nothing computed; a rerun that computes nothing leaves the file untouched.
+    A checkpoint made with other ``delta_max``, ``step`` or ``necks``, or a stale or
+    corrupt one (:mod:`vesfem.phases.store`), is ignored with a warning and overwritten.
     """
     settings = {"delta_max": float(delta_max), "step": float(step),
                 "necks": None if necks is None else [float(a) for a in necks]}
@@ -361,8 +461,27 @@ def fixed_volume_sequence(volume: float, delta_max: float, *, step: float = 0.00
 
     failures: dict[str, str] = {}
     candidates = fixed_volume_candidates(volume, delta_max, step=step, necks=necks,
-                                         progress=done, known=known, failures=failures)
-    points, transitions = lowest_sequence(candidates, delta_max, energy_references(volume))
+                                         progress=done, known=known, failures=failures,
+                                         workers=workers)
+    references = energy_references(volume, multiplet_count(volume, delta_max))
+    points, transitions = lowest_sequence(candidates, delta_max, references)
+    # a run stopped before its crossings were solved resumes with candidates from the
+    # checkpoint that carry no warm starts: those of an unsolved crossing are recomputed
+    redo = {label for t in transitions if t.order == 1
+            and not is_solved(candidates, t.before, t.after, t.delta)
+            for label in without_warm_starts(candidates, t.before, t.after)}
+    if redo:
+        failures.clear()
+        candidates = fixed_volume_candidates(
+            volume, delta_max, step=step, necks=necks, progress=done, failures=failures,
+            known={label: pts for label, pts in known.items() if label not in redo},
+            workers=workers)
+        points, transitions = lowest_sequence(candidates, delta_max, references)
+    if _solve_crossings(volume, candidates, transitions):
+        if checkpoint is not None:
+            save_candidates(checkpoint, volume, candidates, settings)
+        points, transitions = lowest_sequence(candidates, delta_max, references)
+    transitions = [replace(t, located=_located(candidates, t)) for t in transitions]
     return {"volume": float(volume), "radius_v": float(radius_of_volume(volume)),
             "transitions": transitions, "points": points, "candidates": candidates,
             "failed": failures}

@@ -219,13 +219,15 @@ def arclength_path(start: Shape, model: Model, parameter: str | Parameter, *,
     metric = Metric(rows, prob.pack, theta)
     tau, tau_l, norm = metric.unit(d, dl)
     if previous is None:
-        cond = ArclengthCondition(start.state.warm, value0, tau, tau_l, theta, rows, prob.pack)
+        cond = ArclengthCondition(start.state.warm, value0, tau, tau_l, theta, rows, prob.pack,
+                                  prob.scale)
         recent.append(ArclengthPoint(after[0], last_value, norm, tau_l, norm, 1, cond,
                                      eigenvalue=eigen(after[0])))
         yield recent[-1]
     s, h, count = recent[-1].s, ds, len(recent)
     while count < max_points:
-        cond = ArclengthCondition(last, last_value, tau, tau_l, theta, rows, prob.pack)
+        cond = ArclengthCondition(last, last_value, tau, tau_l, theta, rows, prob.pack,
+                                  prob.scale)
         pred = remeshed(combine(last, tau, 1.0, h, last.x), start.state.warm.x.size)
         try:
             shape, value = correct(family, cond, h, pred, last_value + h * tau_l, opts)
@@ -255,7 +257,7 @@ def arclength_path(start: Shape, model: Model, parameter: str | Parameter, *,
         point = ArclengthPoint(shape, value, s, new_l, h, count, cond, eigenvalue=eigen(shape))
         a, b = ([None] + recent)[-2:]
         if locate_folds and a is not None and (b.value - a.value) * (value - b.value) < 0.0:
-            point = replace(point, fold=_locate_fold(family, metric, rows, prob.pack,
+            point = replace(point, fold=_locate_fold(family, metric, rows, prob,
                                                      (a, b, point), fold_tol, opts))
         recent, count = [b, point], count + 1
         yield point
@@ -299,7 +301,7 @@ def _eigenvalue(stability: bool, parity: int | None):
     return lambda shape: lowest_eigenvalue(shape, parity=parity)
 
 
-def _locate_fold(family: Family, metric: Metric, rows, pack, triple, tol: float,
+def _locate_fold(family: Family, metric: Metric, rows, prob, triple, tol: float,
                  opts: dict, max_evaluations: int = 16) -> Fold:
     """The extremum of λ between points a and c (b is the extremal point of the three).
 
@@ -311,7 +313,8 @@ def _locate_fold(family: Family, metric: Metric, rows, pack, triple, tol: float,
     a, b, c = triple
     ga, gb, gc = (p.shape.state.warm for p in triple)
     chord, chord_l, _ = metric.unit(combine(gc, ga, 1.0, -1.0, ga.x), c.value - a.value)
-    cond = ArclengthCondition(ga, a.value, chord, chord_l, metric.theta, rows, pack)
+    cond = ArclengthCondition(ga, a.value, chord, chord_l, metric.theta, rows, prob.pack,
+                              prob.scale)
     sign = 1.0 if b.value > a.value else -1.0
     pts = [(0.0, a.value, a.shape), (cond.evaluate(gb, b.value), b.value, b.shape),
            (cond.evaluate(gc, c.value), c.value, c.shape)]

@@ -31,7 +31,11 @@ from vesfem.core.errors import ConvergenceError, ParameterError
 from vesfem.core.model import Model
 from vesfem.core.shape import Shape
 from vesfem.core.state import Ensemble, Guess, combine
-from vesfem.solver.collocation import _BoundaryValueProblem, shape_from_solution
+from vesfem.solver.collocation import (
+    _BoundaryValueProblem,
+    length_scale_of,
+    shape_from_solution,
+)
 
 
 # ---------------------------------------------------------------------------
@@ -78,6 +82,8 @@ class Family:
                  symmetric: bool, junction):
         self.model, self.ensemble, self.parameter = model, ensemble, parameter
         self.symmetric, self.junction = symmetric, junction
+        # one scaling of the collocated rows for every λ (the bordered rows mix them)
+        self.length_scale = length_scale_of(model, ensemble)
         self._problems: dict[float, _BoundaryValueProblem] = {}
 
     def at(self, value: float) -> tuple[Model, Ensemble]:
@@ -92,7 +98,8 @@ class Family:
         if prob is None:
             if len(self._problems) > 16:
                 self._problems.clear()
-            prob = _BoundaryValueProblem(*self.at(value), self.symmetric, self.junction)
+            prob = _BoundaryValueProblem(*self.at(value), self.symmetric, self.junction,
+                                         self.length_scale)
             self._problems[value] = prob
         return prob
 
@@ -129,7 +136,9 @@ class ArclengthCondition:
     """θ [∫₀¹ (y − y₀)·τ_y dt + (P − P₀)·τ_P] + (λ − λ₀) τ_λ = Δs for one step.
 
     ``base`` (u₀ at λ₀ = ``base_value``) and ``tangent`` (τ_u, τ_λ = ``tangent_value``) are
-    Guesses on one mesh; ``rows`` the collocated rows, ``pack`` the unknown scalars.
+    Guesses on one mesh; ``rows`` the collocated rows, ``pack`` the unknown scalars,
+    ``scale`` the factors of the collocated rows (``_BoundaryValueProblem.scale``): the
+    solve sees y·scale, so :meth:`reference` gives y₀·scale and τ_y/scale.
     """
 
     base: Guess = field(repr=False)
@@ -139,6 +148,7 @@ class ArclengthCondition:
     theta: float
     rows: np.ndarray = field(repr=False)
     pack: Callable[[Guess], np.ndarray] = field(repr=False)
+    scale: np.ndarray = field(repr=False)
 
     def __post_init__(self):
         t = self.tangent
@@ -146,11 +156,13 @@ class ArclengthCondition:
             object.__setattr__(self, "tangent", combine(t, t, 1.0, 0.0, self.base.x))
 
     def reference(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """y₀(x) and τ_y(x) on the collocated rows."""
+        """y₀(x) and τ_y(x) on the collocated (scaled) rows."""
         if not hasattr(self, "_spline"):
             from scipy.interpolate import CubicSpline
 
-            both = np.vstack([self.base.y[self.rows], self.tangent.y[self.rows]])
+            scale = self.scale[:, None]
+            both = np.vstack([self.base.y[self.rows] * scale,
+                              self.tangent.y[self.rows] / scale])
             object.__setattr__(self, "_spline", CubicSpline(self.base.x, both, axis=1))
         ref = self._spline(x)
         return ref[: self.rows.size], ref[self.rows.size:]
@@ -169,7 +181,7 @@ class ArclengthCondition:
 
         x = np.sort(np.concatenate([guess.x, 0.5 * (guess.x[1:] + guess.x[:-1])]))
         y0, tau = self.reference(x)
-        f = np.sum((guess.rows_on(x)[self.rows] - y0) * tau, axis=0)
+        f = np.sum((guess.rows_on(x)[self.rows] * self.scale[:, None] - y0) * tau, axis=0)
         return self.theta * float(simpson(f, x=x)) + self.scalar_part(self.pack(guess), value)
 
 

@@ -18,6 +18,13 @@ multipliers and leaves A, V free (the sheets Φ_n(σ, p), (3.16)).
 
 solve_bvp gets the analytic Jacobians ``fun_jac`` and ``bc_jac``
 (:mod:`vesfem.solver.jacobians`) instead of its own forward differences.
+
+The collocated running integrals (A, V, M) are divided by those of a sphere of the
+problem's length scale (:func:`length_scale_of`).  solve_bvp measures a collocation
+residual relative to 1 + |f|, and its round-off is ε|y|/h: on the fine mesh of a
+narrow neck (h ~ 1e-7) of a vesicle of V = 272 (C0 = 1 units) that ε|y|/h alone is
+~1e-7 and grows with every node solve_bvp adds, so an unscaled solve at a neck
+of 3e-4 never met tol = 1e-6.  Scaled, the integrals are O(1) and that floor is gone.
 """
 from __future__ import annotations
 
@@ -64,7 +71,7 @@ class _BoundaryValueProblem:
     """
 
     def __init__(self, model: Model, ensemble: Ensemble, symmetric: bool,
-                 junction: float | str):
+                 junction: float | str, length_scale: float | None = None):
         self.model, self.ensemble, self.symmetric = model, ensemble, symmetric
         self.junction = junction
         self.av = ensemble.kind == "AV"
@@ -83,14 +90,23 @@ class _BoundaryValueProblem:
         self.nrow = len(self.rows)
         self._at = {row: i for i, row in enumerate(self.rows)}
         self._integrals = [INTEGRALS.index(row) for row in self.rows[5:]]
+        self.length_scale = (length_scale_of(model, ensemble) if length_scale is None
+                             else float(length_scale))
+        sphere = {AREA: FOUR_PI * self.length_scale**2,
+                  VOLUME: FOUR_PI * self.length_scale**3 / 3.0,
+                  MEANCURV: FOUR_PI * self.length_scale}
+        #: each collocated row is the state row times this factor (1 but for A, V, M)
+        self.row_scale = np.array([1.0 / sphere.get(row, 1.0) for row in self.rows])
+        self.scale = np.tile(self.row_scale, self.nseg)
         # where σ̂, p and q sit among the unknown parameters (absent: held fixed)
         free = ["sigma_hat", "p"] if self.av or self.neck_v else ["sigma_hat"] if self.neck else []
         free += ["q"] if self.q_free else []
         self._param_at = {name: self.nseg + i for i, name in enumerate(free)}
 
     def active(self, y_full: np.ndarray) -> np.ndarray:
-        """The collocated rows of a full (NSTATE per segment) state array."""
-        return np.vstack([y_full[k * NSTATE + np.array(self.rows)] for k in range(self.nseg)])
+        """The collocated (scaled) rows of a full (NSTATE per segment) state array."""
+        rows = np.vstack([y_full[k * NSTATE + np.array(self.rows)] for k in range(self.nseg)])
+        return rows * self.scale[:, None]
 
     def pack(self, g: Guess) -> np.ndarray:
         p = list(g.lengths)
@@ -128,7 +144,7 @@ class _BoundaryValueProblem:
         if self._integrals:
             integral = eq.integral_rates(psi, j, r, d)
             for i, which in enumerate(self._integrals, 5):
-                out[:, i] = integral[which]
+                out[:, i] = integral[which] * self.row_scale[i]
         return out
 
     def fun(self, x, y, params):
@@ -159,6 +175,7 @@ class _BoundaryValueProblem:
                               columns=df_dc[k, :5])
             for i, row in enumerate(self.rows[5:], 5):
                 jac.integral_jacobian(row, psi, j, r, d, out=block[i, :5])
+                block[i, :5] *= self.row_scale[i]
             block *= lengths[k]
             df_dc[k] *= lengths[k]
             df_dp[k, :, k] = rates[k]
@@ -188,17 +205,22 @@ class _BoundaryValueProblem:
                 res += [lengths[0] - self.junction * (lengths[0] + lengths[1])]
             total = nb + sb
         spheres = self.companion_spheres(sigma_hat, p, q)
-        if self.av:
-            res += [total[at[AREA]] + spheres.area - self.area_target,
-                    total[at[VOLUME]] + spheres.volume - self.volume_target]
+        scale = self.scale_of
+        if self.av:   # the A and V conditions in the scaled rows' units
+            res += [total[at[AREA]] + (spheres.area - self.area_target) * scale(AREA),
+                    total[at[VOLUME]] + (spheres.volume - self.volume_target) * scale(VOLUME)]
         elif self.neck_v:
-            res += [total[at[VOLUME]] + spheres.volume - self.volume_target]
+            res += [total[at[VOLUME]] + (spheres.volume - self.volume_target) * scale(VOLUME)]
         if self.neck or self.neck_v:
             res += [nb[at[R]] - self.ensemble.neck_radius]
         if self.q_free:
-            area = total[at[AREA]] + spheres.area if AREA in at else None
-            res += [self.model.q_condition(q, total[at[MEANCURV]], area)]
+            area = total[at[AREA]] / scale(AREA) + spheres.area if AREA in at else None
+            res += [self.model.q_condition(q, total[at[MEANCURV]] / scale(MEANCURV), area)]
         return np.array(res)
+
+    def scale_of(self, row: int) -> float:
+        """The factor of a collocated state row (:attr:`row_scale`)."""
+        return float(self.row_scale[self._at[row]])
 
     def bc_jac(self, ya, yb, params):
         """∂bc/∂ya, ∂bc/∂yb, shape (n + k, n), and ∂bc/∂params, shape (n + k, k), row
@@ -241,25 +263,27 @@ class _BoundaryValueProblem:
                 if name in self._param_at:
                     d_area[self._param_at[name]] = count * 8.0 * np.pi * radius * g
                     d_volume[self._param_at[name]] = count * 4.0 * np.pi * radius**2 * g
+        scale = self.scale_of
         if self.av:
             add_total(i, AREA)
             add_total(i + 1, VOLUME)
-            dp[i], dp[i + 1] = d_area, d_volume
+            dp[i], dp[i + 1] = d_area * scale(AREA), d_volume * scale(VOLUME)
             i += 2
         elif self.neck_v:
             add_total(i, VOLUME)
-            dp[i] = d_volume
+            dp[i] = d_volume * scale(VOLUME)
             i += 1
         if self.neck or self.neck_v:
             dyb[i, at[R]] = 1.0
             i += 1
         if self.q_free:
-            area = total[at[AREA]] + spheres.area if AREA in at else None
-            g_q, g_m, g_a = jac.q_condition_gradient(self.model, q, total[at[MEANCURV]], area)
+            area = total[at[AREA]] / scale(AREA) + spheres.area if AREA in at else None
+            g_q, g_m, g_a = jac.q_condition_gradient(self.model, q,
+                                                     total[at[MEANCURV]] / scale(MEANCURV), area)
             dp[i, self._param_at["q"]] = g_q
-            add_total(i, MEANCURV, g_m)
+            add_total(i, MEANCURV, g_m / scale(MEANCURV))
             if area is not None:
-                add_total(i, AREA, g_a)
+                add_total(i, AREA, g_a / scale(AREA))
                 dp[i] += g_a * d_area
             i += 1
         assert i == n + k, (i, n, k)
@@ -297,7 +321,7 @@ class _BoundaryValueProblem:
             mids = eq.integral_rates(*(segm[self._at[row]] for row in core))
             for row, fe, fm in zip(INTEGRALS, ends, mids, strict=True):
                 if row in self._at:
-                    full[row] = seg[self._at[row]]
+                    full[row] = seg[self._at[row]] / self.scale_of(row)
                     continue
                 step = lengths[k] * h / 6.0 * (fe[:-1] + 4.0 * fm + fe[1:])
                 full[row] = np.concatenate([[0.0], np.cumsum(step)])
@@ -305,6 +329,18 @@ class _BoundaryValueProblem:
 
 
 AREA_AND_VOLUME = Ensemble()
+
+
+def length_scale_of(model: Model, ensemble: Ensemble) -> float:
+    """The radius of the sphere of the ensemble's volume (else its area) target, in the
+    model's units; 1 when neither is given (R_A = 1 units, or C0 = 1 at fixed p)."""
+    if ensemble.kind in ("AV", "neck_V") and (ensemble.volume is not None
+                                              or model.units is Units.R_A):
+        volume = ensemble.volume if ensemble.volume is not None else model.volume
+        return float((3.0 * volume / FOUR_PI) ** (1.0 / 3.0))
+    if ensemble.area is not None:
+        return float(np.sqrt(ensemble.area / FOUR_PI))
+    return 1.0
 
 
 def solve(model: Model, guess: Guess, *, branch: str = "", ensemble: Ensemble = AREA_AND_VOLUME,

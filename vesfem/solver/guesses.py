@@ -98,6 +98,80 @@ def two_sphere_neck_contour(r1: float, r2: float, neck: float, n: int = 20001):
     return c, lengths[0] + lengths[1]
 
 
+def catenoid_neck_contour(r1: float, r2: float, neck: float, n: int = 4000):
+    """Spheres R1 (north) and R2 (south) joined by a catenoid neck of waist ``neck``.
+
+    The leading order of the matched asymptotics of Appendix C: the inner (neck scaling)
+    solution P0 = 1/x² of (C.26) is the catenoid r = a cosh(z/a), of zero mean curvature,
+    and the outer solution the two touching spheres.  Near the neck each body is the
+    composite z(r) = (R² − a²)^½ − (R² − r²)^½ + a arccosh(r/a) (sphere plus catenoid,
+    whose overlap z = 0 + a ln(2r/a) is counted once), exact in both limits r ~ a and
+    r ≫ a.  The samples are graded toward the waist (r = a cosh u with u uniform), so
+    the contour resolves any a > 0; :func:`contour_nodes` keeps that grading in a
+    guess.  Returns the contour and the arclength of the waist.
+    """
+    c, waists = catenoid_chain_contour((r1, r2), neck, n)
+    return c, waists[0]
+
+
+def catenoid_chain_contour(radii, neck: float, n: int = 4000):
+    """A chain of spheres (north to south) joined by equal catenoid necks of waist
+    ``neck`` (:func:`catenoid_neck_contour`; three Helfrich spheres are the triple
+    dumbbell d₃).  Returns the contour and the arclengths of the waists."""
+    def side(radius):   # the composite from a waist (r = a) to the equator (r = R)
+        r_join = min(0.25 * radius, max(50.0 * neck, 10.0 * np.sqrt(neck * radius)))
+        u = np.linspace(0.0, np.arccosh(r_join / neck), n)
+        theta = np.linspace(np.arcsin(r_join / radius), np.pi / 2, n)[1:]
+        r = np.concatenate([neck * np.cosh(u), radius * np.sin(theta)])
+        outer, inner = np.sqrt(np.maximum(radius**2 - r**2, 0.0)), np.sqrt(r**2 - neck**2)
+        rise = np.sqrt(radius**2 - neck**2) - outer + neck * np.arccosh(r / neck)  # 0 at r = a
+        # dz/dr = r/outer + a/inner = slope / run, both finite; ψ going down toward the waist
+        return r, rise, np.arctan2(r * inner + neck * outer, -outer * inner)
+
+    rs, zs, psis, waist_at, z = [], [], [], [], 0.0
+    last = len(radii) - 1
+    for i, radius in enumerate(radii):
+        if i == 0:                       # the north pole cap
+            phi = np.linspace(0.0, np.pi / 2, n)[:-1]
+            rs.append(radius * np.sin(phi))
+            zs.append(z - radius * (1.0 - np.cos(phi)))
+            psis.append(phi)
+            z -= radius
+        else:                            # up from the waist above to the equator
+            r, rise, psi = side(radius)
+            rs.append(r[1:])
+            zs.append(z - rise[1:])
+            psis.append(np.pi - psi[1:])
+            z -= rise[-1]
+        if i == last:                    # the south pole cap
+            phi = np.linspace(np.pi / 2, np.pi, n)[1:]
+            rs.append(radius * np.sin(phi))
+            zs.append(z + radius * np.cos(phi))
+            psis.append(phi)
+        else:                            # down from the equator to the waist below
+            r, rise, psi = side(radius)
+            z -= rise[-1]
+            skip = 0 if i == 0 else 1    # the equator ends the half above already
+            rs.append(r[::-1][skip:])
+            zs.append(z + rise[::-1][skip:])
+            psis.append(psi[::-1][skip:])
+            waist_at.append(sum(x.size for x in rs) - 1)
+    r, z, psi = np.concatenate(rs), np.concatenate(zs), np.concatenate(psis)
+    s = np.concatenate([[0.0], np.cumsum(np.hypot(np.diff(r), np.diff(z)))])
+    r[0] = r[-1] = 0.0
+    return Contour(s, r, z - z[0], psi, np.gradient(psi, s)), [float(s[i]) for i in waist_at]
+
+
+def contour_nodes(c: Contour, junction_s: float) -> np.ndarray:
+    """The shared mesh t ∈ [0, 1] of the two segments on which each takes the contour's
+    own samples (north s = t·s_j, south s = ℓ − t(ℓ − s_j)): a contour graded toward a
+    narrow neck at the junction keeps its grading in the guess."""
+    length = c.s[-1]
+    north = c.s[c.s <= junction_s] / junction_s
+    south = (length - c.s[c.s >= junction_s]) / (length - junction_s)
+    return np.unique(np.concatenate([[0.0, 1.0], north, south]))
+
+
 def spheroid(aspect: float, n: int = 401) -> Contour:
     """Spheroid with polar/equatorial semi-axis ratio ``aspect``, unit area."""
     th = np.linspace(0.0, np.pi, 2 * n)
@@ -164,9 +238,11 @@ def fit_multipliers(c: Contour, q: float | None):
 
 def guess_from_contour(c: Contour, *, symmetric: bool, q: float | None,
                        junction_s: float | None = None, n: int = 60,
-                       sigma_hat: float | None = None, p: float | None = None) -> Guess:
-    """Cut a full trial contour into solver segments; the multipliers not given (σ̂ and
-    p together, q) are fitted (:func:`fit_multipliers`)."""
+                       sigma_hat: float | None = None, p: float | None = None,
+                       t: np.ndarray | None = None) -> Guess:
+    """Cut a full trial contour into solver segments on the mesh ``t`` (default: n
+    uniform nodes); the multipliers not given (σ̂ and p together, q) are fitted
+    (:func:`fit_multipliers`)."""
     if sigma_hat is None or q is None:
         fitted_sigma_hat, fitted_p, q, gamma = fit_multipliers(c, q)
     if sigma_hat is None:
@@ -176,7 +252,7 @@ def guess_from_contour(c: Contour, *, symmetric: bool, q: float | None,
     length = c.s[-1]
     if junction_s is None:
         junction_s = 0.5 * length
-    t = np.linspace(0.0, 1.0, n)
+    t = np.linspace(0.0, 1.0, n) if t is None else t
     north = _segment_state(c, gamma, t * junction_s, +1)
     if symmetric:
         return Guess(t, north, (junction_s,), sigma_hat, p, q)

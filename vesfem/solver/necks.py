@@ -5,9 +5,10 @@ neck (ψ = π/2, the waist), so the neck is a boundary of both segments and the
 mesh of :mod:`vesfem.solver.mesh_adaptation` concentrates there.  Guesses are two spheres
 joined by a toroidal neck whose meridional curvature −1/a cancels the parallel
 curvature 1/a at the waist, as in the neck scaling solution (C.26): C_m = −C_p
-to leading order.  A family of necks is followed in ln a at fixed p (the
-"neck" ensemble), which pins the branch even where σ(a) is flat; a → 0 is
-the kissing boundary, (C.14)–(C.18).
+to leading order; or, for any neck radius, by the catenoid of (C.26) itself,
+matched to the spheres (:func:`catenoid_neck_guess`).  A family of necks is
+followed in ln a at fixed p (the "neck" ensemble), which pins the branch even
+where σ(a) is flat; a → 0 is the kissing boundary, (C.14)–(C.18).
 """
 from __future__ import annotations
 
@@ -21,7 +22,12 @@ from vesfem.core.model import SC_C0_UNITS, Model
 from vesfem.core.shape import Shape
 from vesfem.core.state import Ensemble, Guess, R
 from vesfem.solver.collocation import solve
-from vesfem.solver.guesses import guess_from_contour, two_sphere_neck_contour
+from vesfem.solver.guesses import (
+    catenoid_chain_contour,
+    contour_nodes,
+    guess_from_contour,
+    two_sphere_neck_contour,
+)
 from vesfem.solver.mesh_adaptation import FINE_NODES_PER_RADIAN, adapted
 
 
@@ -35,6 +41,15 @@ def neck_guess(r1: float, r2: float, neck: float, sigma_hat: float, p: float, q:
     c, waist = two_sphere_neck_contour(r1, r2, neck)
     g = guess_from_contour(c, symmetric=False, q=q, junction_s=waist, n=4000,
                            sigma_hat=sigma_hat, p=p)
+    return prepared(g)
+
+
+def catenoid_neck_guess(radii, neck: float, sigma_hat: float, p: float, q: float) -> Guess:
+    """Solver guess of a chain of spheres (north to south) joined by catenoids of (C.26)
+    (any neck radius), the junction at the first neck."""
+    c, waists = catenoid_chain_contour(radii, neck)
+    g = guess_from_contour(c, symmetric=False, q=q, junction_s=waists[0], sigma_hat=sigma_hat,
+                           p=p, t=contour_nodes(c, waists[0]))
     return prepared(g)
 
 

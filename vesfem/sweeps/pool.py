@@ -47,7 +47,7 @@ def emit(message) -> None:
 
 
 @contextlib.contextmanager
-def _task_context(index: int, sink, deadline: float | None):
+def _task_context(index: int, sink, deadline: tuple[float, float] | None):
     global _SINK, _INDEX
     from threadpoolctl import threadpool_limits
 
@@ -56,9 +56,10 @@ def _task_context(index: int, sink, deadline: float | None):
     saved = _SINK, _INDEX
     _SINK, _INDEX = sink, index
     try:
-        left = None if deadline is None else deadline - time.time()
+        left = None if deadline is None else deadline[0] - time.time()
         if left is not None and left <= 0.0:
-            raise BudgetExceeded("time budget exceeded before the task started")
+            raise BudgetExceeded(f"time budget of {deadline[1]:g} s exceeded before the "
+                                 "task started")
         try:
             with threadpool_limits(1), time_budget(left):
                 yield
@@ -66,7 +67,8 @@ def _task_context(index: int, sink, deadline: float | None):
             if left is None:
                 raise
             raise BudgetExceeded(str(e).replace(f"time budget of {left:g} s exceeded",
-                                                "time budget exceeded", 1)) from None
+                                                f"time budget of {deadline[1]:g} s exceeded",
+                                                1)) from None
     finally:
         sink(("end", index, None))
         _SINK, _INDEX = saved
@@ -119,39 +121,44 @@ def _init_pool_worker(q, parent_pid: int, preload=()) -> None:
     _preload(preload)
 
 
-def _deadline() -> float | None:
-    from vesfem.core.budget import remaining
+def _deadline() -> tuple[float, float] | None:
+    """(the wall-clock deadline of the current budget, its whole length), None without one."""
+    from vesfem.core.budget import budget_seconds, remaining
 
     left = remaining()
-    return None if left is None else time.time() + left
+    return None if left is None else (time.time() + left, budget_seconds())
 
 
 def run_tasks(func: Callable, tasks: Sequence[tuple], *, workers: int | None = None,
               dask: bool = False, scheduler: str | None = None,
-              on_message: Callable | None = None, preload: Sequence[str] = ()) -> list:
+              on_message: Callable | None = None, preload: Sequence[str] = (),
+              on_result: Callable | None = None) -> list:
     """``[func(*args) for args in tasks]``, the tasks run in parallel.
 
     ``workers``: processes (default :func:`default_workers`; at most one per task; 1
     runs in this process unless dask is asked for).  ``dask``: start a dask
     ``LocalCluster`` of ``workers`` processes; ``scheduler``: use the dask cluster at
     that address.  ``func`` must be importable by the workers; ``preload`` names
-    modules each worker imports as it starts.  A task that raises stops the others and
+    modules each worker imports as it starts.  ``on_result(i, result)`` is called here
+    as each task finishes (to save it at once).  A task that raises stops the others and
     its exception is raised here.
     """
     tasks = [tuple(t) for t in tasks]
     on_message = on_message or (lambda message: None)
+    on_result = on_result or (lambda i, result: None)
     if not tasks:
         return []
     deadline = _deadline()
     if dask or scheduler:
-        return _run_dask(func, tasks, workers, scheduler, on_message, deadline, preload)
+        return _run_dask(func, tasks, workers, scheduler, on_message, deadline, preload,
+                         on_result)
     n = min(len(tasks), workers or default_workers())
     if n <= 1:
-        return _run_here(func, tasks, on_message, deadline)
-    return _run_pool(func, tasks, n, on_message, deadline, preload)
+        return _run_here(func, tasks, on_message, deadline, on_result)
+    return _run_pool(func, tasks, n, on_message, deadline, preload, on_result)
 
 
-def _run_here(func, tasks, on_message, deadline):
+def _run_here(func, tasks, on_message, deadline, on_result):
     def sink(item):
         if item[0] == "msg":
             on_message(item[2])
@@ -160,10 +167,11 @@ def _run_here(func, tasks, on_message, deadline):
     for i, args in enumerate(tasks):
         with _task_context(i, sink, deadline):
             out.append(func(*args))
+        on_result(i, out[-1])
     return out
 
 
-def _drain(get, futures, on_message, failed) -> list:
+def _drain(get, futures, on_message, failed, on_result) -> list:
     """Receive messages until every task has sent its end; ``get()`` returns a list of
     items (empty after a short wait), ``failed()`` the exception of a lost worker."""
     results, open_ = [None] * len(futures), set(range(len(futures)))
@@ -180,6 +188,7 @@ def _drain(get, futures, on_message, failed) -> list:
             elif i in open_:
                 open_.discard(i)
                 results[i] = futures[i].result()
+                on_result(i, results[i])
     return results
 
 
@@ -195,7 +204,7 @@ def _context(preload):
     return ctx
 
 
-def _run_pool(func, tasks, n, on_message, deadline, preload):
+def _run_pool(func, tasks, n, on_message, deadline, preload, on_result):
     from concurrent.futures import ProcessPoolExecutor
     from concurrent.futures.process import BrokenProcessPool
 
@@ -223,7 +232,7 @@ def _run_pool(func, tasks, n, on_message, deadline, preload):
                     return f.exception()
             return None
 
-        results = _drain(get, futures, on_message, failed)
+        results = _drain(get, futures, on_message, failed, on_result)
         ok = True
         return results
     finally:
@@ -245,7 +254,7 @@ def _kill(ex) -> None:
             p.kill()
 
 
-def _run_dask(func, tasks, workers, scheduler, on_message, deadline, preload):
+def _run_dask(func, tasks, workers, scheduler, on_message, deadline, preload, on_result):
     try:
         from distributed import Client, LocalCluster, Queue
     except ImportError:
@@ -291,7 +300,7 @@ def _run_dask(func, tasks, workers, scheduler, on_message, deadline, preload):
                     return f.exception()
             return None
 
-        results = _drain(get, futures, on_message, failed)
+        results = _drain(get, futures, on_message, failed, on_result)
         ok = True
         return results
     finally:

@@ -20,11 +20,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from vesfem.core.errors import finite_array
+from vesfem.core.errors import ParameterError, finite_array
 from vesfem.theory._arrays import scalar_or_array
 
 __all__ = ["kissing_bracket", "kissing_condition", "kissing_defect_prediction",
-           "neck_coefficient", "sphere_alpha"]
+           "kissing_law_ratio", "kissing_neck_radius", "neck_coefficient", "sphere_alpha"]
 
 
 def kissing_bracket(R_A, R_B):
@@ -37,6 +37,30 @@ def kissing_bracket(R_A, R_B):
     a = finite_array("R_A", R_A, minimum=0.0, strict=True)
     b = finite_array("R_B", R_B, minimum=0.0, strict=True)
     return scalar_or_array(1.0 - 1.0 / a - 1.0 / b)
+
+
+def kissing_law_ratio(neck, sigma, p):
+    """[(1 + 2σ)² − 4p](−a ln a) / [4(σ − ½)]: (C.16) holds where this is 1.
+
+    Necks on the σ = ½ line (two unequal spheres, C0 = 1 units); the ratio tends to 1
+    as a → 0 with a relative correction O(1/ln a).
+    """
+    a = finite_array("neck", neck, minimum=0.0, strict=True)
+    s, p = finite_array("sigma", sigma), finite_array("p", p)
+    return scalar_or_array(((1 + 2 * s) ** 2 - 4 * p) * (-a * np.log(a)) / (4 * (s - 0.5)))
+
+
+def kissing_neck_radius(sigma: float, p: float) -> float:
+    """The neck radius a < 1/e that (C.16) gives at (σ, p), σ just above ½."""
+    from scipy.optimize import brentq
+
+    target = 4.0 * (sigma - 0.5) / ((1.0 + 2.0 * sigma) ** 2 - 4.0 * p)
+    if not 0.0 < target < 1.0 / np.e:
+        raise ParameterError(f"(C.16) has no neck at sigma = {sigma:.6g}, p = {p:.6g}: "
+                         f"4(sigma - 1/2)/[(1 + 2 sigma)^2 - 4p] = {target:.3g} is not "
+                         "in (0, 1/e)")
+    # −a ln a = target, on the branch a < 1/e, solved in ln a
+    return float(np.exp(brentq(lambda x: -np.exp(x) * x - target, -745.0, -1.0, xtol=1e-14)))
 
 
 def kissing_condition(C_A, C_B):
