@@ -43,6 +43,7 @@ _API = {
     "stability_report": "vesfem.fem.cross_check",
     # phases: the fixed-volume sequence of chapter 3 and the SC phase diagram
     "necked_shape": "vesfem.phases.necked",
+    "necked_near_kissing": "vesfem.phases.necked",
     "fixed_volume_sequence": "vesfem.phases.sequence",
     "phase_diagram": "vesfem.phases.diagram",
     # sweeps: many points into a results database

@@ -186,10 +186,12 @@ def without_warm_starts(candidates: dict[str, list[PhasePoint]], before: str,
 def insert_crossing(points: list[PhasePoint], state: PhasePoint) -> list[PhasePoint]:
     """``points`` (in branch order) with ``state`` placed between the neighbours it lies
     between: in ln a on a necked family, in Δ otherwise."""
-    if state.neck_radius and all(q.neck_radius for q in points):
-        key = lambda q: -np.log(q.neck_radius)   # noqa: E731  (necks shrink along N)
+    if state.neck_radius and all(q.neck_radius is not None for q in points):
+        def key(q):   # necks shrink along a necked family, to 0 at its kissing limit
+            return np.inf if q.neck_radius == 0.0 else -np.log(q.neck_radius)
     else:
-        key = lambda q: q.excess_area            # noqa: E731
+        def key(q):
+            return q.excess_area
     for i, (q0, q1) in enumerate(zip(points, points[1:], strict=False)):
         if min(key(q0), key(q1)) <= key(state) <= max(key(q0), key(q1)):
             return points[:i + 1] + [state] + points[i + 1:]
