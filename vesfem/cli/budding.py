@@ -6,8 +6,15 @@ from pathlib import Path
 
 import typer
 
-from vesfem.cli.common import check_output, dumps, epilog, pear_branch_volumes, prepare, ticking
-from vesfem.cli.guard import exit_status, guarded, stage
+from vesfem.cli.common import (
+    check_output,
+    dumps,
+    epilog,
+    pear_branch_volumes,
+    prepare,
+    volume_ticks,
+)
+from vesfem.cli.guard import exit_status, guarded
 from vesfem.core.errors import ParameterError
 
 __all__ = ["register", "budding", "run_budding"]
@@ -57,15 +64,8 @@ def run_budding(alpha: float, c0: float, v: str, picture: Path | None, as_json: 
         check_output(picture, (".png",), "picture", "--picture")
     from vesfem.phases.ade_diagram import budding_diagram
 
-    with ticking(total=len(volumes), desc="budding", leave=False) as bar:
-
-        def progress(row):
-            bar.update()
-            bar.set_postfix_str(f"v={row['v']:g}")
-            stage(f"budding after v = {row['v']:g}")
-
-        stage("budding")
-        out = budding_diagram(volumes, alpha, c0, progress=progress)
+    with volume_ticks("budding", len(volumes)) as tick:
+        out = budding_diagram(volumes, alpha, c0, progress=lambda row: tick(row["v"]))
     if picture is not None:
         from vesfem.viz.plots import plot_budding_diagram
 

@@ -86,6 +86,21 @@ def ticking(**kw):
         yield bar
 
 
+@contextlib.contextmanager
+def volume_ticks(name: str, total: int):
+    """A :func:`ticking` bar over ``total`` volumes for the command ``name``; yields
+    ``tick(v)``, which advances it and names the stage for a budget message."""
+    with ticking(total=total, desc=name, leave=False) as bar:
+
+        def tick(v: float) -> None:
+            bar.update()
+            bar.set_postfix_str(f"v={v:g}")
+            stage(f"{name} after v = {v:g}")
+
+        stage(name)
+        yield tick
+
+
 class Steps:
     """A stage bar: ``with Steps("render", 3) as st: st.step("solve"); ...``.
 

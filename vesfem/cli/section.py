@@ -7,8 +7,13 @@ from pathlib import Path
 
 import typer
 
-from vesfem.cli.common import check_output, dumps, pear_branch_volumes, prepare, ticking
-from vesfem.cli.guard import stage
+from vesfem.cli.common import (
+    check_output,
+    dumps,
+    pear_branch_volumes,
+    prepare,
+    volume_ticks,
+)
 from vesfem.core.errors import ParameterError
 
 __all__ = ["run_section", "SECTION_HELP"]
@@ -33,15 +38,8 @@ def run_section(c0: float, v: str, picture: Path | None, as_json: bool) -> None:
         check_output(picture, (".png",), "picture", "--picture")
     from vesfem.phases.section import fixed_c0_sections
 
-    with ticking(total=len(volumes), desc="section", leave=False) as bar:
-
-        def progress(done_v):
-            bar.update()
-            bar.set_postfix_str(f"v={done_v:g}")
-            stage(f"section after v = {done_v:g}")
-
-        stage("section")
-        out = fixed_c0_sections([c0], volumes, progress=progress)[c0]
+    with volume_ticks("section", len(volumes)) as tick:
+        out = fixed_c0_sections([c0], volumes, progress=tick)[c0]
     if picture is not None:
         from vesfem.viz.plots import plot_section
 

@@ -139,6 +139,7 @@ def necked_branch(volume: float, necks: Iterable[float], *, start: float = 0.07
         try:
             points = _necked_branch_from_pear(volume, necks, start)
             closes_onto(points, kiss)
+            return points
         except BudgetExceeded:
             raise
         except ConvergenceError:
