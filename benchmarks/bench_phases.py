@@ -1,7 +1,7 @@
 """Phase-sequence benchmark (issue 4): the whole V = 272 sequence up to Δ = 0.35.
 
 Times each candidate phase of :func:`vesfem.phases.sequence.fixed_volume_sequence` (no
-checkpoint, computed from scratch) at the default and at the small (CI)
+results database, computed from scratch) at the default and at the small (CI)
 resolution, and prints the transitions of both, so the effect of the
 resolution on the transition points is seen in the same run.
 

@@ -21,10 +21,10 @@ thesis.  Everything comes from ``vesfem.phases.diagram.phase_diagram``:
   candidate phases that did not converge at a volume ("no ...") and the necked
   families that do not close onto their multiplet ("suspect").
 
-The special points and the numerical transitions are printed.  Sweeps are
-checkpointed under ``--meshes``/phase_diagram (V = 272: ``--meshes``/phases_V272.json,
-shared with fig_3_7_energy_v272.py), so a rerun resumes; the full run takes several
-minutes, ``--quick`` uses one volume, V = 272, at low resolution (about a minute).
+The special points and the numerical transitions are printed.  Sweeps are stored
+in the results database ``--meshes``/phases.sqlite (V = 272 is the sweep of
+fig_3_7_energy_v272.py, same settings, so it is shared), so a rerun resumes; the full
+run takes several minutes, ``--quick`` uses one volume, V = 272, at low resolution (about a minute).
 
     python examples/fig_3_11_phase_diagram.py
     python examples/fig_3_11_phase_diagram.py --quick
@@ -44,18 +44,17 @@ def _v(r):
     return round(4.0 * math.pi * r**3 / 3.0, 3)
 
 
-# (V, Δ_max of the sweep[, checkpoint]).  The V = 272 sweep is the one of
-# fig_3_7_energy_v272.py (same Δ_max, step and necks), shared through its checkpoint
-# MESHES/phases_V272.json (phases_V272_quick.json with --quick).
+# (V, Δ_max of the sweep).  The V = 272 sweep is the one of fig_3_7_energy_v272.py
+# (same Δ_max, step and necks), shared through the database MESHES/phases.sqlite.
 QUICK_SWEEP = {"step": 0.01, "necks": np.geomspace(0.3, 1e-3, 8)}
 FULL_SWEEP = {"step": 0.005, "necks": None}
 
 
-def volumes(meshes, quick):
+def volumes(quick):
     if quick:
-        return [(272.0, 0.35, meshes / "phases_V272_quick.json")]
-    return [(272.0, 0.35, meshes / "phases_V272.json"), (_v(3.5), 0.35), (_v(3.0), 0.35),
-            (_v(5.0), 0.3), (_v(6.0), 0.3), (2723.0, 0.3)]
+        return [(272.0, 0.35)]
+    return [(272.0, 0.35), (_v(3.5), 0.35), (_v(3.0), 0.35), (_v(5.0), 0.3), (_v(6.0), 0.3),
+            (2723.0, 0.3)]
 
 
 COLOURS = ["C3", "C0", "C2", "C1", "C4", "C5"]
@@ -111,9 +110,8 @@ def main(argv=None):
         radii, sweep, n_pert = np.linspace(R_V_MIN, 10.0, 60), QUICK_SWEEP, 8
     else:
         radii, sweep, n_pert = np.linspace(R_V_MIN, 10.0, 300), FULL_SWEEP, 24
-    d = phase_diagram(radii, 0.7, volumes_numeric=volumes(args.meshes, args.quick),
-                      sweep_options=sweep,
-                      n_perturbative=n_pert, checkpoint_dir=args.meshes / "phase_diagram",
+    d = phase_diagram(radii, 0.7, volumes_numeric=volumes(args.quick), sweep_options=sweep,
+                      n_perturbative=n_pert, db=args.meshes / "phases.sqlite",
                       progress=None if args.quick else print)
     report(d)
 

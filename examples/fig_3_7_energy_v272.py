@@ -16,9 +16,10 @@ its transitions.
   σ = 1/2 kissing point (2), and S+d2 lies below S+2s until the σ = p point (5).
 
 The transitions table is printed with the thesis's values (Sec. 3.4) beside the
-computed ones.  The sweep (~1 min) is checkpointed to ``MESHES/phases_V272.json``
-(``phases_V272_quick.json`` with ``--quick``) and shared with fig_3_8_sequence.py and
-fig_3_9_sigma_p_v272.py; delete that file to recompute.
+computed ones.  The sweep (~1 min) is stored in the results database
+``MESHES/phases.sqlite`` (``--quick`` is another sweep in the same file, keyed by its
+step and necks) and shared with fig_3_8_sequence.py, fig_3_9_sigma_p_v272.py and
+fig_3_11_phase_diagram.py; delete that file to recompute.
 
     python examples/fig_3_7_energy_v272.py
     python examples/fig_3_7_energy_v272.py --quick
@@ -56,13 +57,12 @@ MULTIPLETS = {"S+s": 1, "S+2s": 2, "S+3s": 3}
 # --- the sweep, shared by the three V = 272 scripts ------------------------------
 
 def sweep(args) -> dict:
-    """The fixed-volume sequence at V = 272 (checkpointed in ``args.meshes``)."""
+    """The fixed-volume sequence at V = 272 (stored in ``args.meshes``/phases.sqlite)."""
     if args.quick:
         kw = {"step": 0.01, "necks": np.geomspace(0.3, 1e-3, 8)}
-        path = args.meshes / "phases_V272_quick.json"
     else:
         kw = {"step": 0.005, "necks": None}
-        path = args.meshes / "phases_V272.json"
+    path = args.meshes / "phases.sqlite"
     t0 = time.perf_counter()
 
     def progress(label, points):
@@ -70,9 +70,9 @@ def sweep(args) -> dict:
               f"({time.perf_counter() - t0:5.1f} s)",
               file=sys.stderr, flush=True)
 
-    res = phase.fixed_volume_sequence(VOLUME, DELTA_MAX, checkpoint=path, progress=progress, **kw)
+    res = phase.fixed_volume_sequence(VOLUME, DELTA_MAX, db=path, progress=progress, **kw)
     print(f"sweep V = {VOLUME:g}, 0 <= Δ <= {DELTA_MAX}: {time.perf_counter() - t0:.1f} s "
-          f"(checkpoint {path})", file=sys.stderr)
+          f"(stored in {path})", file=sys.stderr)
     return res
 
 

@@ -22,7 +22,7 @@ def sweep272(tmp_path_factory):
 
     from vesfem.phases.sequence import fixed_volume_sequence
 
-    path = tmp_path_factory.mktemp("sweep") / "phases_V272.json"
+    path = tmp_path_factory.mktemp("sweep") / "phases.sqlite"
     result = fixed_volume_sequence(272.0, 0.35, step=0.01, necks=np.geomspace(0.3, 1e-3, 8),
-                                   checkpoint=path)
+                                   db=path)
     return result, path

@@ -25,14 +25,14 @@ SCRIPTS = sorted(p.name for p in EXAMPLES.glob("fig_*.py"))
 TIMEOUT = 300
 
 
-# The V = 272 phase sweep is computed once, by this script, and its checkpoint
-# (in its --meshes directory) is read by the scripts that draw the same sweep.
+# The V = 272 phase sweep is computed once, by this script, and its results database
+# (phases.sqlite in its --meshes directory) is read by the scripts that draw the same sweep.
 SWEEP_PRODUCER = "fig_3_7_energy_v272.py"
 
 
 def _uses_sweep(name: str) -> bool:
     text = (EXAMPLES / name).read_text()
-    return "phases_V272" in text or f"from {SWEEP_PRODUCER[:-3]} import" in text
+    return "phases.sqlite" in text or f"from {SWEEP_PRODUCER[:-3]} import" in text
 
 
 SWEEP_USERS = sorted(n for n in SCRIPTS if n != SWEEP_PRODUCER and _uses_sweep(n))

@@ -34,7 +34,7 @@ _API = {
     # solver: one shape, and a branch followed in a parameter
     "solve": "vesfem.solver.collocation",
     "solve_shape": "vesfem.solver.branches",
-    "BRANCHES": "vesfem.solver.branches",
+    "BRANCHES": "vesfem.core.defaults",
     "follow": "vesfem.solver.continuation",
     "arclength_path": "vesfem.solver.arclength",
     "trace_branch": "vesfem.solver.arclength",
@@ -45,6 +45,7 @@ _API = {
     "necked_shape": "vesfem.phases.necked",
     "necked_near_kissing": "vesfem.phases.necked",
     "fixed_volume_sequence": "vesfem.phases.sequence",
+    "load_phase_points": "vesfem.phases.store",
     "phase_diagram": "vesfem.phases.diagram",
     # sweeps: many points into a results database
     "sweep": "vesfem.sweeps.runner",

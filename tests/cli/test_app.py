@@ -1,5 +1,6 @@
 """The ``vesfem`` app (vesfem.cli): the entry point, help, one-line usage errors,
-quiet piped output, and a start that loads no heavy library."""
+quiet piped output, and a start that loads no heavy library (numpy and the solver
+included) and no rich."""
 from __future__ import annotations
 
 import json
@@ -7,11 +8,16 @@ import subprocess
 import sys
 
 import pytest
+import typer
 
 from tests.cli.helpers import ANSI, PROLATE, run, run_piped
+from vesfem.cli import app
 
 COMMANDS = ["solve", "render", "export", "gallery", "branch", "phases", "phase-diagram"]
-HEAVY = ("scipy", "meshio", "pyvista", "matplotlib", "vtk", "vtkmodules", "skfem")
+# modules (and their submodules) that only a command, not its help, may load
+HEAVY = ("numpy", "scipy", "meshio", "pyvista", "matplotlib", "vtk", "vtkmodules", "skfem",
+         "rich", "typer.rich_utils", "vesfem.solver", "vesfem.io", "vesfem.phases",
+         "vesfem.fem", "vesfem.viz", "vesfem.sweeps")
 
 
 def test_top_level_help_lists_every_command_in_order():
@@ -33,6 +39,19 @@ def test_every_command_has_examples_in_help(command):
     r = run(command, "--help")
     assert r.exit_code == 0
     assert "Examples" in r.stdout and f"vesfem {command}" in r.stdout
+
+
+@pytest.mark.parametrize("command", COMMANDS)
+def test_examples_in_help_stay_on_one_line(command):
+    """Click rewraps help paragraphs; each example of an epilog is printed as typed, on
+    one line however long (the ``\\b`` marker of vesfem.cli.common.epilog)."""
+    source = typer.main.get_command(app).commands[command].epilog
+    examples = [p.removeprefix("\b\n") for p in source.split("\n\n") if p.startswith("\b\n")]
+    assert any(e.startswith(f"vesfem {command} ") for e in examples)
+    r = run(command, "--help")
+    assert r.exit_code == 0 and "\b" not in r.stdout
+    lines = [line.strip() for line in r.stdout.splitlines()]
+    assert [e for e in examples if e not in lines] == []
 
 
 def test_unknown_command_is_one_line_exit_2():
@@ -63,19 +82,26 @@ def test_python_dash_m_runs_the_same_app():
     assert p.returncode == 0 and "Usage: vesfem solve" in p.stdout and "Examples" in p.stdout
 
 
-@pytest.mark.parametrize("code", [
-    "import vesfem.cli",
-    "import sys; from vesfem.cli import app; sys.argv = ['vesfem', '--help']; app()",
-    "import sys; from vesfem.cli import app; sys.argv = ['vesfem', 'solve', '--help']; app()",
-])
-def test_start_loads_no_heavy_library(code):
-    """``vesfem --help`` and ``vesfem solve --help`` import no scipy, meshio, pyvista, ...:
-    those load inside the commands."""
-    probe = (f"import atexit, sys\n"
-             f"atexit.register(lambda: print('HEAVY', sorted(m for m in sys.modules "
-             f"if m.split('.')[0] in {HEAVY!r})))\n"
-             f"{code}\n")
+# loads vesfem.cli, runs ``vesfem ARGV`` (unless ARGV is None), prints the HEAVY modules loaded
+PROBE = """
+import sys
+import vesfem.cli
+argv, heavy = {argv!r}, {heavy!r}
+if argv is not None:
+    sys.argv = ["vesfem", *argv]
+    try:
+        vesfem.cli.main()
+    except SystemExit as e:
+        assert e.code == 0, e.code
+print(sorted(m for m in sys.modules if m in heavy or m.startswith(tuple(h + "." for h in heavy))))
+"""
+
+
+@pytest.mark.parametrize("argv", [None, ["--help"], ["solve", "--help"], ["phases", "--help"]])
+def test_start_loads_no_heavy_library(argv):
+    """``import vesfem.cli`` and ``vesfem [COMMAND] --help`` import no numpy, scipy, solver,
+    meshio, pyvista, ... and no rich (typer.rich_utils): those load inside the commands."""
+    probe = PROBE.format(argv=argv, heavy=HEAVY)
     p = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, timeout=120)
     assert p.returncode == 0, p.stderr
-    heavy = [line for line in p.stdout.splitlines() if line.startswith("HEAVY")]
-    assert heavy == ["HEAVY []"], heavy
+    assert p.stdout.splitlines()[-1] == "[]", p.stdout.splitlines()[-1]

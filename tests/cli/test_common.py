@@ -38,9 +38,9 @@ def test_check_output(tmp_path):
         check_output(tmp_path / "d.png", (".png",), "image", "--picture")
 
 
-def test_epilog_rewraps_paragraphs():
+def test_epilog_rewraps_paragraphs_but_not_examples():
     assert epilog("Examples:\n\nvesfem solve\n  --json\n\n\nend  line") == \
-        "Examples:\n\nvesfem solve --json\n\nend line"
+        "Examples:\n\n\b\nvesfem solve --json\n\nend line"   # \b: click keeps the line
 
 
 @pytest.mark.parametrize("error, code, words", [

@@ -204,7 +204,7 @@ def command_call(draw, hard: bool):
                                 st.one_of(st.none(), st.integers(-5, 200).map(str))),
                 "--model": draw(st.sampled_from(["sc"] if ok else [None, "sc", "da", "x"]))}
         if draw(st.booleans()):
-            opts["--checkpoint"] = str(out / "c.json")
+            opts["--db"] = str(out / "c.sqlite")
         args = [a for k, v in opts.items() if v is not None for a in (k, v)]
         return command, args, ("phases", DEFAULT_TOL, {})
     # the boundaries alone take seconds (they do not check the budget: the watchdog

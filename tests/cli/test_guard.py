@@ -75,7 +75,7 @@ def test_watchdog_stops_code_that_never_checks_the_budget(monkeypatch):
         while True:
             time.sleep(0.01)
 
-    monkeypatch.setattr("vesfem.cli.options.solve_shape", stuck)
+    monkeypatch.setattr("vesfem.solver.branches.solve_shape", stuck)
     before = signal.getsignal(signal.SIGALRM)
     t0 = time.monotonic()
     r = run("solve", *PROLATE, "--max-seconds", "0.5")
@@ -95,7 +95,7 @@ def test_an_exception_the_watchdog_caused_is_the_budget(monkeypatch):
         except BaseException as e:
             raise ModuleNotFoundError("No module named 'vtkmodules.vtkViewsCore'") from e
 
-    monkeypatch.setattr("vesfem.cli.options.solve_shape", lazy_import)
+    monkeypatch.setattr("vesfem.solver.branches.solve_shape", lazy_import)
     r = run("solve", *PROLATE, "--max-seconds", "0.5")
     assert_one_line_error(r, 1, "time budget of 0.5 s exceeded", "ModuleNotFoundError")
 
@@ -114,8 +114,8 @@ def test_branch_out_of_budget_keeps_and_prints_what_it_solved(tmp_path):
 
 def test_phases_out_of_budget_is_one_line(tmp_path):
     t0 = time.monotonic()
-    r = run("phases", "--volume", "272", "--excess-area", "0:0.35", "--checkpoint",
-            tmp_path / "c.json", "--max-seconds", "2")
+    r = run("phases", "--volume", "272", "--excess-area", "0:0.35", "--db",
+            tmp_path / "c.sqlite", "--max-seconds", "2")
     assert time.monotonic() - t0 < 2 + WATCHDOG_GRACE + 2.0
     assert_one_line_error(r, 1, "time budget of 2 s exceeded")
 
@@ -247,12 +247,12 @@ def test_branch_lines_go_through_the_strict_writer(tmp_path, monkeypatch):
 ])
 def test_a_shape_that_fails_its_checks_is_not_printed(change, words, monkeypatch, prolate08):
     bad = dataclasses.replace(prolate08, **change)
-    monkeypatch.setattr("vesfem.cli.options.solve_shape", lambda *a, **k: bad)
+    monkeypatch.setattr("vesfem.solver.branches.solve_shape", lambda *a, **k: bad)
     assert_one_line_error(run("solve", *PROLATE, "--json"), 1, "fails its checks", words)
 
 
 def test_a_shape_at_another_state_is_not_printed(monkeypatch, prolate08):
-    monkeypatch.setattr("vesfem.cli.options.solve_shape", lambda *a, **k: prolate08)
+    monkeypatch.setattr("vesfem.solver.branches.solve_shape", lambda *a, **k: prolate08)
     r = run("solve", "--v", "0.7", "--json")
     assert_one_line_error(r, 1, "fails its checks", "not the requested 0.7")
 

@@ -88,7 +88,7 @@ def test_necked_branch_gets_the_users_volume_and_excess_area(monkeypatch):
     calls = []
     monkeypatch.setattr(necked, "necked_shape",
                         lambda volume, delta, **kw: calls.append((volume, delta, kw)) or "N")
-    monkeypatch.setattr("vesfem.cli.options.checked", lambda shape, tol, want=None: shape)
+    monkeypatch.setattr("vesfem.solver.checks.checked", lambda shape, tol, want=None: shape)
     req = SolveRequest(branch="necked", volume=272.1, excess_area=0.0817, neck_guess=0.01)
     assert req.solve() == "N"
     assert calls == [(272.1, 0.0817, {"neck_guess": 0.01})]

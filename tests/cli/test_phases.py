@@ -11,13 +11,13 @@ from tests.cli.helpers import assert_one_line_error, run
 
 
 @pytest.mark.slow   # the V = 272 sweep of tests/conftest.py takes about half a minute
-def test_phases_json_from_checkpoint(sweep272, tmp_path):
-    """vesfem phases resumes from a checkpoint and prints the documented keys."""
+def test_phases_json_from_its_database(sweep272, tmp_path):
+    """vesfem phases resumes from a results database and prints the documented keys."""
     _, path = sweep272
-    copy = tmp_path / "phases.json"   # the command rewrites its checkpoint
+    copy = tmp_path / "phases.sqlite"   # the command may write to its database
     shutil.copy(path, copy)
     res = run("phases", "--model", "sc", "--volume", "272", "--excess-area", "0:0.35",
-              "--step", "0.01", "--necks", "8", "--checkpoint", copy, "--json")
+              "--step", "0.01", "--necks", "8", "--db", copy, "--json")
     assert res.exit_code == 0, res.output
     out = json.loads(res.stdout)
     assert {"model", "volume", "radius_v", "excess_area", "transitions", "points",

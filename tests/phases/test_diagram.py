@@ -29,16 +29,16 @@ RADII = np.linspace(dg.R_V_MIN, 10.0, 40)
 
 
 @pytest.fixture(scope="module")
-def checkpoint(tmp_path_factory):
-    return tmp_path_factory.mktemp("diagram") / "sweep_V272.json"
+def db(tmp_path_factory):
+    return tmp_path_factory.mktemp("diagram") / "phases.sqlite"
 
 
 @pytest.fixture(scope="module")
-def diagram(checkpoint):
+def diagram(db):
     """The analytic diagram plus the V = 272 sweep up to Δ = 0.1 (E, N, S+s) and one bad volume."""
     warnings.simplefilter("ignore", RuntimeWarning)
     return dg.phase_diagram(RADII, 0.7, n_perturbative=6,
-                            volumes_numeric=[(V272, 0.1, checkpoint), -1.0],
+                            volumes_numeric=[(V272, 0.1), -1.0], db=db,
                             sweep_options={"step": 0.01, "necks": np.geomspace(0.3, 1e-3, 8)})
 
 
@@ -164,8 +164,9 @@ def test_numerical_E_N_transition_near_the_quasi_analytic_boundary(diagram):
 
 
 @pytest.mark.slow
-def test_sweep_kept_its_own_checkpoint(diagram, checkpoint):
-    assert {"S", "E", "N", "S+s"} <= set(load_candidates(checkpoint, V272))
+def test_sweep_kept_its_candidates(diagram, db):
+    settings = {"delta_max": 0.1, "step": 0.01, "necks": list(np.geomspace(0.3, 1e-3, 8))}
+    assert {"S", "E", "N", "S+s"} <= set(load_candidates(db, V272, settings))
 
 
 @pytest.mark.slow

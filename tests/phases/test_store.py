@@ -1,31 +1,39 @@
-"""JSON checkpoints of the candidate phases, vesfem.phases.store (C0 = 1 units).
+"""The candidate phases in the results database, vesfem.phases.store (C0 = 1 units).
 
-Without solving: a round trip, the merge of two writers' candidates, stale, corrupt
-and foreign files (ignored with a CheckpointWarning, then overwritten), the scope
-of the code hash, and a fixed-volume sequence whose slow candidate is replaced by
-a stand-in, resumed from its checkpoint (a rerun that computes nothing does not
-write).  With the V = 272 sweep of tests/conftest.py (shared with
+Without solving: a round trip, one file holding several sweeps, a save replacing only
+its own labels, stale and unreadable rows (ignored with a CheckpointWarning, then
+replaced), files that are not results databases, the schema upgrade, the pandas
+export, the scope of the code hash, and a fixed-volume sequence whose slow candidate is
+replaced by a stand-in, resumed from the database (a rerun that computes nothing does
+not write).  With the V = 272 sweep of tests/conftest.py (shared with
 test_sequence.py, about 30 s; marked slow): a rerun resumes without recomputing a
-finished candidate, and a checkpoint of other settings or another volume is not
+finished candidate, and the candidates of other settings or another volume are not
 reused.  Processes writing one file at once, and killed ones: test_store_processes.py.
 """
 from __future__ import annotations
 
-import json
 import shutil
+import sqlite3
 import warnings
+import zlib
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 import vesfem
-from vesfem.core.errors import ConvergenceError
+from vesfem.core.errors import ConvergenceError, ParameterError
 from vesfem.phases import candidates as landscape
-from vesfem.phases import necked, store
+from vesfem.phases import database, necked
 from vesfem.phases import sequence as phase
 from vesfem.phases.candidates import PhasePoint, multiplet_points
-from vesfem.phases.store import CheckpointWarning, code_hash, load_candidates, save_candidates
+from vesfem.phases.database import code_hash, open_db
+from vesfem.phases.store import (
+    CheckpointWarning,
+    load_candidates,
+    load_phase_points,
+    save_candidates,
+)
 
 VOLUME = 272.0
 SEQUENCE = ["S", "E", "N", "S+s", "E+s", "S+d2", "S+2s"]
@@ -42,116 +50,142 @@ def _summaries(candidates):
             for label, points in candidates.items()}
 
 
-def _siblings(path):
-    """Files beside ``path`` other than itself (temporary or lock files)."""
-    return sorted(p.name for p in path.parent.iterdir() if p != path)
+def _rows(path):
+    """(volume, settings, label, finished_at) of every stored candidate."""
+    with sqlite3.connect(path) as conn:
+        return sorted(conn.execute("SELECT volume, settings, label, finished_at "
+                                   "FROM candidates"))
+
+
+def _sql(path, statement, *params):
+    conn = sqlite3.connect(path, isolation_level=None)
+    try:
+        conn.execute(statement, params)
+    finally:
+        conn.close()
 
 
 def test_round_trip(tmp_path):
-    path = tmp_path / "ck.json"
+    path = tmp_path / "phases.sqlite"
     candidates = {"S+s": multiplet_points(VOLUME, [0.01, 0.05]), "N": [_necked()]}
     save_candidates(path, VOLUME, candidates, SETTINGS)
-    assert _siblings(path) == []                  # no temporary or lock file is left
-    data = json.loads(path.read_text())
-    assert (data["format"], data["vesfem"], data["code"]) == (
-        store.FORMAT, vesfem.__version__, code_hash())
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         back = load_candidates(path, VOLUME, SETTINGS)
-        assert load_candidates(tmp_path / "missing.json", VOLUME) == {}   # no warning
-    assert list(back) == ["S+s", "N"]
+        assert load_candidates(tmp_path / "missing.sqlite", VOLUME) == {}   # no warning
+    assert not (tmp_path / "missing.sqlite").exists()                      # nor a file
+    assert set(back) == {"S+s", "N"}
     assert _summaries(back) == _summaries(candidates)
     np.testing.assert_array_equal(back["N"][0].outline[1], candidates["N"][0].outline[1])
+    with sqlite3.connect(path) as conn:
+        rows = dict(conn.execute("SELECT label, count FROM candidates"))
+        (version, code), = set(conn.execute("SELECT vesfem_version, code_hash FROM candidates"))
+    assert rows == {"S+s": 2, "N": 1}
+    assert (version, code) == (vesfem.__version__, code_hash())
 
 
-def test_other_volume_or_settings_is_not_reused(tmp_path):
-    path = tmp_path / "ck.json"
+def test_one_file_holds_several_sweeps(tmp_path):
+    path = tmp_path / "phases.sqlite"
+    other = {**SETTINGS, "step": 0.005}
     save_candidates(path, VOLUME, {"N": [_necked()]}, SETTINGS)
-    with pytest.warns(CheckpointWarning, match=r"ck\.json: made for V = 272"):
-        assert load_candidates(path, VOLUME * (1 + 1e-9), SETTINGS) == {}
-    with pytest.warns(CheckpointWarning, match=r"ck\.json: made with settings"):
-        assert load_candidates(path, VOLUME, {**SETTINGS, "step": 0.005}) == {}
-    assert set(load_candidates(path)) == {"N"}          # no volume, no settings asked
+    save_candidates(path, VOLUME, {"N": [_necked(0.09, 26.0)]}, other)
+    save_candidates(path, 2723.0, {"S+s": multiplet_points(2723.0, [0.01])}, SETTINGS)
+    assert _summaries(load_candidates(path, VOLUME, SETTINGS)) == _summaries({"N": [_necked()]})
+    assert _summaries(load_candidates(path, VOLUME, other)) == _summaries(
+        {"N": [_necked(0.09, 26.0)]})
+    assert list(load_candidates(path, 2723.0, SETTINGS)) == ["S+s"]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert load_candidates(path, VOLUME * (1 + 1e-9), SETTINGS) == {}   # another volume
+    assert load_candidates(path, VOLUME)["N"][0].energy == 26.0   # any settings: the latest
+    with pytest.warns(CheckpointWarning, match=r"V = 272 .*made with settings"):
+        assert load_candidates(path, VOLUME, {**SETTINGS, "step": 0.02}) == {}
 
 
-def test_saves_merge_the_candidates_of_other_writers(tmp_path):
-    path = tmp_path / "ck.json"
+def test_a_save_replaces_only_its_own_labels(tmp_path):
+    path = tmp_path / "phases.sqlite"
     multiplets = {"S+s": multiplet_points(VOLUME, [0.01, 0.05])}
     save_candidates(path, VOLUME, multiplets, SETTINGS)              # writer 1
     save_candidates(path, VOLUME, {"N": [_necked()]}, SETTINGS)      # writer 2
     assert _summaries(load_candidates(path, VOLUME, SETTINGS)) == _summaries(
         {**multiplets, "N": [_necked()]})
-    # a writer's own candidates replace those in the file, the others' are kept
+    kept = [r for r in _rows(path) if r[2] == "S+s"]
     save_candidates(path, VOLUME, {"N": [_necked(0.09, 26.0)]}, SETTINGS)
     back = load_candidates(path, VOLUME, SETTINGS)
     assert _summaries(back) == _summaries({**multiplets, "N": [_necked(0.09, 26.0)]})
-    # a save for other settings replaces the file instead of mixing two sweeps
-    save_candidates(path, VOLUME, {"N": [_necked()]}, {**SETTINGS, "step": 0.02})
-    assert list(load_candidates(path, VOLUME, {**SETTINGS, "step": 0.02})) == ["N"]
-    assert _siblings(path) == []
+    assert [r for r in _rows(path) if r[2] == "S+s"] == kept      # not rewritten
+    assert len(_rows(path)) == 2                                  # one row per label
 
 
-def _stale(data, why):
-    if why == "format 1":                    # the layout before the format was recorded
-        return {key: data[key] for key in ("volume", "settings", "candidates")}
-    if why == "code":
-        return {**data, "code": "0" * 64}
-    return {**data, "vesfem": "0.0.1"}
-
-
-@pytest.mark.parametrize("why, message", [
-    ("format 1", "format none recorded, this vesfem reads format 2"),
-    ("code", "with solver code 000000000000"),
-    ("version", "written by vesfem 0.0.1"),
+@pytest.mark.parametrize("column, value, message", [
+    ("code_hash", "0" * 64, r"N \(vesfem .*, solver code 000000000000\)"),
+    ("vesfem_version", "0.0.1", r"N \(vesfem 0\.0\.1, "),
+    ("points", b"\x00not zlib", r"N \(cannot be read: error"),          # torn bytes
+    ("points", zlib.compress(b"[1]"), r"N \(cannot be read: TypeError"),  # not samples
+    ("points", zlib.compress(b"[{}]"), r"N \(cannot be read: KeyError"),
 ])
-def test_stale_checkpoint_is_ignored_then_overwritten(tmp_path, why, message):
-    path = tmp_path / "ck.json"
+def test_stale_or_unreadable_rows_are_ignored_then_replaced(tmp_path, column, value, message):
+    path = tmp_path / "phases.sqlite"
+    save_candidates(path, VOLUME, {"N": [_necked()], "S+s": multiplet_points(VOLUME, [0.01])},
+                    SETTINGS)
+    _sql(path, f"UPDATE candidates SET {column} = ? WHERE label = 'N'", value)
+    with pytest.warns(CheckpointWarning, match=rf"ignoring candidates of V = 272 in .*"
+                                               rf"phases\.sqlite: {message}"):
+        assert list(load_candidates(path, VOLUME, SETTINGS)) == ["S+s"]
     save_candidates(path, VOLUME, {"N": [_necked()]}, SETTINGS)
-    path.write_text(json.dumps(_stale(json.loads(path.read_text()), why)))
-    with pytest.warns(CheckpointWarning, match=rf"ignoring checkpoint .*ck\.json: .*{message}"):
-        assert load_candidates(path, VOLUME, SETTINGS) == {}
-    save_candidates(path, VOLUME, {"S+s": multiplet_points(VOLUME, [0.01])}, SETTINGS)
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        assert list(load_candidates(path, VOLUME, SETTINGS)) == ["S+s"]   # stale N dropped
+        assert set(load_candidates(path, VOLUME, SETTINGS)) == {"N", "S+s"}
 
 
-@pytest.mark.parametrize("text, message", [
-    (None, "not valid JSON"),                                   # truncated by a crash
-    ("", "not valid JSON"),
-    (b"\xff\xfe{", "not valid JSON"),
-    ("[1, 2]", "wrong structure"),
-    ('{"volume": 272.0, "candidates": []}', "wrong structure"),
-    ("BAD CANDIDATE", "bad candidate: KeyError"),
-])
-def test_corrupt_checkpoint_is_ignored_then_overwritten(tmp_path, text, message):
-    path = tmp_path / "ck.json"
-    save_candidates(path, VOLUME, {"N": [_necked()]}, SETTINGS)
-    good = path.read_text()
-    if text is None:
-        path.write_text(good[: len(good) // 2])
-    elif text == "BAD CANDIDATE":
-        data = json.loads(good)
-        del data["candidates"]["N"][0]["energy"]
-        path.write_text(json.dumps(data))
-    elif isinstance(text, bytes):
-        path.write_bytes(text)
-    else:
-        path.write_text(text)
-    with pytest.warns(CheckpointWarning, match=rf"ck\.json: .*{message}"):
-        assert load_candidates(path, VOLUME, SETTINGS) == {}
-    save_candidates(path, VOLUME, {"S+s": multiplet_points(VOLUME, [0.01])}, SETTINGS)
-    assert list(load_candidates(path, VOLUME, SETTINGS)) == ["S+s"]
+def test_a_file_that_is_not_a_results_database_is_refused(tmp_path):
+    text = tmp_path / "notes.txt"
+    text.write_text("my notes\n" * 100)
+    with pytest.raises(ParameterError, match=r"notes\.txt.* is not a results database"):
+        load_candidates(text, VOLUME)
+    with pytest.raises(ParameterError, match="is not a results database"):
+        save_candidates(text, VOLUME, {"N": [_necked()]})
+    assert text.read_text() == "my notes\n" * 100                     # left alone
+    foreign = tmp_path / "other.sqlite"
+    _sql(foreign, "CREATE TABLE t (x)")
+    with pytest.raises(ParameterError, match="SQLite file but not a vesfem results database"):
+        save_candidates(foreign, VOLUME, {"N": [_necked()]})
+    with pytest.raises(ParameterError, match="is a directory"):
+        save_candidates(tmp_path, VOLUME, {"N": [_necked()]})
 
 
-def test_leftovers_of_a_killed_writer_are_removed(tmp_path):
-    path = tmp_path / "ck.json"
-    (tmp_path / "ck.json.k1ll3d_x.tmp").write_text('{"volume": 27')   # killed mid-write
-    (tmp_path / "ck.json.lock").touch()                              # killed holding the lock
-    (tmp_path / "other.json.abc.tmp").touch()                        # not this checkpoint's
-    save_candidates(path, VOLUME, {"N": [_necked()]}, SETTINGS)
-    assert _siblings(path) == ["other.json.abc.tmp"]
+def test_schema_1_is_upgraded_and_a_newer_schema_refused(tmp_path):
+    path = tmp_path / "results.sqlite"
+    open_db(path).close()
+    _sql(path, "DROP TABLE candidates")                   # what schema 1 held: points only
+    _sql(path, "PRAGMA user_version = 1")
+    with pytest.raises(ParameterError, match="has schema 1, this vesfem writes schema 2"):
+        open_db(path, create=False)
+    save_candidates(path, VOLUME, {"N": [_necked()]}, SETTINGS)     # upgrades it
     assert list(load_candidates(path, VOLUME, SETTINGS)) == ["N"]
+    open_db(path, create=False).close()
+    _sql(path, f"PRAGMA user_version = {database.SCHEMA + 1}")
+    with pytest.raises(ParameterError, match=f"has schema {database.SCHEMA + 1}"):
+        load_candidates(path, VOLUME)
+
+
+def test_phase_points_load_into_pandas(tmp_path):
+    path = tmp_path / "phases.sqlite"
+    save_candidates(path, VOLUME, {"S+s": multiplet_points(VOLUME, [0.01, 0.05]),
+                                   "N": [_necked()]}, SETTINGS)
+    save_candidates(path, 2723.0, {"S+s": multiplet_points(2723.0, [0.02])}, SETTINGS)
+    _sql(path, "UPDATE candidates SET code_hash = 'old' WHERE volume = 2723")
+    df = load_phase_points(path)
+    assert len(df) == 4 and df["current"].tolist() == [True, True, True, False]
+    here = df[df["volume"] == VOLUME]
+    assert here["label"].tolist() == ["N", "S+s", "S+s"]
+    assert here["delta"].tolist() == [0.08, 0.01, 0.05]
+    s1 = multiplet_points(VOLUME, [0.05])[0]
+    assert here["energy"].iloc[2] == s1.energy and here["sigma"].iloc[2] == s1.sigma
+    assert len(load_phase_points(path, current=True)) == 3
+    assert load_phase_points(path, volume=2723.0)["label"].tolist() == ["S+s"]
+    with pytest.raises(ParameterError, match="no such results database"):
+        load_phase_points(tmp_path / "missing.sqlite")
 
 
 def test_code_hash_covers_the_solver_sources(tmp_path, monkeypatch):
@@ -169,7 +203,7 @@ def test_code_hash_covers_the_solver_sources(tmp_path, monkeypatch):
     assert code_hash.__wrapped__() != copy
 
 
-# --- the checkpoint of a fixed-volume sequence ------------------------------
+# --- the stored candidates of a fixed-volume sequence --------------------------
 
 def _fake_necked(volume, necks, start=0.07):
     """A stand-in N (the real one takes about 20 s) just above S+s."""
@@ -178,12 +212,12 @@ def _fake_necked(volume, necks, start=0.07):
 
 
 def _refuse(*args, **kwargs):
-    raise AssertionError("a candidate in the checkpoint was recomputed, or saved again")
+    raise AssertionError("a stored candidate was recomputed, or saved again")
 
 
-def test_sequence_resumes_and_does_not_rewrite_a_complete_checkpoint(tmp_path, monkeypatch):
-    path = tmp_path / "ck.json"
-    kw = {"step": 0.04, "necks": [0.3, 0.1, 0.03, 0.01], "checkpoint": path}
+def test_sequence_resumes_and_does_not_rewrite_complete_candidates(tmp_path, monkeypatch):
+    path = tmp_path / "phases.sqlite"
+    kw = {"step": 0.04, "necks": [0.3, 0.1, 0.03, 0.01], "db": path}
 
     def fail(*args, **kwargs):
         raise ConvergenceError("N stopped")
@@ -199,38 +233,36 @@ def test_sequence_resumes_and_does_not_rewrite_a_complete_checkpoint(tmp_path, m
     assert not second["failed"]
     assert set(load_candidates(path, VOLUME)) == {"S", "S+s", "S+2s", "E", "N"}
 
-    before, stat = path.read_bytes(), path.stat()
+    before = _rows(path)
     monkeypatch.setattr(necked, "necked_branch", _refuse)
     monkeypatch.setattr(phase, "save_candidates", _refuse)
     third = phase.fixed_volume_sequence(VOLUME, 0.12, **kw)
-    assert path.read_bytes() == before and path.stat().st_mtime_ns == stat.st_mtime_ns
+    assert _rows(path) == before
     assert [t.summary() for t in third["transitions"]] == [
         t.summary() for t in second["transitions"]]
-    assert _siblings(path) == []
 
 
 @pytest.mark.slow
-def test_checkpoint_resumes_without_solving(sweep272, monkeypatch):
+def test_stored_sweep_resumes_without_solving(sweep272, monkeypatch):
     result, path = sweep272
     for name in ("ellipse_branch", "ellipse_plus_spheres", "dumbbell_plus_sphere"):
         monkeypatch.setattr(landscape, name, _refuse)
     monkeypatch.setattr(necked, "necked_branch", _refuse)
-    before, mtime = path.read_bytes(), path.stat().st_mtime_ns
-    again = phase.fixed_volume_sequence(VOLUME, 0.35, checkpoint=path, step=0.01,
+    before = _rows(path)
+    again = phase.fixed_volume_sequence(VOLUME, 0.35, db=path, step=0.01,
                                         necks=np.geomspace(0.3, 1e-3, 8))
     assert [t.summary()["delta"] for t in again["transitions"]] == pytest.approx(
         [t.delta for t in result["transitions"]], abs=1e-12)
-    assert path.read_bytes() == before and path.stat().st_mtime_ns == mtime   # not rewritten
+    assert _rows(path) == before                                      # not rewritten
 
 
 @pytest.mark.slow
-def test_checkpoint_of_other_settings_is_not_reused(sweep272):
+def test_candidates_of_other_settings_are_not_reused(sweep272):
     _, path = sweep272
     other = {"delta_max": 0.35, "step": 0.005, "necks": None}
     with pytest.warns(CheckpointWarning, match="made with settings"):
         assert load_candidates(path, VOLUME, other) == {}
-    with pytest.warns(CheckpointWarning, match="made for V = 272"):
-        assert load_candidates(path, 2723.0) == {}
+    assert load_candidates(path, 2723.0) == {}
     assert set(load_candidates(path, VOLUME)) >= set(SEQUENCE) - {"S+2s"}
 
 
@@ -239,9 +271,8 @@ def test_resume_before_the_crossings_were_solved(tmp_path):
     """A run stopped after its last candidate was saved but before its crossings were
     solved resumes to the same transitions: the candidates of an unsolved crossing come
     back without warm starts, so they are recomputed and the crossing is solved."""
-    path = tmp_path / "ck.json"
-    kw = {"step": 0.04, "necks": [float(a) for a in np.geomspace(0.3, 1e-3, 4)],
-          "checkpoint": path}
+    path = tmp_path / "phases.sqlite"
+    kw = {"step": 0.04, "necks": [float(a) for a in np.geomspace(0.3, 1e-3, 4)], "db": path}
     first = phase.fixed_volume_sequence(VOLUME, 0.12, **kw)
     budding = next(t for t in first["transitions"] if (t.before, t.after) == ("E", "N"))
     assert budding.located == "solved"
@@ -250,8 +281,8 @@ def test_resume_before_the_crossings_were_solved(tmp_path):
     unsolved = {label: [q for q in pts if abs(q.excess_area - budding.delta) > 1e-7]
                 for label, pts in stored.items()}
     assert sum(map(len, unsolved.values())) == sum(map(len, stored.values())) - 2
-    path.unlink()
-    save_candidates(path, VOLUME, unsolved, settings)
-    again = phase.fixed_volume_sequence(VOLUME, 0.12, **kw)
+    stopped = tmp_path / "stopped.sqlite"
+    save_candidates(stopped, VOLUME, unsolved, settings)
+    again = phase.fixed_volume_sequence(VOLUME, 0.12, **{**kw, "db": stopped})
     assert [t.summary() for t in again["transitions"]] == [
         t.summary() for t in first["transitions"]]

@@ -1,11 +1,11 @@
-"""Processes sharing one checkpoint of vesfem.phases.store, and processes killed.
+"""Processes sharing one results database of vesfem.phases.store, and processes killed.
 
 Two writers save their own, growing, candidate sets to one file in a tight loop
-while this process reads it: every read is valid JSON, neither writer's candidates
-ever disappear, and afterwards the file holds both sets and nothing else is left
-beside it.  Then ``vesfem phases`` is killed (SIGKILL) twice at random moments and
-restarted from its checkpoint; the transitions it finally prints equal those of an
-uninterrupted run (about 25 s each; marked slow).
+while this process reads it: every read succeeds, neither writer's candidates ever
+disappear, and afterwards the file holds both sets and nothing else is left beside it
+(no WAL or lock file).  Then ``vesfem phases`` is killed (SIGKILL) twice at random
+moments and restarted from its database; the transitions it finally prints equal those
+of an uninterrupted run (about 25 s each; marked slow).
 """
 from __future__ import annotations
 
@@ -13,6 +13,7 @@ import json
 import os
 import random
 import signal
+import sqlite3
 import subprocess
 import sys
 import time
@@ -21,7 +22,8 @@ from pathlib import Path
 
 import pytest
 
-from vesfem.phases.store import code_hash, load_candidates
+from vesfem.phases.database import code_hash
+from vesfem.phases.store import load_candidates
 
 # One BLAS thread per process: the processes run side by side, and each one's
 # numbers do not depend on how its sums were split.
@@ -43,7 +45,7 @@ held = {}
 for i in range(saves):
     held[f"{name}{i}"] = [PhasePoint("N", 272.0, 0.08, float(i), 0.5, 0.3, (), 0.01,
                                      outline=outline)]
-    save_candidates(path, 272.0, held, {"writer test": True})
+    save_candidates(path, 272.0, held, {"writer test": True})     # its whole set each time
 """
 
 
@@ -52,7 +54,7 @@ def _leftovers(path: Path) -> list[str]:
 
 
 def test_two_writers_at_once_keep_every_candidate(tmp_path):
-    path, sync, saves = tmp_path / "store" / "shared.json", tmp_path / "sync", 60
+    path, sync, saves = tmp_path / "store" / "shared.sqlite", tmp_path / "sync", 60
     path.parent.mkdir()
     sync.mkdir()
     writers = [subprocess.Popen([sys.executable, "-c", WRITER, str(path), str(sync), name,
@@ -66,9 +68,16 @@ def test_two_writers_at_once_keep_every_candidate(tmp_path):
     while any(w.poll() is None for w in writers):
         time.sleep(0.005)
         if path.exists():
-            data = json.loads(path.read_text())               # never a partial file
+            conn = sqlite3.connect(path, timeout=60)
+            try:                                      # committed rows only, never partial
+                labels = [r[0] for r in conn.execute("SELECT label FROM candidates")]
+            except sqlite3.OperationalError as e:     # a writer is creating the schema
+                assert "no such table" in str(e)
+                continue
+            finally:
+                conn.close()
             for name in seen:
-                count = sum(label.startswith(name) for label in data["candidates"])
+                count = sum(label.startswith(name) for label in labels)
                 assert count >= seen[name], f"writer {name}'s candidates were lost"
                 seen[name] = count
             overlapped |= all(0 < n < saves for n in seen.values())
@@ -90,21 +99,20 @@ def _vesfem() -> list[str]:
     return [str(script)] if script.exists() else [sys.executable, "-m", "vesfem.cli"]
 
 
-def _phases(checkpoint: Path, log: Path) -> subprocess.Popen:
+def _phases(db: Path, log: Path) -> subprocess.Popen:
     cmd = _vesfem() + ["phases", "--model", "sc", "--volume", "272", "--excess-area",
-                       "0:0.12", "--step", "0.04", "--necks", "4", "--checkpoint",
-                       str(checkpoint), "--json"]
+                       "0:0.12", "--step", "0.04", "--necks", "4", "--db", str(db), "--json"]
     with open(log.with_suffix(".out"), "w") as out, open(log.with_suffix(".err"), "w") as err:
         return subprocess.Popen(cmd, stdout=out, stderr=err, env=ENV, cwd=log.parent,
                                 start_new_session=True)
 
 
 def _valid(path: Path) -> list[str]:
-    """The candidates of the checkpoint at path; it must be missing or valid."""
+    """The stored candidates at path (none when it is missing), read without a warning."""
     code_hash.cache_clear()             # the sources as the runs saw them, not at import
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        return sorted(load_candidates(path))
+        return sorted(load_candidates(path, 272.0))
 
 
 @pytest.mark.slow
@@ -112,11 +120,11 @@ def test_killed_runs_resume_to_the_uninterrupted_transitions(tmp_path):
     rng = random.Random()
     for folder in ("reference", "killed"):
         (tmp_path / folder).mkdir()
-    reference = _phases(tmp_path / "reference" / "phases.json", tmp_path / "reference")
-    path = tmp_path / "killed" / "phases.json"
+    reference = _phases(tmp_path / "reference" / "phases.sqlite", tmp_path / "reference")
+    path = tmp_path / "killed" / "phases.sqlite"
     history = []
     # kill while the run starts, saves S, S+s and E, or follows the necked family N
-    # (most of the ~25 s); the second run resumes from the first's checkpoint
+    # (most of the ~25 s); the second run resumes from the first's database
     for kill in range(2):
         moment = rng.uniform(0.5, 4.0 if kill == 0 else 8.0)
         run = _phases(path, tmp_path / f"killed{kill}")
@@ -135,6 +143,6 @@ def test_killed_runs_resume_to_the_uninterrupted_transitions(tmp_path):
     assert done["complete"] and [t["to"] for t in done["transitions"]] == ["E", "N", "S+s"]
     assert done["transitions"] == expected["transitions"]
     for run in ("killed0", "killed1", "final"):
-        assert "ignoring checkpoint" not in (tmp_path / f"{run}.err").read_text()
+        assert "ignoring candidates" not in (tmp_path / f"{run}.err").read_text()
     assert _valid(path) == ["E", "N", "S", "S+2s", "S+s"]   # S+2s: multiplet_count
-    assert _leftovers(path) == [] and _leftovers(tmp_path / "reference" / "phases.json") == []
+    assert _leftovers(path) == [] and _leftovers(tmp_path / "reference" / "phases.sqlite") == []

@@ -12,8 +12,9 @@ options and examples.  Units: docs/CONVENTIONS.md.
 
 Exit status (:mod:`vesfem.cli.guard`): 0 done, 1 not converged / a check failed / cannot
 render / the time budget ran out, 2 bad input, 3 internal error (``vesfem --debug ...``
-prints its traceback).  Heavy libraries (scipy, meshio, pyvista, matplotlib) load
-inside the commands.
+prints its traceback).  numpy, scipy, meshio, pyvista, matplotlib and the solver load
+inside the commands, and help is click's plain text (no rich), so ``vesfem --help`` is
+fast.
 """
 from __future__ import annotations
 
@@ -41,7 +42,7 @@ class VesfemGroup(TyperGroup):
         token = set_debug(False)
         try:
             rv = super().main(args, prog_name, complete_var, standalone_mode=False, **extra)
-        except _NoArgs as e:  # the help text (rich prints it while building the error)
+        except _NoArgs as e:  # its message is the help text
             text = e.format_message()
             if text.strip():
                 typer.echo(text)
@@ -63,9 +64,21 @@ class VesfemGroup(TyperGroup):
             reset_debug(token)
         sys.exit(rv if isinstance(rv, int) else 0)
 
+    def format_commands(self, ctx, formatter):
+        """The command list with the whole first paragraph of each command's help (click
+        would cut it to one line, or at a full stop such as the one in "Fig. 3.11")."""
+        rows = []
+        for name in self.list_commands(ctx):
+            cmd = self.get_command(ctx, name)
+            if cmd is not None and not cmd.hidden:
+                rows.append((name, " ".join((cmd.help or "").split("\n\n")[0].split())))
+        if rows:
+            with formatter.section("Commands"):
+                formatter.write_dl(rows)
+
 
 app = typer.Typer(
-    cls=VesfemGroup, add_completion=False, no_args_is_help=True,
+    cls=VesfemGroup, add_completion=False, no_args_is_help=True, rich_markup_mode=None,
     pretty_exceptions_show_locals=False,
     help="Equilibrium shapes of fluid lipid-bilayer vesicles (SC, ΔA, ADE): solve, render, "
          "export, gallery, branch, phases, phase-diagram.  Energies in κ, lengths in R_A "

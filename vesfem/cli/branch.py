@@ -6,17 +6,15 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-import numpy as np
 import typer
 
 from vesfem.cli.common import dumps, epilog, not_a_directory, numbers, ticking
 from vesfem.cli.guard import Failure, exit_status, guarded, stage
 from vesfem.cli.options import ShapeBranchName, check_c0
 from vesfem.core.budget import BudgetExceeded
+from vesfem.core.defaults import DEFAULT_TOL
 from vesfem.core.errors import ConvergenceError, ParameterError
 from vesfem.core.model import Model
-from vesfem.solver.checks import checked_summary
-from vesfem.solver.collocation import DEFAULT_TOL
 
 __all__ = ["register", "branch", "MAX_POINTS"]
 
@@ -63,7 +61,10 @@ def branch(
     as_json: bool = typer.Option(False, "--json", help="print a JSON list at the end"),
 ):
     """Follow an SC branch in v; each shape is written as soon as it is solved."""
+    import numpy as np
+
     from vesfem.solver.branches import solve_shape
+    from vesfem.solver.checks import checked_summary
     from vesfem.solver.continuation import follow
 
     if not (math.isfinite(step) and step > 0):

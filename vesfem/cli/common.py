@@ -13,7 +13,6 @@ import threading
 from enum import Enum
 from pathlib import Path
 
-import numpy as np
 import typer
 
 from vesfem.cli.guard import stage
@@ -143,6 +142,8 @@ def plain(x):
     """JSON-safe plain values (numpy scalars/arrays, dataclasses, nan → None)."""
     from dataclasses import asdict, is_dataclass
 
+    import numpy as np
+
     if is_dataclass(x) and not isinstance(x, type):
         x = asdict(x)
     if isinstance(x, dict):
@@ -220,6 +221,8 @@ def prepare(path: Path) -> Path:
 
 
 def epilog(text: str) -> str:
-    """Help epilog: paragraphs split by blank lines, each rewrapped by the help formatter."""
+    """Help epilog: paragraphs split by blank lines, each joined into one line that the
+    help formatter rewraps, except an example (``vesfem ...``): click's ``\\b`` marker
+    keeps it on one line, as typed."""
     paras = [" ".join(p.split()) for p in text.strip().split("\n\n")]
-    return "\n\n".join(p for p in paras if p)
+    return "\n\n".join("\b\n" + p if p.startswith("vesfem ") else p for p in paras if p)

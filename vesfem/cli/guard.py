@@ -4,7 +4,7 @@ Exit status (the same for every command):
 
 * 0: done (a solved shape that passed its checks, a finished sweep);
 * 1: not converged, a check failed, the time budget ran out, or a named numerical
-  failure (:data:`NUMERICAL`); no shape is printed as solved;
+  failure (:func:`numerical`); no shape is printed as solved;
 * 2: bad input (:class:`~vesfem.core.errors.ParameterError` or a usage error), one line
   naming the parameter and its allowed range;
 * 3: an internal error (any other exception: a bug).  One line names the exception;
@@ -30,7 +30,6 @@ import traceback
 import warnings
 from typing import Annotated
 
-import numpy as np
 import typer
 
 from vesfem.core.budget import BudgetExceeded, time_budget
@@ -42,7 +41,7 @@ except ImportError:  # pragma: no cover - older typer on top of click
     from click import exceptions as click_exceptions
 
 __all__ = ["Failure", "report", "guarded", "budget", "stage", "set_debug", "reset_debug",
-           "debugging", "exit_status", "NUMERICAL", "EXIT_STATUS", "WATCHDOG_GRACE"]
+           "debugging", "exit_status", "numerical", "EXIT_STATUS", "WATCHDOG_GRACE"]
 
 
 def exit_status(command: str, done: str, one: str) -> str:
@@ -55,13 +54,6 @@ def exit_status(command: str, done: str, one: str) -> str:
 EXIT_STATUS = exit_status("COMMAND", "done", "not converged, a check failed or the time budget "
                           "(--max-seconds) ran out")
 
-# Numerical failures that are not bugs: a singular or ill-conditioned linear system
-# (numpy/scipy LinAlgError), a floating-point trap (FloatingPointError, raised where
-# np.errstate asks for it), and Python's float overflow (1e200**2 raises OverflowError
-# where numpy would give inf) at extreme but finite parameters.  Each ends a solve with
-# exit 1, like a ConvergenceError.  Anything else (ValueError, KeyError, ...) is a bug.
-NUMERICAL: tuple[type[BaseException], ...] = (np.linalg.LinAlgError, FloatingPointError,
-                                              OverflowError)
 
 # The watchdog fires this long after the budget, for code that never checks it (the
 # cooperative check in the collocation solver normally stops the command first).
@@ -101,12 +93,24 @@ def debugging() -> bool:
     return _DEBUG.get()
 
 
-def _numerical() -> tuple[type[BaseException], ...]:
-    extra = ()
-    if "scipy.sparse.linalg" in sys.modules:   # it cannot have raised unless loaded
+def numerical() -> tuple[type[BaseException], ...]:
+    """The numerical failures that are not bugs; each ends a solve with exit 1, like a
+    ConvergenceError (anything else, ValueError, KeyError, ..., is a bug).
+
+    A floating-point trap (FloatingPointError, where np.errstate asks for it), Python's
+    float overflow (1e200**2 raises OverflowError where numpy would give inf) at extreme
+    but finite parameters, a singular or ill-conditioned linear system (numpy/scipy
+    LinAlgError) and ARPACK's ArpackNoConvergence; the last two only once their library
+    is loaded (before, they cannot have been raised).
+    """
+    found: list[type[BaseException]] = [FloatingPointError, OverflowError]
+    if "numpy" in sys.modules:
+        from numpy.linalg import LinAlgError
+        found.append(LinAlgError)
+    if "scipy.sparse.linalg" in sys.modules:
         from scipy.sparse.linalg import ArpackNoConvergence
-        extra = (ArpackNoConvergence,)
-    return NUMERICAL + extra
+        found.append(ArpackNoConvergence)
+    return tuple(found)
 
 
 def classify(exc: BaseException) -> tuple[int, str]:
@@ -121,7 +125,7 @@ def classify(exc: BaseException) -> tuple[int, str]:
         return 1, f"{exc}{at} (a larger --max-seconds may get further)"
     if isinstance(exc, ConvergenceError):
         return 1, f"not converged, no shape returned: {exc}"
-    if isinstance(exc, _numerical()):
+    if isinstance(exc, numerical()):
         return 1, f"not converged, no shape returned: numerical failure {type(exc).__name__}: {exc}"
     return 3, (f"internal error: {type(exc).__name__}: {exc} "
                "(rerun with --debug for the traceback)")
@@ -226,6 +230,8 @@ def budget(seconds: float | None):
 def _quiet_numerics():
     """Floating-point warnings of failed intermediate attempts are not the user's
     business: the outcome is a checked shape or one line."""
+    import numpy as np
+
     with warnings.catch_warnings(), np.errstate(all="ignore"):
         warnings.simplefilter("ignore", RuntimeWarning)
         yield

@@ -13,16 +13,13 @@ from enum import Enum
 from pathlib import Path
 from typing import Annotated, Any, get_type_hints
 
-import numpy as np
 import typer
 
 from vesfem.cli.common import ModelName
+from vesfem.core.defaults import BRANCHES, DEFAULT_TOL
 from vesfem.core.errors import ConvergenceError, ParameterError
 from vesfem.core.model import Model
 from vesfem.core.units import from_chapter3, to_chapter3
-from vesfem.solver.branches import BRANCHES, SYMMETRIC, solve_shape
-from vesfem.solver.checks import checked, checked_summary
-from vesfem.solver.collocation import DEFAULT_TOL
 
 __all__ = ["SOLVE_OPTIONS", "SOLVE_NAMES", "SOLVE_BRANCHES", "SolveRequest", "solve_options",
            "BranchName", "ShapeBranchName", "check_c0"]
@@ -36,7 +33,6 @@ NECKED_TOL = 1e-6
 # |c0| outside these bounds (but not 0) makes c0² or c0³ under- or overflow
 C0_MIN, C0_MAX = 1e-100, 1e100
 
-_PANEL = "Shape (shared by solve, render, export)"
 _KW = inspect.Parameter.KEYWORD_ONLY
 
 
@@ -175,6 +171,9 @@ class SolveRequest:
         ``pear`` (without --seed) every pear on the ΔA pear branch of the vesiculation
         limit (:func:`vesfem.solver.area_difference.pears`; for SC, where that branch
         has none, the pear that continuation reaches), else the one shape."""
+        from vesfem.solver.branches import solve_shape
+        from vesfem.solver.checks import checked
+
         model, seed = self.validate() if validated is None else validated
         if seed is not None:
             shapes = [_solve_from_seed(model, self.branch_name, seed, self.tol)]
@@ -196,6 +195,8 @@ class SolveRequest:
     def summary(self, shape) -> dict:
         """``shape.summary()`` with ``converged`` set by the checks (a shape that fails
         them raises ConvergenceError instead)."""
+        from vesfem.solver.checks import checked_summary
+
         return checked_summary(shape, self.check_tol)
 
     def _necked(self, model: Model):
@@ -215,6 +216,7 @@ class SolveRequest:
 
 def _pears(model: Model, tol: float) -> list:
     from vesfem.solver.area_difference import pears
+    from vesfem.solver.branches import solve_shape
 
     try:
         return pears(model, tol=tol)
@@ -242,6 +244,8 @@ def _narrowest_neck(model: Model, tol: float):
 
 
 def _seed_is_symmetric(c) -> bool:
+    import numpy as np
+
     s, psi = np.asarray(c.s, float), np.asarray(c.psi, float)
     mirrored = np.interp(s, s[-1] - s[::-1], np.pi - psi[::-1])
     return bool(np.max(np.abs(psi - mirrored)) < 1e-6)
@@ -253,7 +257,10 @@ def _solve_from_seed(model: Model, branch: str, seed, tol: float):
     The contour is rescaled to A = 4π and becomes a :class:`vesfem.core.state.Guess`
     (half a contour for up/down-symmetric branches whose seed is symmetric).
     """
+    import numpy as np
+
     from vesfem.core.contour import unit_area
+    from vesfem.solver.branches import SYMMETRIC
     from vesfem.solver.collocation import solve
     from vesfem.solver.guesses import guess_from_contour
 
@@ -281,7 +288,7 @@ def _parameters() -> list[inspect.Parameter]:
         params.append(inspect.Parameter(
             f.name, _KW, default=choices(f.default) if choices else f.default,
             annotation=Annotated[choices or types[f.name],
-                                 typer.Option(help=f.metadata["help"], rich_help_panel=_PANEL)]))
+                                 typer.Option(help=f.metadata["help"])]))
     return params
 
 

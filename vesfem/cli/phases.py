@@ -6,10 +6,18 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-import numpy as np
 import typer
 
-from vesfem.cli.common import ModelName, Steps, check_output, dumps, epilog, prepare, ticking
+from vesfem.cli.common import (
+    ModelName,
+    Steps,
+    check_output,
+    dumps,
+    epilog,
+    not_a_directory,
+    prepare,
+    ticking,
+)
 from vesfem.cli.guard import Failure, exit_status, guarded, stage
 from vesfem.cli.section import SECTION_HELP
 from vesfem.core.errors import ParameterError
@@ -22,7 +30,7 @@ PHASES_EPILOG = """Examples:
 
 vesfem phases --model sc --volume 272 --excess-area 0:0.35 --json
 
-vesfem phases --volume 272 --excess-area 0:0.35 --checkpoint v272.json --picture v272.png
+vesfem phases --volume 272 --excess-area 0:0.35 --db phases.sqlite --picture v272.png
 
 vesfem phases --volume 2723 --excess-area 0:0.3 --step 0.005
 
@@ -34,8 +42,10 @@ transitions between phases are located (first order: σ jumps; second order: it 
 JSON keys: model, volume, radius_v, excess_area, transitions (a list of delta, from, to,
 order, energy, sigma_from, sigma_to, neck_radius_from, neck_radius_to), points (the
 lowest-energy curve: phase, delta, energy, sigma, p, radii, neck_radius; C0 = 1 units).
-With --checkpoint every finished candidate is saved at once and a rerun resumes from the
-file; when the time budget runs out the candidates finished so far stay in the checkpoint
+With --db every finished candidate is committed at once to that SQLite results database
+(one file for any number of volumes and settings, beside the points of 'vesfem sweep')
+and a rerun with the same --excess-area HI, --step and --necks resumes from it; when the
+time budget runs out or the command is killed, the candidates finished so far stay there
 and a rerun goes on from there.
 
 """ + SECTION_HELP + """
@@ -74,13 +84,15 @@ def phases(
     step: float = typer.Option(0.005, help="Δ spacing of the Euler-branch and multiplet samples"),
     necks: int = typer.Option(15, help="neck radii sampled on each necked family, "
                               "geometric from 0.3 to 1e-3 (C0 = 1 units), 4..100"),
-    checkpoint: Path | None = typer.Option(None, help="JSON file: save candidates as they "
-                                           "finish, resume from it"),
+    db: Path | None = typer.Option(None, help="SQLite results database: commit candidates "
+                                   "as they finish, resume from it"),
     picture: Path | None = typer.Option(None, help="PNG of E(Δ) with the transitions"),
     as_json: bool = typer.Option(False, "--json", help="print one JSON object"),
 ):
     """The lowest-energy phase sequence at fixed volume as the area grows (Figs. 3.7-3.9),
     or with --c0 a fixed-c0 section in v (the classic SC budding diagrams)."""
+    import numpy as np
+
     from vesfem.phases.sequence import fixed_volume_sequence
 
     if model.value != "sc":
@@ -104,6 +116,8 @@ def phases(
     if not 4 <= necks <= 100:
         raise ParameterError(f"necks must lie in 4..100, got {necks}")
     lo, hi = _delta_range(excess_area)
+    if db is not None:
+        not_a_directory(db, "--db")
     if picture is not None:
         check_output(picture, (".png",), "picture", "--picture")
     stage("candidates")
@@ -116,7 +130,7 @@ def phases(
             stage(f"candidates after {label}")
 
         result = fixed_volume_sequence(
-            volume, hi, step=step, necks=np.geomspace(0.3, 1e-3, necks), checkpoint=checkpoint,
+            volume, hi, step=step, necks=np.geomspace(0.3, 1e-3, necks), db=db,
             progress=progress, workers=None)     # the candidates on every core
     transitions = [t.summary() for t in result["transitions"] if lo <= t.delta <= hi]
     points = [q.summary() for q in result["points"] if lo <= q.excess_area <= hi]
@@ -149,7 +163,7 @@ vesfem phase-diagram --json
 
 vesfem phase-diagram --radius-v 2.52:10 --delta-max 0.7 --n-max 4
 
-vesfem phase-diagram --volume 272 --volume 113.1 --checkpoints sweeps/ --json
+vesfem phase-diagram --volume 272 --volume 113.1 --db phases.sqlite --json
 
 vesfem phase-diagram --model ade --alpha 4 --c0 0 --v 0.76:0.92:9 --json
 
@@ -157,7 +171,7 @@ The SC phase diagram at large volume (Fig. 3.11, C0 = 1 units): the quasi-analyt
 boundaries of section 3.5 as curves Δ(R_V) with their order, the special points of
 Table 3.1 (H_n exact; E_n, D_n, N_n computed, each beside the thesis's value) and, for
 every --volume, the transitions of a numerical sweep (vesfem phases; about a minute
-each, resumable with --checkpoints).  JSON keys: units, radius_v_range, delta_max,
+each, resumable with --db).  JSON keys: units, radius_v_range, delta_max,
 n_max, boundaries, special_points, grey_region, numeric.  With --model ade (and --alpha,
 --c0, --v, --picture) it is 'vesfem budding' (see its --help).
 
@@ -181,7 +195,8 @@ def phase_diagram_command(
     n_max: int = typer.Option(4, help="boundaries through the n_max-th vesiculation, 1..6"),
     volume: list[float] | None = typer.Option(None, help="a volume V for a numerical sweep "
                                               "(repeatable)"),
-    checkpoints: Path | None = typer.Option(None, help="folder for the sweeps' checkpoints"),
+    db: Path | None = typer.Option(None, help="SQLite results database of the sweeps: "
+                                   "commit candidates as they finish, resume from it"),
     as_json: bool = typer.Option(False, "--json", help="print one JSON object"),
 ):
     """The large-volume phase diagram of the SC model (Fig. 3.11, Table 3.1), or with
@@ -192,6 +207,8 @@ def phase_diagram_command(
         return run_budding(alpha, c0, v, picture, as_json)
     if model is not ModelName.sc:
         raise ParameterError(f"--model must be sc or ade for phase-diagram, got {model.value}")
+    import numpy as np
+
     from vesfem.phases.diagram import phase_diagram
 
     lo, hi = _range(radius_v, "radius-v", "2.52:10")
@@ -204,6 +221,8 @@ def phase_diagram_command(
     for v in volume or []:
         if not (math.isfinite(v) and v > 0):
             raise ParameterError(f"volume must be > 0 (C0 = 1 units), got {v}")
+    if db is not None:
+        not_a_directory(db, "--db")
     with Steps("phase diagram", 1 + len(volume or [])) as steps:
 
         def progress(line: str):
@@ -213,7 +232,7 @@ def phase_diagram_command(
         steps.step("boundaries")
         diagram = phase_diagram(np.linspace(lo, hi, 200), delta_max, n_max=n_max,
                                 volumes_numeric=list(volume or []),
-                                checkpoint_dir=checkpoints,
+                                db=db,
                                 progress=progress)
     out = diagram.summary()
     if as_json:

@@ -1,7 +1,8 @@
 """The commands on one shape: ``solve``, ``render``, ``export`` and ``gallery``.
 
-Lengths in R_A = 1 units unless said otherwise (docs/CONVENTIONS.md).  pyvista,
-meshio, matplotlib and scipy are imported inside the commands, so ``--help`` is fast.
+Lengths in R_A = 1 units unless said otherwise (docs/CONVENTIONS.md).  numpy, scipy,
+pyvista, meshio, matplotlib and the solver are imported inside the commands, so
+``--help`` is fast.
 """
 from __future__ import annotations
 
@@ -23,13 +24,11 @@ from vesfem.cli.common import (
     prepare,
     ticking,
 )
-from vesfem.cli.guard import NUMERICAL, Failure, budget, exit_status, guarded, stage
+from vesfem.cli.guard import Failure, budget, exit_status, guarded, numerical, stage
 from vesfem.cli.options import SolveRequest, solve_options
 from vesfem.core.budget import time_budget
+from vesfem.core.defaults import BRANCHES, DEFAULT_MAX_ANGLE, DEFAULT_TOL
 from vesfem.core.errors import ConvergenceError, ParameterError
-from vesfem.io.surface import DEFAULT_MAX_ANGLE
-from vesfem.solver.branches import BRANCHES
-from vesfem.solver.collocation import DEFAULT_TOL
 
 __all__ = ["register", "solve", "render", "export", "gallery"]
 
@@ -92,7 +91,7 @@ def _run_report(fn, shape, what: str) -> dict:
     named numerical failure is exit 1; anything else is a bug (exit 3)."""
     try:
         rep = fn(shape)
-    except (ConvergenceError, *NUMERICAL) as e:
+    except (ConvergenceError, *numerical()) as e:
         raise Failure(1, f"{what} failed: {type(e).__name__}: {e}") from None
     rep = plain(rep)
     if not isinstance(rep, dict):
@@ -233,7 +232,7 @@ vesfem render --model sc --v 0.8 --branch prolate --output shape.png --html shap
 
 Renders off screen (pyvista/vtk through EGL or OSMesa).  Without an OpenGL stack this
 exits with status 1 and says what to install (apt-get install libgl1 libegl1).  An .html
-output is a self-contained vtk.js page; it needs pip install "vesfem\\[html]" (exit 2
+output is a self-contained vtk.js page; it needs pip install "vesfem[html]" (exit 2
 without it).
 
 """ + exit_status("render", "written", "not converged, cannot render, or the time budget "
@@ -254,7 +253,7 @@ def render(
     refine: int = typer.Option(1, help="surface resolution factor (meridional nodes × refine)"),
     max_angle: float = typer.Option(DEFAULT_MAX_ANGLE, help=MAX_ANGLE_HELP),
     html: Path | None = typer.Option(
-        None, help="also write an interactive self-contained HTML view (needs vesfem\\[html])"),
+        None, help="also write an interactive self-contained HTML view (needs vesfem[html])"),
     show: bool = typer.Option(
         False, "--show", help="also open an interactive window (needs a display)"),
     as_json: bool = typer.Option(

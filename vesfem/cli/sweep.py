@@ -12,8 +12,8 @@ import typer
 from vesfem.cli.common import ModelName, dumps, epilog, not_a_directory, numbers, ticking
 from vesfem.cli.guard import Failure, exit_status, guarded, stage
 from vesfem.cli.options import ShapeBranchName
+from vesfem.core.defaults import DEFAULT_TOL
 from vesfem.core.errors import ParameterError
-from vesfem.solver.collocation import DEFAULT_TOL
 
 __all__ = ["register", "sweep_command"]
 
@@ -120,7 +120,8 @@ def sweep_command(
     max_seconds: float,
 ):
     """Solve a branch at every point of a grid or list, in parallel, into a database."""
-    from vesfem.sweeps.results import open_db, read_rows
+    from vesfem.phases.database import open_db
+    from vesfem.sweeps.results import read_rows
     from vesfem.sweeps.runner import plan, sweep
 
     given = {"v": v, "c0": c0, "volume": volume, "excess_area": excess_area, "m": m,

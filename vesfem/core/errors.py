@@ -3,8 +3,10 @@ from __future__ import annotations
 
 import math
 from numbers import Integral
+from typing import TYPE_CHECKING
 
-import numpy as np
+if TYPE_CHECKING:  # numpy is imported where an array is checked
+    import numpy as np
 
 
 class ParameterError(ValueError):
@@ -41,6 +43,8 @@ def finite_array(name: str, value, *, minimum: float | None = None,
                  strict: bool = False) -> np.ndarray:
     """``value`` (a number or an array) as a float array with every element finite,
     and >= ``minimum`` (> with ``strict``) if given; else ParameterError naming ``name``."""
+    import numpy as np
+
     try:
         a = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
@@ -57,10 +61,8 @@ def finite_array(name: str, value, *, minimum: float | None = None,
 def integer(name: str, value, minimum: int) -> int:
     """``value`` as an int >= ``minimum`` (an integral float is accepted, a bool is not),
     or ParameterError naming ``name``."""
-    if isinstance(value, (bool, np.bool_)):
-        ok = False
-    elif isinstance(value, Integral):
-        ok = True
+    if isinstance(value, Integral):   # numpy's bool is not Integral
+        ok = not isinstance(value, bool)
     else:
         ok = isinstance(value, float) and math.isfinite(value) and value.is_integer()
     if not ok or int(value) < minimum:

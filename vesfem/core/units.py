@@ -18,8 +18,6 @@ from __future__ import annotations
 import math
 from enum import Enum
 
-import numpy as np
-
 from vesfem.core.errors import ParameterError, finite
 
 FOUR_PI = 4.0 * math.pi
@@ -53,7 +51,7 @@ def area_of(volume: float, excess_area: float) -> float:
 def excess_area_of(volume, area):
     """Δ = A / (4π R_V²) − 1 (C0 = 1 units): a float, or an array for array arguments."""
     delta = area / (FOUR_PI * radius_of_volume(volume) ** 2) - 1.0
-    return float(delta) if np.ndim(delta) == 0 else delta
+    return float(delta) if getattr(delta, "ndim", 0) == 0 else delta
 
 
 def excess_area_of_v(v: float) -> float:

@@ -19,6 +19,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from vesfem.core.defaults import DEFAULT_MAX_ANGLE
 from vesfem.core.shape import Shape
 
 if TYPE_CHECKING:  # meshio is imported where a mesh is made
@@ -36,8 +37,7 @@ __all__ = [
     "DEFAULT_GRADING",
 ]
 
-# default mesh-quality parameters of :func:`revolve`
-DEFAULT_MAX_ANGLE = 0.035  # rad: max turn of the normal across one edge
+# default mesh-quality parameters of :func:`revolve` (DEFAULT_MAX_ANGLE: vesfem.core.defaults)
 DEFAULT_MAX_EDGE = 0.1     # R_A units: longest meridional edge
 DEFAULT_N_MIN = 6          # azimuthal points on the smallest rings (pole fan)
 DEFAULT_N_MAX = 1 << 15    # sanity cap on points per ring

@@ -291,7 +291,7 @@ def phase_diagram(radii_v: Sequence[float] | np.ndarray | None = None, delta_max
                   n_max: int = 4, volumes_numeric: Iterable[float | tuple[float, float]] = (),
                   numeric_delta_max: float | None = None, sweep_options: dict | None = None,
                   n_perturbative: int = 16, progress: Callable[[str], None] | None = None,
-                  checkpoint_dir=None) -> PhaseDiagram:
+                  db=None) -> PhaseDiagram:
     """The large-volume SC phase diagram of Fig. 3.11 (C0 = 1 units).
 
     ``radii_v``: volume radii R_V at which the boundaries Δ(R_V) are sampled
@@ -301,15 +301,15 @@ def phase_diagram(radii_v: Sequence[float] | np.ndarray | None = None, delta_max
     (Fig. 3.11: 4).  ``n_perturbative``: samples of each curve that needs the
     perturbative E+ns energy (the slow ones).
 
-    ``volumes_numeric``: volumes V, or tuples (V, Δ_max) or (V, Δ_max,
-    checkpoint path), swept with :func:`vesfem.phases.sequence.fixed_volume_sequence`
-    up to Δ_max (default ``numeric_delta_max``, itself by default
-    min(delta_max, 0.35)) with ``sweep_options`` (``step``, ``necks``); each
+    ``volumes_numeric``: volumes V, or tuples (V, Δ_max), swept with
+    :func:`vesfem.phases.sequence.fixed_volume_sequence` up to Δ_max (default
+    ``numeric_delta_max``, itself by default min(delta_max, 0.35)) with
+    ``sweep_options`` (``step``, ``necks``); each
     becomes a :class:`~vesfem.phases.numeric.NumericVolume`, failed ones with
-    their error message.  ``checkpoint_dir``: where the sweeps keep their JSON
-    checkpoints (a rerun resumes), named after V, Δ_max, the step and the number
-    of necks, unless a volume names its own checkpoint file (which must then
-    have been made with the same Δ_max and ``sweep_options``).
+    their error message.  ``db``: the results database (:mod:`vesfem.phases.store`)
+    where the sweeps commit their candidates as they finish, keyed by V, Δ_max, the
+    step and the necks, so that a rerun resumes and another script's sweep of the same
+    volume and settings is reused.
     ``progress(message)`` is called with a line of text as each candidate
     phase of a sweep is finished.
 
@@ -331,6 +331,6 @@ def phase_diagram(radii_v: Sequence[float] | np.ndarray | None = None, delta_max
     boundaries = [b for b in boundaries if b.delta.size]
     nd = min(delta_max, 0.35) if numeric_delta_max is None else float(numeric_delta_max)
     numeric = numeric_volumes(list(volumes_numeric), nd, dict(sweep_options or {}), progress,
-                              checkpoint_dir)
+                              db)
     return PhaseDiagram(radii, delta_max, n_max, boundaries, points,
                         _grey_region(float(radii.min()), float(radii.max()), delta_max), numeric)

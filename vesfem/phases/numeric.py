@@ -12,7 +12,6 @@ import math
 import time
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
-from pathlib import Path
 
 from vesfem.core.budget import BudgetExceeded
 from vesfem.core.errors import ConvergenceError, ParameterError
@@ -83,7 +82,7 @@ def closure_warnings(candidates: dict) -> list[str]:
     """Necked candidates (N, S+d2) that do not close onto the multiplet at their
     kissing point (:func:`vesfem.phases.candidates.closes_onto`): a sign that the
     continuation followed another family, so the phase sequence next to it is
-    suspect.  Fresh sweeps refuse such families; a checkpoint may still hold one.
+    suspect.  Fresh sweeps refuse such families; a database may still hold one.
     """
     out = []
     for label, n in (("N", 1), ("S+d2", 2)):
@@ -99,21 +98,10 @@ def closure_warnings(candidates: dict) -> list[str]:
     return out
 
 
-def _checkpoint(item, volume: float, dmax: float, sweep_options: dict, checkpoint_dir):
-    if isinstance(item, (tuple, list)) and len(item) > 2 and item[2] is not None:
-        return Path(item[2])
-    if checkpoint_dir is None:
-        return None
-    Path(checkpoint_dir).mkdir(parents=True, exist_ok=True)
-    step, necks = float(sweep_options.get("step", 0.005)), sweep_options.get("necks")
-    tag = f"s{step:.4g}" + ("" if necks is None else f"_n{len(necks)}")
-    return Path(checkpoint_dir) / f"phase_diagram_V{volume:.6g}_d{dmax:.4g}_{tag}.json"
-
-
 def numeric_volumes(volumes: Iterable, delta_max: float, sweep_options: dict,
                     progress: Callable[[str], None] | None = None,
-                    checkpoint_dir=None, *, workers: int | None = None) -> list[NumericVolume]:
-    """Sweep each volume (V, or (V, Δ_max[, checkpoint path])) up to its Δ_max
+                    db=None, *, workers: int | None = None) -> list[NumericVolume]:
+    """Sweep each volume (V, or (V, Δ_max)) up to its Δ_max
     (default ``delta_max``); see :func:`vesfem.phases.diagram.phase_diagram`.
 
     The volumes are independent and run in parallel on ``workers`` processes (default
@@ -123,12 +111,12 @@ def numeric_volumes(volumes: Iterable, delta_max: float, sweep_options: dict,
     """
     from vesfem.sweeps.pool import run_tasks
 
-    tasks = [(item, delta_max, sweep_options, checkpoint_dir) for item in volumes]
+    tasks = [(item, delta_max, sweep_options, db) for item in volumes]
     return run_tasks(_one_volume, tasks, workers=workers, on_message=progress,
                      preload=("vesfem.phases.numeric",))
 
 
-def _one_volume(item, delta_max: float, sweep_options: dict, checkpoint_dir) -> NumericVolume:
+def _one_volume(item, delta_max: float, sweep_options: dict, db) -> NumericVolume:
     """The :class:`NumericVolume` of one item of :func:`numeric_volumes` (a pool task:
     its progress lines go to the parent through :func:`vesfem.sweeps.pool.emit`)."""
     from vesfem.sweeps.pool import emit
@@ -139,7 +127,6 @@ def _one_volume(item, delta_max: float, sweep_options: dict, checkpoint_dir) -> 
     else:
         V, dmax = float(item), delta_max
     R = float(radius_of_volume(V)) if math.isfinite(V) and V > 0 else math.nan
-    ck = _checkpoint(item, V, dmax, sweep_options, checkpoint_dir)
     where = f"V = {V:g} (R_V = {R:.3f})"
     t0 = time.perf_counter()
 
@@ -147,7 +134,7 @@ def _one_volume(item, delta_max: float, sweep_options: dict, checkpoint_dir) -> 
         emit(f"{where}: {label} done, {len(pts)} points, {time.perf_counter() - t0:.1f} s")
 
     try:
-        res = fixed_volume_sequence(V, dmax, progress=say, checkpoint=ck, **sweep_options)
+        res = fixed_volume_sequence(V, dmax, progress=say, db=db, **sweep_options)
     except BudgetExceeded:
         raise
     except (ConvergenceError, ParameterError) as exc:  # recorded; any other error is a bug

@@ -3,7 +3,7 @@
 :func:`lowest_sequence` turns the candidate phases of :mod:`vesfem.phases.candidates`
 at one volume into the lowest-energy curve E(Δ) and its transitions
 (Figs. 3.7–3.9); :func:`fixed_volume_sequence` computes the candidates of one
-volume (Sec. 3.4), checkpointed with :mod:`vesfem.phases.store`.  C0 = 1 units
+volume (Sec. 3.4), stored with :mod:`vesfem.phases.store`.  C0 = 1 units
 (``docs/CONVENTIONS.md``).
 """
 from __future__ import annotations
@@ -266,7 +266,7 @@ def fixed_volume_candidates(volume: float, delta_max: float, *, step: float = 0.
     (:func:`vesfem.sweeps.pool.run_tasks`; 1: here, one after the other; None: one per
     core), with the same results.
     ``progress(label, points)`` is called here as each candidate is done; candidates
-    already in ``known`` (a checkpoint, :func:`vesfem.phases.store.load_candidates`) are
+    already in ``known`` (stored ones, :func:`vesfem.phases.store.load_candidates`) are
     taken from there instead of recomputed.  A candidate that does not converge raises
     ConvergenceError, or, given a ``failures`` dict, is left out and its message
     recorded there.
@@ -401,10 +401,10 @@ def energy_references(volume: float, n_max: int = 4) -> dict:
 
 
 def _solve_crossings(volume: float, candidates: dict[str, list[PhasePoint]],
-                     transitions: list[Transition]) -> bool:
+                     transitions: list[Transition]) -> set[str]:
     """Solve each first-order transition not yet solved (:mod:`vesfem.phases.crossings`)
-    and add its two states to the candidates; whether any was added."""
-    added = False
+    and add its two states to the candidates; the labels of the candidates changed."""
+    added = set()
     for t in transitions:
         if t.order != 1 or is_solved(candidates, t.before, t.after, t.delta):
             continue
@@ -413,7 +413,7 @@ def _solve_crossings(volume: float, candidates: dict[str, list[PhasePoint]],
         for state in pair or ():
             if state.shape is not None:        # the Euler phases; multiplets are analytic
                 candidates[state.phase] = insert_crossing(candidates[state.phase], state)
-                added = True
+                added.add(state.phase)
     return added
 
 
@@ -430,7 +430,7 @@ def _located(candidates: dict[str, list[PhasePoint]], t: Transition) -> str:
 
 
 def fixed_volume_sequence(volume: float, delta_max: float, *, step: float = 0.005,
-                          necks=None, progress=None, checkpoint=None,
+                          necks=None, progress=None, db=None,
                           workers: int | None = 1) -> dict:
     """The lowest-energy sequence of phases at fixed V for 0 ≤ Δ ≤ ``delta_max``.
 
@@ -441,21 +441,20 @@ def fixed_volume_sequence(volume: float, delta_max: float, *, step: float = 0.00
     candidates run on ``workers`` processes (:func:`fixed_volume_candidates`).  Each
     first-order transition is then solved (:mod:`vesfem.phases.crossings`): its two
     states join the candidates' samples, and the sequence is selected again.  With
-    ``checkpoint`` (a JSON path) every newly computed candidate, and the solved
-    transitions, are saved at once and a rerun resumes from it, so an interrupted sweep
-    loses nothing computed; a rerun that computes nothing leaves the file untouched.
-    A checkpoint made with other ``delta_max``, ``step`` or ``necks``, or a stale or
-    corrupt one (:mod:`vesfem.phases.store`), is ignored with a warning and overwritten.
+    ``db`` (the path of a results database, :mod:`vesfem.phases.store`) every newly
+    computed candidate, and the solved transitions, are committed at once and a rerun
+    resumes from it, so an interrupted sweep loses nothing computed; a rerun that
+    computes nothing writes nothing.  Candidates stored with other ``delta_max``,
+    ``step`` or ``necks`` are not reused; stale ones (other solver code) are ignored with
+    a warning and replaced.
     """
     settings = {"delta_max": float(delta_max), "step": float(step),
                 "necks": None if necks is None else [float(a) for a in necks]}
-    known = load_candidates(checkpoint, volume, settings) if checkpoint is not None else {}
-    saved: dict[str, list[PhasePoint]] = {}
+    known = load_candidates(db, volume, settings) if db is not None else {}
 
     def done(label, points):
-        saved[label] = points
-        if checkpoint is not None and known.get(label) is not points:
-            save_candidates(checkpoint, volume, saved, settings)
+        if db is not None and known.get(label) is not points:
+            save_candidates(db, volume, {label: points}, settings)
         if progress is not None:
             progress(label, points)
 
@@ -466,7 +465,7 @@ def fixed_volume_sequence(volume: float, delta_max: float, *, step: float = 0.00
     references = energy_references(volume, multiplet_count(volume, delta_max))
     points, transitions = lowest_sequence(candidates, delta_max, references)
     # a run stopped before its crossings were solved resumes with candidates from the
-    # checkpoint that carry no warm starts: those of an unsolved crossing are recomputed
+    # database that carry no warm starts: those of an unsolved crossing are recomputed
     redo = {label for t in transitions if t.order == 1
             and not is_solved(candidates, t.before, t.after, t.delta)
             for label in without_warm_starts(candidates, t.before, t.after)}
@@ -477,9 +476,11 @@ def fixed_volume_sequence(volume: float, delta_max: float, *, step: float = 0.00
             known={label: pts for label, pts in known.items() if label not in redo},
             workers=workers)
         points, transitions = lowest_sequence(candidates, delta_max, references)
-    if _solve_crossings(volume, candidates, transitions):
-        if checkpoint is not None:
-            save_candidates(checkpoint, volume, candidates, settings)
+    changed = _solve_crossings(volume, candidates, transitions)
+    if changed:
+        if db is not None:
+            save_candidates(db, volume, {label: candidates[label] for label in changed},
+                            settings)
         points, transitions = lowest_sequence(candidates, delta_max, references)
     transitions = [replace(t, located=_located(candidates, t)) for t in transitions]
     return {"volume": float(volume), "radius_v": float(radius_of_volume(volume)),

@@ -1,167 +1,163 @@
-"""JSON checkpoints of the candidate phases of a fixed-volume sweep.
+"""The candidate phases of fixed-volume sequences in the results database.
 
-A checkpoint holds the volume, the settings the candidates were computed with
-and every :class:`~vesfem.phases.candidates.PhasePoint` (with its outline, C0 = 1
-units), so that an interrupted :func:`vesfem.phases.sequence.fixed_volume_sequence`
-resumes without recomputing a finished candidate.
+One row of the ``candidates`` table (:mod:`vesfem.phases.database`) per candidate phase
+of a sweep: the ``volume`` V (C0 = 1 units), the sweep's ``settings`` (canonical JSON of
+plain numbers: how the candidates were computed), the phase ``label``, its
+:class:`~vesfem.phases.candidates.PhasePoint` samples (``points``: zlib-compressed JSON
+with their outlines, C0 = 1 units; ``count`` of them), ``finished_at`` (Unix time),
+``worker`` (host:pid), ``vesfem_version`` and ``code_hash``.  One file holds the sweeps
+of any number of volumes and settings, beside the points of ``vesfem sweep``.
 
-It also records the checkpoint ``FORMAT``, the vesfem version and
-:func:`code_hash`.  A file written by another format, version or solver code, or
-one that is not a valid checkpoint, is ignored with a :class:`CheckpointWarning`
-and replaced by the next save.
-
-Several processes may save to one file: a save takes an advisory lock
-(``fcntl.flock`` on the sibling ``<name>.lock``, removed afterwards), merges
-into the file the candidates of the same volume and settings that it does not
-hold itself, writes a uniquely named temporary file in the same directory,
-fsyncs it and renames it over the checkpoint (atomic), so that a reader, or a
-writer killed at any moment, never sees or leaves a partial file.  Loading
-takes no lock.
+:func:`save_candidates` commits each candidate as soon as it is done, so an interrupted
+:func:`vesfem.phases.sequence.fixed_volume_sequence` resumes without recomputing a
+finished candidate; several processes may save to one file at once.  Rows of another
+vesfem version or solver code are ignored with a :class:`CheckpointWarning` and
+replaced by the next save of their label.  :func:`load_phase_points` reads the samples
+into a pandas DataFrame.
 """
 from __future__ import annotations
 
-import fcntl
-import functools
-import glob
-import hashlib
 import json
-import os
-import tempfile
+import time
 import warnings
-from contextlib import contextmanager
+import zlib
+from collections.abc import Mapping
 from pathlib import Path
 
-import vesfem
 from vesfem.phases.candidates import PhasePoint
+from vesfem.phases.database import current_code, open_db, transaction, worker_name
 
-__all__ = ["FORMAT", "CheckpointWarning", "code_hash", "load_candidates", "save_candidates"]
+__all__ = ["CheckpointWarning", "load_candidates", "save_candidates", "load_phase_points"]
 
-FORMAT = 2
-# The subpackages whose sources decide the candidates a sweep computes.
-SOLVER_CODE = ("core", "theory", "solver", "phases")
+VOLUME_TOL = 1e-12   # relative: the volumes of one sweep
 
 
 class CheckpointWarning(UserWarning):
-    """A checkpoint file was ignored (and will be overwritten by the next save)."""
+    """Stored candidates were ignored (a new run replaces them)."""
 
 
-class _Ignored(Exception):
-    """Why a checkpoint file cannot be used."""
+def _settings_text(settings: Mapping | None) -> str:
+    return json.dumps(dict(settings or {}), sort_keys=True, allow_nan=False)
 
 
-@functools.cache
-def code_hash() -> str:
-    """sha256 over the paths and contents of the ``.py`` files of the installed
-    vesfem/core, theory, solver and phases, in sorted order (once per process)."""
-    root = Path(vesfem.__file__).resolve().parent
-    digest = hashlib.sha256()
-    for sub in SOLVER_CODE:
-        for path in sorted((root / sub).rglob("*.py")):
-            digest.update(path.relative_to(root).as_posix().encode() + b"\0")
-            digest.update(path.read_bytes() + b"\0")
-    return digest.hexdigest()
+def _encode(points: list[PhasePoint]) -> bytes:
+    return zlib.compress(json.dumps([q.summary(contour=True) for q in points]).encode())
 
 
-def _read(path: Path, volume: float | None, settings: dict | None
-          ) -> dict[str, list[PhasePoint]]:
-    """The candidates of the checkpoint at ``path``, ``{}`` when there is none;
-    raises :class:`_Ignored` when it is corrupt, stale or made for another sweep."""
+def _decode(blob: bytes) -> list[PhasePoint]:
+    return [PhasePoint.from_summary(d) for d in json.loads(zlib.decompress(blob))]
+
+
+def _rows(path: Path, volume: float, columns: str, where: str = "", params=()) -> list:
+    """Rows of the candidates at ``volume`` (oldest first); none without a database."""
+    if not path.exists():
+        return []
+    conn = open_db(path)
     try:
-        data = json.loads(path.read_text())
-    except FileNotFoundError:
-        return {}
-    except ValueError as e:
-        raise _Ignored(f"not valid JSON ({e})") from None
-    if not (isinstance(data, dict) and isinstance(data.get("candidates"), dict)
-            and isinstance(data.get("volume"), (int, float))):
-        raise _Ignored("not a checkpoint (wrong structure)")
-    if data.get("format") != FORMAT:
-        raise _Ignored(f"format {data.get('format', 'none recorded')}, this vesfem reads "
-                       f"format {FORMAT}")
-    if (data.get("vesfem"), data.get("code")) != (vesfem.__version__, code_hash()):
-        raise _Ignored(f"written by vesfem {data.get('vesfem')} with solver code "
-                       f"{str(data.get('code'))[:12]}, this is vesfem {vesfem.__version__} "
-                       f"with {code_hash()[:12]}")
-    if volume is not None and abs(data["volume"] - volume) > 1e-12 * volume:
-        raise _Ignored(f"made for V = {data['volume']}, not {volume}")
-    if settings is not None and data.get("settings") != settings:
-        raise _Ignored(f"made with settings {data.get('settings')}, not {settings}")
-    try:
-        return {label: [PhasePoint.from_summary(d) for d in points]
-                for label, points in data["candidates"].items()}
-    except (AttributeError, KeyError, TypeError, ValueError) as e:
-        raise _Ignored(f"not a checkpoint (bad candidate: {type(e).__name__} {e})") from None
-
-
-def load_candidates(path, volume: float | None = None, settings: dict | None = None
-                    ) -> dict[str, list[PhasePoint]]:
-    """Candidates from a checkpoint of :func:`save_candidates`; empty when the file
-    is missing, and empty with a :class:`CheckpointWarning` when it is corrupt,
-    stale, or was computed for another ``volume`` or other ``settings``."""
-    path = Path(path)
-    try:
-        return _read(path, volume, settings)
-    except _Ignored as e:
-        warnings.warn(f"ignoring checkpoint {path}: {e}; a new run overwrites it",
-                      CheckpointWarning, stacklevel=2)
-        return {}
-
-
-def save_candidates(path, volume: float, candidates: dict[str, list[PhasePoint]],
-                    settings: dict | None = None) -> None:
-    """Write candidates (with outlines) to a JSON checkpoint, atomically, keeping
-    those already in the file for the same volume and ``settings`` (plain
-    numbers: how they were computed) that ``candidates`` does not hold."""
-    path = Path(path)
-    with _locked(path):
-        try:
-            kept = _read(path, volume, settings or {})
-        except _Ignored:
-            kept = {}
-        merged = {**kept, **candidates}
-        data = {"format": FORMAT, "vesfem": vesfem.__version__, "code": code_hash(),
-                "volume": float(volume), "settings": settings or {},
-                "candidates": {label: [q.summary(contour=True) for q in points]
-                               for label, points in merged.items()}}
-        _replace(path, json.dumps(data))
-
-
-@contextmanager
-def _locked(path: Path):
-    """Hold an exclusive flock on ``<path>.lock``; it is unlinked on release, so
-    a lock taken on a file that another holder has since unlinked is retaken."""
-    lock = path.with_name(path.name + ".lock")
-    while True:
-        fd = os.open(lock, os.O_RDWR | os.O_CREAT, 0o644)
-        fcntl.flock(fd, fcntl.LOCK_EX)
-        try:
-            if os.path.samestat(os.fstat(fd), os.stat(lock)):
-                break
-        except FileNotFoundError:
-            pass
-        os.close(fd)
-    try:
-        yield
+        return conn.execute(
+            f"SELECT {columns} FROM candidates WHERE abs(volume - ?) <= ? {where} "
+            "ORDER BY finished_at", (volume, VOLUME_TOL * abs(volume), *params)).fetchall()
     finally:
-        os.unlink(lock)
-        os.close(fd)
+        conn.close()
 
 
-def _replace(path: Path, text: str) -> None:
-    """Write ``text`` to a new temporary file beside ``path``, fsync it and rename it
-    over ``path``.  Temporary files of writers killed before their rename are
-    removed first (only the lock holder writes one)."""
-    for orphan in path.parent.glob(glob.escape(path.name) + ".*.tmp"):
-        orphan.unlink(missing_ok=True)
-    tmp = tempfile.NamedTemporaryFile("w", dir=path.parent, prefix=path.name + ".",
-                                      suffix=".tmp", delete=False)
+def load_candidates(path, volume: float, settings: Mapping | None = None
+                    ) -> dict[str, list[PhasePoint]]:
+    """The stored candidates of the sweep at ``volume`` with ``settings`` (any settings
+    when None; the latest row per label), as saved by :func:`save_candidates`; empty
+    when ``path`` does not exist.
+
+    Candidates of other code, or that cannot be read, are left out with a
+    :class:`CheckpointWarning`; so are the candidates of this volume made with other
+    settings when none match (they are never reused).  A file that is not a results
+    database raises :class:`~vesfem.core.errors.ParameterError`.
+    """
+    path, volume = Path(path), float(volume)
+    rows = _rows(path, volume, "settings, label, points, vesfem_version, code_hash")
+    want = None if settings is None else _settings_text(settings)
+    here = (version, code) = current_code()
+    out, stale = {}, []
+    for text, label, blob, row_version, row_code in rows:
+        if want is not None and text != want:
+            continue
+        if (row_version, row_code) != here:
+            stale.append(f"{label} (vesfem {row_version}, solver code {row_code[:12]})")
+            continue
+        try:
+            out[label] = _decode(blob)
+        except (zlib.error, ValueError, KeyError, TypeError) as e:
+            stale.append(f"{label} (cannot be read: {type(e).__name__} {e})")
+    where = f"ignoring candidates of V = {volume:g} in {path}"
+    if stale:
+        warnings.warn(f"{where}: {', '.join(stale)}; this is vesfem {version} with solver "
+                      f"code {code[:12]}; a new run replaces them", CheckpointWarning,
+                      stacklevel=2)
+    if not out and want is not None and rows:
+        others = sorted({text for text, *_ in rows} - {want})
+        if others:
+            warnings.warn(f"{where}: made with settings {', '.join(others)}, not {want}",
+                          CheckpointWarning, stacklevel=2)
+    return out
+
+
+def save_candidates(path, volume: float, candidates: Mapping[str, list[PhasePoint]],
+                    settings: Mapping | None = None) -> None:
+    """Store ``candidates`` ({label: samples, with outlines}) of the sweep at ``volume``
+    with ``settings`` (plain numbers: how they were computed), one row per label replacing
+    that label's row, in one transaction; the other labels' rows are kept."""
+    version, code = current_code()
+    text, worker, now = _settings_text(settings), worker_name(), time.time()
+    rows = [(float(volume), text, label, _encode(points), len(points), now, worker,
+             version, code) for label, points in candidates.items()]
+    conn = open_db(path)
     try:
-        with tmp:
-            os.fchmod(tmp.fileno(), 0o644)
-            tmp.write(text)
-            tmp.flush()
-            os.fsync(tmp.fileno())
-        os.replace(tmp.name, path)
-    except BaseException:
-        Path(tmp.name).unlink(missing_ok=True)
-        raise
+        with transaction(conn):
+            conn.executemany(
+                "INSERT INTO candidates (volume, settings, label, points, count, finished_at, "
+                "worker, vesfem_version, code_hash) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?) "
+                "ON CONFLICT (volume, settings, label) DO UPDATE SET points = excluded.points, "
+                "count = excluded.count, finished_at = excluded.finished_at, "
+                "worker = excluded.worker, vesfem_version = excluded.vesfem_version, "
+                "code_hash = excluded.code_hash", rows)
+    finally:
+        conn.close()
+
+
+def load_phase_points(path, *, volume: float | None = None, current: bool = False):
+    """The stored candidate samples as a pandas DataFrame, one row per
+    :class:`~vesfem.phases.candidates.PhasePoint` (C0 = 1 units): ``volume``,
+    ``settings`` (JSON), ``label``, ``delta``, ``energy``, ``sigma``, ``p``,
+    ``neck_radius``, ``radii``, ``finished_at``, ``vesfem_version``, ``code_hash`` and
+    ``current`` (computed by this vesfem and solver code; only those with ``current``).
+    ``volume`` keeps one sweep volume.
+
+    >>> df = load_phase_points("phases.sqlite", volume=272)  # doctest: +SKIP
+    """
+    import pandas as pd
+
+    conn = open_db(path, create=False)
+    try:
+        sql = ("SELECT volume, settings, label, points, finished_at, vesfem_version, "
+               "code_hash FROM candidates")
+        params: tuple = ()
+        if volume is not None:
+            sql += " WHERE abs(volume - ?) <= ?"
+            params = (float(volume), VOLUME_TOL * abs(float(volume)))
+        rows = conn.execute(sql + " ORDER BY volume, settings, label", params).fetchall()
+    finally:
+        conn.close()
+    here = current_code()
+    records = []
+    for V, text, label, blob, finished, version, code in rows:
+        if current and (version, code) != here:
+            continue
+        for q in _decode(blob):
+            records.append({"volume": V, "settings": text, "label": label,
+                            "delta": q.excess_area, "energy": q.energy, "sigma": q.sigma,
+                            "p": q.pressure, "neck_radius": q.neck_radius,
+                            "radii": q.radii, "finished_at": finished,
+                            "vesfem_version": version, "code_hash": code,
+                            "current": (version, code) == here})
+    columns = ["volume", "settings", "label", "delta", "energy", "sigma", "p", "neck_radius",
+               "radii", "finished_at", "vesfem_version", "code_hash", "current"]
+    return pd.DataFrame.from_records(records, columns=columns)

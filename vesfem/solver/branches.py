@@ -19,6 +19,7 @@ from __future__ import annotations
 
 from dataclasses import replace
 
+from vesfem.core.defaults import BRANCHES
 from vesfem.core.errors import ConvergenceError, ParameterError
 from vesfem.core.model import Model
 from vesfem.core.shape import Shape
@@ -35,8 +36,8 @@ from vesfem.solver.guesses import (
 )
 from vesfem.solver.mesh_adaptation import FINE_NODES_PER_RADIAN, adapted
 
-BRANCHES = ("prolate", "oblate", "pear", "stomatocyte", "sphere")
-SYMMETRIC = {"prolate": True, "oblate": True, "sphere": True, "pear": False, "stomatocyte": False}
+# up/down-symmetric branches (solved on half the contour)
+SYMMETRIC = {b: b in ("prolate", "oblate", "sphere") for b in BRANCHES}
 # Reduced volume from which each guess is known to converge for moderate c0;
 # lower v are reached by continuation in v.
 DIRECT_V = {"prolate": 0.7, "oblate": 0.7, "stomatocyte": 0.5, "sphere": 1.0}

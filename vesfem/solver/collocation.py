@@ -32,6 +32,7 @@ import numpy as np
 
 from vesfem.core.budget import check_budget
 from vesfem.core.contour import Contour, self_intersects
+from vesfem.core.defaults import DEFAULT_TOL
 from vesfem.core.errors import ConvergenceError
 from vesfem.core.model import Model
 from vesfem.core.shape import Shape
@@ -56,7 +57,6 @@ from vesfem.core.units import FOUR_PI, Units
 from vesfem.solver import equations as eq
 from vesfem.solver import jacobians as jac
 
-DEFAULT_TOL = 1e-7
 DEFAULT_MAX_NODES = 20000
 INTEGRALS = (Z, AREA, VOLUME, MEANCURV, BENDING)   # the order of eq.integral_rates
 

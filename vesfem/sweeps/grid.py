@@ -21,6 +21,7 @@ import math
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 
+from vesfem.core.defaults import BRANCHES
 from vesfem.core.errors import ParameterError
 from vesfem.core.model import MODELS, Model
 from vesfem.core.units import Units, from_chapter3, to_chapter3
@@ -176,8 +177,6 @@ def _check(model: str, branch: str, point: dict, labels) -> None:
 
 
 def _validated(model: str, branch: str, points: list[dict], labels) -> list[dict]:
-    from vesfem.solver.branches import BRANCHES
-
     if branch not in BRANCHES:
         raise ParameterError(f"branch must be one of {', '.join(BRANCHES)}, got {branch!r}")
     if not points:

@@ -12,12 +12,14 @@ unit system, the point's parameters and the solver settings, as canonical JSON):
 * how: ``chain``, ``position`` in it, ``route`` ("direct": solved from the branch's
   guess; "continued": warm-started from the chain's previous point), ``seconds``,
   ``finished_at`` (Unix time), ``worker`` (host:pid), ``vesfem_version``, ``code_hash``
-  (:func:`vesfem.phases.store.code_hash` of the code that computed it).
+  (:func:`vesfem.phases.database.code_hash` of the code that computed it).
 
-Only the sweep's parent process writes, one short transaction per point (WAL journal,
-so readers never block it and a process killed at any moment leaves the last committed
-point); a later sweep upserts, so a point has one row whatever happened.  A row from
-another vesfem version or solver code counts as missing and is replaced.
+The table lives in the results database of :mod:`vesfem.phases.database`, beside the
+candidate phases of fixed-volume sequences.  Only the sweep's parent process writes,
+one short transaction per point (WAL journal, so readers never block it and a process
+killed at any moment leaves the last committed point); a later sweep upserts, so a
+point has one row whatever happened.  A row from another vesfem version or solver code
+counts as missing and is replaced.
 """
 from __future__ import annotations
 
@@ -26,94 +28,23 @@ import json
 import math
 import sqlite3
 from collections.abc import Iterable, Mapping
-from pathlib import Path
 
 import numpy as np
 
 from vesfem.core.errors import ParameterError
+from vesfem.phases.database import POINT_COLUMNS, RESULT_COLUMNS, current_code, open_db, transaction
 
-__all__ = ["RESULT_COLUMNS", "POINT_COLUMNS", "open_db", "done_keys", "write_record",
-           "read_rows", "load_results", "load_contour", "encode_contour", "decode_contour",
-           "current_code"]
+__all__ = ["done_keys", "write_record", "read_rows", "load_results", "load_contour",
+           "encode_contour", "decode_contour"]
 
-SCHEMA = 1
-APPLICATION_ID = 0x76657366   # "vesf"
-POINT_COLUMNS = ("v", "c0", "m", "m0", "alpha", "volume", "excess_area")
-RESULT_COLUMNS = ("energy", "energy_over_8pi", "bending_energy", "sigma", "pressure",
-                  "sigma_c0", "pressure_c0", "reduced_area_difference",
-                  "mean_curvature_integral", "neck_radius", "neck_radius_c0", "nodes",
-                  "residual", "hamiltonian_max")
 _TEXT = ("key", "model", "branch", "units", "settings", "status", "message", "chain",
          "route", "worker", "vesfem_version", "code_hash")
-_DDL = (f"""
-CREATE TABLE IF NOT EXISTS points (
-    key TEXT PRIMARY KEY,
-    model TEXT NOT NULL, branch TEXT NOT NULL, units TEXT NOT NULL,
-    {", ".join(f"{c} REAL" for c in POINT_COLUMNS)},
-    settings TEXT NOT NULL,
-    status TEXT NOT NULL CHECK (status IN ('converged', 'failed')),
-    message TEXT NOT NULL DEFAULT '',
-    {", ".join(f"{c} {'INTEGER' if c == 'nodes' else 'REAL'}" for c in RESULT_COLUMNS)},
-    summary TEXT, contour BLOB,
-    chain TEXT, position INTEGER, route TEXT,
-    seconds REAL, finished_at REAL, worker TEXT,
-    vesfem_version TEXT NOT NULL, code_hash TEXT NOT NULL
-)""", "CREATE INDEX IF NOT EXISTS points_by_model ON points (model, branch)")
 COLUMNS = ("key", "model", "branch", "units", *POINT_COLUMNS, "settings", "status", "message",
            *RESULT_COLUMNS, "summary", "contour", "chain", "position", "route", "seconds",
            "finished_at", "worker", "vesfem_version", "code_hash")
 _UPSERT = (f"INSERT INTO points ({', '.join(COLUMNS)}) VALUES "
            f"({', '.join('?' * len(COLUMNS))}) ON CONFLICT(key) DO UPDATE SET "
            + ", ".join(f"{c} = excluded.{c}" for c in COLUMNS[1:]))
-
-
-def current_code() -> tuple[str, str]:
-    """(vesfem version, solver code hash) of this process."""
-    import vesfem
-    from vesfem.phases.store import code_hash
-
-    return vesfem.__version__, code_hash()
-
-
-def open_db(path, *, create: bool = True) -> sqlite3.Connection:
-    """A connection to the results database at ``path`` (created with its schema when
-    ``create``); ParameterError when it is not one."""
-    path = Path(path)
-    if path.is_dir():
-        raise ParameterError(f"db {str(path)!r} is a directory")
-    if not create and not path.exists():
-        raise ParameterError(f"db {str(path)!r}: no such results database")
-    if create:
-        path.parent.mkdir(parents=True, exist_ok=True)
-    try:
-        conn = sqlite3.connect(path, timeout=60.0, isolation_level=None)
-        conn.execute("PRAGMA busy_timeout = 60000")
-        app, = conn.execute("PRAGMA application_id").fetchone()
-        tables = {r[0] for r in conn.execute("SELECT name FROM sqlite_master WHERE type='table'")}
-    except sqlite3.DatabaseError as e:
-        raise ParameterError(f"db {str(path)!r} is not a results database ({e})") from None
-    if tables and (app != APPLICATION_ID or "points" not in tables):
-        conn.close()
-        raise ParameterError(f"db {str(path)!r} is an SQLite file but not a vesfem results "
-                             "database")
-    if create:
-        conn.execute("PRAGMA journal_mode = WAL")
-        conn.execute("PRAGMA synchronous = NORMAL")
-        conn.execute("BEGIN IMMEDIATE")
-        try:
-            for statement in _DDL:
-                conn.execute(statement)
-            conn.execute(f"PRAGMA application_id = {APPLICATION_ID}")
-            conn.execute(f"PRAGMA user_version = {SCHEMA}")
-        finally:
-            if conn.in_transaction:
-                conn.execute("COMMIT")
-    version, = conn.execute("PRAGMA user_version").fetchone()
-    if tables and version != SCHEMA:
-        conn.close()
-        raise ParameterError(f"db {str(path)!r} has schema {version}, this vesfem "
-                             f"writes schema {SCHEMA}")
-    return conn
 
 
 def done_keys(conn: sqlite3.Connection, *, retry_failed: bool = False) -> set[str]:
@@ -151,14 +82,8 @@ def write_record(conn: sqlite3.Connection, row: Mapping) -> None:
     for c in (*POINT_COLUMNS, *RESULT_COLUMNS):
         x = values.get(c)
         values[c] = None if x is None or (isinstance(x, float) and not math.isfinite(x)) else x
-    params = [values.get(c) for c in COLUMNS]
-    conn.execute("BEGIN IMMEDIATE")
-    try:
-        conn.execute(_UPSERT, params)
-    except BaseException:
-        conn.execute("ROLLBACK")
-        raise
-    conn.execute("COMMIT")
+    with transaction(conn):
+        conn.execute(_UPSERT, [values.get(c) for c in COLUMNS])
 
 
 def _plain(x):

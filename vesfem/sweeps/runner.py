@@ -19,8 +19,6 @@ of missing points in a chain starts again with solve_shape.
 from __future__ import annotations
 
 import math
-import os
-import socket
 import time
 import warnings
 from collections.abc import Callable, Iterable, Mapping
@@ -29,6 +27,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from vesfem.core.errors import ConvergenceError, ParameterError
+from vesfem.phases.database import RESULT_COLUMNS, current_code, open_db, worker_name
 from vesfem.sweeps import grid as _grid
 from vesfem.sweeps import results as _results
 
@@ -135,7 +134,7 @@ def sweep(model: str = "sc", branch: str = "prolate", grid: Mapping | None = Non
         raise ParameterError(f"workers must be an integer >= 1, got {workers!r}")
     keys = [_grid.point_key(model, branch, p, settings) for p in pts]
     t0 = time.perf_counter()
-    conn = _results.open_db(db)
+    conn = open_db(db)
     try:
         done = _results.done_keys(conn, retry_failed=retry_failed)
         jobs = []
@@ -175,7 +174,7 @@ def _row(model: str, branch: str, point: dict, settings: dict, record: dict) -> 
     row = {"model": model, "branch": branch, "units": "C0" if "volume" in point else "R_A",
            "settings": json.dumps(settings, sort_keys=True), **_grid.derived(point),
            "m": point.get("m"), "m0": point.get("m0"), "alpha": point.get("alpha")}
-    row.update({c: summary.get(c) for c in _results.RESULT_COLUMNS})
+    row.update({c: summary.get(c) for c in RESULT_COLUMNS})
     row.update({k: record.get(k) for k in ("key", "status", "message", "summary", "contour",
                                            "chain", "position", "route", "seconds",
                                            "finished_at", "worker", "vesfem_version",
@@ -247,8 +246,8 @@ def run_chain(job: dict) -> int:
     from vesfem.solver.checks import checked
     from vesfem.sweeps.pool import emit
 
-    version, code = _results.current_code()
-    worker = f"{socket.gethostname()}:{os.getpid()}"
+    version, code = current_code()
+    worker = worker_name()
     with warnings.catch_warnings(), np.errstate(all="ignore"):
         warnings.simplefilter("ignore", RuntimeWarning)
         for run in _runs(job["points"]):
