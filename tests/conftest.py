@@ -17,7 +17,7 @@ def oblate08():
 
 @pytest.fixture(scope="session")
 def sweep272(tmp_path_factory):
-    """The V = 272 phase sequence up to Δ = 0.35 at small resolution, with its checkpoint."""
+    """The V = 272 phase sequence up to Δ = 0.35 at small resolution, with its results database."""
     import numpy as np
 
     from vesfem.phases.sequence import fixed_volume_sequence

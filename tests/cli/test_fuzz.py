@@ -19,8 +19,8 @@ from hypothesis import strategies as st
 
 from tests.cli.fuzzing import WALL_MARGIN, Tally, one_error_line, shape_problems, strict_json
 from tests.cli.helpers import run, run_piped
+from vesfem.core.defaults import DEFAULT_TOL
 from vesfem.core.units import from_chapter3
-from vesfem.solver.collocation import DEFAULT_TOL
 
 FAST_BUDGET, SLOW_BUDGET = 2.0, 3.0   # the slow profile must stay within a CI run
 SHAPE_COMMANDS = ("solve", "render", "export")

@@ -7,12 +7,12 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
+from vesfem.core.defaults import DEFAULT_TOL
 from vesfem.core.errors import ConvergenceError
 from vesfem.core.model import Model
 from vesfem.core.units import FOUR_PI
 from vesfem.solver.area_difference import _start, da_pear, mapped_m0, pear_path, pears
 from vesfem.solver.checks import checked
-from vesfem.solver.collocation import DEFAULT_TOL
 from vesfem.solver.continuation import follow
 from vesfem.theory.vesiculation import limit_area_difference, limit_m0, limit_multiplier
 

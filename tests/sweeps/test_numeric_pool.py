@@ -36,7 +36,7 @@ def _square(x):
 @pytest.mark.parametrize("workers", [1, 2])
 def test_each_result_reaches_the_parent_as_its_task_ends(workers):
     """run_tasks(on_result=...) hands every result over once, in this process, before
-    run_tasks returns: what a caller saves at once (a checkpoint) is there."""
+    run_tasks returns: what a caller saves at once (to a results database) is there."""
     import os
 
     from vesfem.sweeps.pool import run_tasks

@@ -24,13 +24,14 @@ from dataclasses import dataclass
 import numpy as np
 
 from vesfem.core.budget import BudgetExceeded
+from vesfem.core.defaults import DEFAULT_TOL
 from vesfem.core.errors import ConvergenceError, ParameterError
 from vesfem.core.model import SC_C0_UNITS, Model
 from vesfem.core.shape import Shape
 from vesfem.core.state import Ensemble, Guess, R
 from vesfem.core.units import area_of, excess_area_of, from_chapter3, radius_of_volume
 from vesfem.solver.branches import solve_shape
-from vesfem.solver.collocation import DEFAULT_TOL, solve
+from vesfem.solver.collocation import solve
 from vesfem.solver.continuation import follow_path
 from vesfem.solver.necks import (
     catenoid_neck_guess,

@@ -14,7 +14,7 @@ phase involved, warm-started from its nearest sample.
 
 The two solved states at the root join their phases' samples (:func:`insert_crossing`).
 The interpolated curves then pass through them, so the sequence puts the transition
-there, and a checkpoint keeps them.  C0 = 1 units.
+there, and the results database keeps them.  C0 = 1 units.
 """
 from __future__ import annotations
 
@@ -55,7 +55,7 @@ def _is_necked_family(points: list[PhasePoint]) -> bool:
 
 def _solved_samples(points: list[PhasePoint]) -> list[PhasePoint]:
     """The samples that carry their solved shape (a warm start): all but an analytic end
-    point (a kissing limit, an onset), none when loaded from a checkpoint."""
+    point (a kissing limit, an onset), none when loaded from the results database."""
     return [q for q in points if q.shape is not None]
 
 
@@ -94,7 +94,7 @@ def solved_crossing(volume: float, candidates: dict[str, list[PhasePoint]], befo
     """The states of ``before`` and ``after`` at their solved energy crossing next to Δ
     = ``delta`` (the interpolated transition, with the interpolated ``neck`` radius of
     its necked phase), or None where it cannot be solved: a phase without warm starts
-    (loaded from a checkpoint), two necked families, no sign change of E_a − E_b
+    (loaded from the results database), two necked families, no sign change of E_a − E_b
     between the samples that bracket it, or a solve that fails.
 
     The root is bracketed from a narrow interval about the interpolated crossing,
@@ -178,7 +178,7 @@ def _bracket(f, centre: float, bounds, first: float = 1e-3) -> tuple[float, floa
 def without_warm_starts(candidates: dict[str, list[PhasePoint]], before: str,
                         after: str) -> list[str]:
     """The Euler phases of a transition whose samples carry no solved shapes (loaded
-    from a checkpoint), so that :func:`solved_crossing` cannot start from them."""
+    from the results database), so that :func:`solved_crossing` cannot start from them."""
     return [label for label in (before, after) if multiplet_spheres(label) is None
             and len(_solved_samples(candidates[label])) < 2]
 

@@ -46,6 +46,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from vesfem.core.budget import BudgetExceeded
+from vesfem.core.defaults import DEFAULT_TOL
 from vesfem.core.errors import ConvergenceError, ParameterError
 from vesfem.core.model import Model
 from vesfem.core.shape import Shape
@@ -58,7 +59,7 @@ from vesfem.solver.bordered import (
     Parameter,
     correct,
 )
-from vesfem.solver.collocation import DEFAULT_TOL, solve
+from vesfem.solver.collocation import solve
 from vesfem.solver.continuation import remeshed
 
 __all__ = ["Parameter", "PARAMETERS", "ArclengthCondition", "ArclengthPoint", "Fold",

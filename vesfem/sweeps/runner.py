@@ -82,7 +82,7 @@ def plan(model: str = "sc", branch: str = "prolate", grid: Mapping | None = None
          points: Iterable[Mapping] | None = None, *, chain: str | None = None,
          chain_length: int | None = None, tol: float | None = None, labels=None):
     """(points, chains, settings) of a sweep, validated; see :func:`sweep`."""
-    from vesfem.solver.collocation import DEFAULT_TOL
+    from vesfem.core.defaults import DEFAULT_TOL
 
     if (grid is None) == (points is None):
         raise ParameterError("give a sweep either a grid or a list of points")
