@@ -4,9 +4,11 @@ own from the matched asymptotics of Appendix C (:func:`vesfem.phases.necked.neck
 
 Prints per state: the neck radius, σ − ½, the (C.16) law ratio, K = (1 − ratio) ln(1/a),
 E_N − E_S+s at the same (A, V), the collocation nodes, the number of solves (the first
-from the catenoid guess, then the secant steps in ln a) and the wall time.
+from the catenoid guess, the walk in from a wider neck where that start fails, then the
+secant steps in ln a) and the wall time.
 
 Run:  python benchmarks/bench_kissing_approach.py [--gaps 1e-3,3e-4,1e-4,3e-5,1e-5]
+      python benchmarks/bench_kissing_approach.py --gaps 1e-3,1e-4,1e-5,3e-6,1e-6
 """
 import argparse
 import time

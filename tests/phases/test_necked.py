@@ -1,7 +1,8 @@
 """The necked shape N at one state (V, Δ) next to its kissing point (Appendix C).
 
 Solved from the matched asymptotics, with no family: the S+s multiplet at (V, Δ),
-the neck radius of (C.16) and the catenoid of (C.26) between its spheres.  The
+the neck radius of (C.16) and the catenoid of (C.26) between its spheres (solved at a
+wider neck and walked in where Newton does not converge from it, as at Δ_L − Δ = 1e-6).  The
 measured law ratio tends to 1 like 1 − K/ln(1/a) (the neglected terms are O(a)
 against O(a ln a)), as along the fixed-p families of tests/solver/test_necks.py.
 """
@@ -20,7 +21,7 @@ from vesfem.phases.necked import (
 from vesfem.theory.kissing import kissing_law_ratio
 from vesfem.theory.multiplets import multiplet, multiplet_energies
 
-GAPS = [1e-3, 1e-4, 1e-5]
+GAPS = [1e-3, 1e-4, 1e-5, 1e-6]   # the last walked in from a wider neck
 
 
 def approach(volume, gaps):
@@ -52,10 +53,10 @@ def check_kissing_law(volume, kiss, points, gaps):
 
 
 def test_necks_follow_the_kissing_law_at_v272(near272):
-    """Δ_L − Δ = 1e-3 … 1e-5 at V = 272: (C.16) with the O(1/ln a) correction."""
+    """Δ_L − Δ = 1e-3 … 1e-6 at V = 272: (C.16) with the O(1/ln a) correction."""
     kiss, points = near272
     necks, _ = check_kissing_law(272.0, kiss, points, GAPS)
-    assert necks[-1] < 1e-5
+    assert necks[-1] < 1e-6
 
 
 def test_necked_shapes_lie_below_the_multiplet(near272):

@@ -13,8 +13,9 @@ state has two routes:
   S+s multiplet at (V, Δ); (C.16) at its (σ, p) predicts the neck radius a₀; the
   catenoid of (C.26) matched to its spheres (:func:`~vesfem.solver.necks.catenoid_neck_guess`)
   is solved at fixed V and neck radius, the parametrisation in which Newton starts
-  within its basin (at fixed (A, V) from the same guess it does not); the secant method
-  in ln a then moves a until Δ(a) is the target.
+  within its basin (at fixed (A, V) from the same guess it does not); where a₀ is too
+  narrow for that start, the neck is solved wider and walked in to a₀; the secant
+  method in ln a then moves a until Δ(a) is the target.
 """
 from __future__ import annotations
 
@@ -41,7 +42,7 @@ from vesfem.phases.candidates import (
     kissing_point,
 )
 from vesfem.solver.collocation import solve
-from vesfem.solver.necks import catenoid_neck_guess, follow_necks
+from vesfem.solver.necks import catenoid_neck_guess, follow_necks, prepared
 from vesfem.theory.boundaries import necking_boundary
 from vesfem.theory.kissing import kissing_neck_radius
 from vesfem.theory.multiplets import multiplet, multiplet_special_points
@@ -56,13 +57,19 @@ NARROW_NECK = 0.05
 NEAREST_GAP = 1e-5
 #: The secant method in ln a stops when |Δ(a) − Δ| is below this.
 DELTA_TOL = 1e-11
+#: A start from the catenoid guess gives up at this many mesh nodes (one that converges
+#: needs a few thousand) and is tried again at a neck ``WIDER`` times wider ...
+CATENOID_MAX_NODES, WIDER = 10000, 10.0
+#: ... from which warm-started solves walk the neck in by at most this factor each.
+WALK_FACTOR = 3.0
 
 
 def necked_near_kissing(volume: float, excess_area: float, *, tol: float = 1e-6,
                         max_nodes: int = 40000, max_steps: int = 12) -> PhasePoint:
     """N at (V, Δ) for Δ below the σ = ½ kissing point Δ_L, from the asymptotics of
     Appendix C (module docstring).  Each step is one solve at fixed V and neck radius
-    from the previous one; Δ is met to ``DELTA_TOL``.
+    from the previous one; Δ is met to ``DELTA_TOL``.  Necks down to about 5e-7 (C0 = 1
+    units) are reached: Δ_L − Δ = 1e-6 at V = 272, 2e-7 at V = 2723.
 
     Raises ParameterError where (V, Δ) is not below a kissing point, ConvergenceError
     where a solve fails or the secant method leaves the narrow-necked branch (the
@@ -85,16 +92,12 @@ def necked_near_kissing(volume: float, excess_area: float, *, tol: float = 1e-6,
                                f"sphere (R = {outer.R2:.3g}): too far from the kissing point")
 
     def delta_at(log_a: float, guess: Guess) -> tuple[Shape, float]:
-        shape = solve(SC_C0_UNITS, guess, branch="necked", junction="neck", tol=tol,
-                      max_nodes=max_nodes,
-                      ensemble=Ensemble("neck_V", neck_radius=float(np.exp(log_a)),
-                                        volume=volume))
+        shape = _at_neck(volume, float(np.exp(log_a)), guess, tol, max_nodes)
         return shape, from_shape("N", volume, shape).excess_area - excess_area
 
-    guess = catenoid_neck_guess((outer.R1, outer.R2), predicted, outer.sigma + 0.5, outer.p,
-                                -2.0)
     x = float(np.log(predicted))
-    shape, f = delta_at(x, guess)
+    shape = _start_near_kissing(volume, outer, predicted, tol, max_nodes)
+    f = from_shape("N", volume, shape).excess_area - excess_area
     # Newton's first step from the law gap ∝ a ln(1/a): d gap / d ln a = gap (1 − 1/ln(1/a))
     gap = kiss.excess_area - (excess_area + f)
     x_new = x - f / (gap * (1.0 - 1.0 / abs(x)))
@@ -113,6 +116,35 @@ def necked_near_kissing(volume: float, excess_area: float, *, tol: float = 1e-6,
         raise ConvergenceError(f"no necked shape of V = {volume:g} at Delta = {excess_area:g}"
                                f" within {max_steps} steps (|Delta - target| = {abs(f):.2g})")
     return from_shape("N", volume, shape)
+
+
+def _at_neck(volume: float, neck: float, guess: Guess, tol: float, max_nodes: int) -> Shape:
+    """The N shape of V with neck radius ``neck`` (C0 = 1 units), solved from ``guess``."""
+    return solve(SC_C0_UNITS, guess, branch="necked", junction="neck", tol=tol,
+                 max_nodes=max_nodes, ensemble=Ensemble("neck_V", neck_radius=neck, volume=volume))
+
+
+def _start_near_kissing(volume: float, outer, neck: float, tol: float, max_nodes: int) -> Shape:
+    """The N shape of V with neck radius ``neck`` next to the kissing point: from the
+    catenoid guess of (C.26) between the spheres of the multiplet ``outer``, or, where
+    Newton does not converge from it (at V = 272 below a ≈ 5e-6), solved from that guess
+    at a neck ``WIDER`` (then 100, …) times wider and walked in by warm-started solves,
+    re-meshed for the neck, that shrink it by at most ``WALK_FACTOR`` each."""
+    wide = neck
+    while True:
+        guess = catenoid_neck_guess((outer.R1, outer.R2), wide, outer.sigma + 0.5, outer.p,
+                                    -2.0)
+        try:
+            shape = _at_neck(volume, wide, guess, tol, min(max_nodes, CATENOID_MAX_NODES))
+            break
+        except ConvergenceError:
+            wide *= WIDER
+            if wide > NARROW_NECK * outer.R2:
+                raise
+    steps = int(np.ceil(np.log(wide / neck) / np.log(WALK_FACTOR)))
+    for a in np.geomspace(wide, neck, steps + 1)[1:]:
+        shape = _at_neck(volume, float(a), prepared(shape.state.warm), tol, max_nodes)
+    return shape
 
 
 def necked_branch(volume: float, necks: Iterable[float], *, start: float = 0.07
