@@ -85,7 +85,11 @@ def central(f, u, i, h):
 
 
 def step(value):
-    return 1e-6 * max(abs(value), 1e-3)
+    """Central-difference step: truncation O(h²) against round-off O(ε|f|/h).  At 1e-6
+    the round-off reached 1.25e-6 of the derivative at a state hypothesis found (the
+    ADE bc with two companions); at 1e-5 the worst over 60 states of every combination
+    is 5e-8."""
+    return 1e-5 * np.maximum(np.abs(value), 1e-3)
 
 
 def fd_fun_jac(prob, x, y, params):
@@ -94,7 +98,7 @@ def fd_fun_jac(prob, x, y, params):
     n, m = y.shape
     dy = np.empty((n, n, m))
     for i in range(n):
-        h = 1e-6 * np.maximum(np.abs(y[i]), 1e-3)
+        h = step(y[i])
         up, down = y.copy(), y.copy()
         up[i] += h
         down[i] -= h
