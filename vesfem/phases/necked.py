@@ -253,10 +253,7 @@ def _necked_between(volume: float, excess_area: float, q0: PhasePoint, q1: Phase
         if log_a in solved:
             return from_shape("N", volume, solved[log_a]).excess_area - excess_area
         warm = min((q0, q1), key=lambda q: abs(np.log(q.neck_radius) - log_a))
-        shape = solve(SC_C0_UNITS, warm.shape.state.warm, branch="necked", junction="neck",
-                      tol=1e-6, max_nodes=20000,
-                      ensemble=Ensemble("neck_V", neck_radius=float(np.exp(log_a)),
-                                        volume=volume))
+        shape = _at_neck(volume, float(np.exp(log_a)), warm.shape.state.warm, 1e-6, 20000)
         solved[log_a] = shape
         return from_shape("N", volume, shape).excess_area - excess_area
 

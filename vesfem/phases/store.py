@@ -48,15 +48,16 @@ def _decode(blob: bytes) -> list[PhasePoint]:
     return [PhasePoint.from_summary(d) for d in json.loads(zlib.decompress(blob))]
 
 
-def _rows(path: Path, volume: float, columns: str, where: str = "", params=()) -> list:
-    """Rows of the candidates at ``volume`` (oldest first); none without a database."""
-    if not path.exists():
-        return []
-    conn = open_db(path)
+def _select(path: Path, columns: str, volume: float | None, order: str, *,
+            create: bool = True) -> list:
+    """Rows of the candidates table at ``volume`` (any volume when None), in ``order``."""
+    where, params = "", ()
+    if volume is not None:
+        where, params = " WHERE abs(volume - ?) <= ?", (volume, VOLUME_TOL * abs(volume))
+    conn = open_db(path, create=create)
     try:
-        return conn.execute(
-            f"SELECT {columns} FROM candidates WHERE abs(volume - ?) <= ? {where} "
-            "ORDER BY finished_at", (volume, VOLUME_TOL * abs(volume), *params)).fetchall()
+        return conn.execute(f"SELECT {columns} FROM candidates{where} ORDER BY {order}",
+                            params).fetchall()
     finally:
         conn.close()
 
@@ -73,7 +74,10 @@ def load_candidates(path, volume: float, settings: Mapping | None = None
     database raises :class:`~vesfem.core.errors.ParameterError`.
     """
     path, volume = Path(path), float(volume)
-    rows = _rows(path, volume, "settings, label, points, vesfem_version, code_hash")
+    if not path.exists():
+        return {}
+    rows = _select(path, "settings, label, points, vesfem_version, code_hash", volume,
+                   "finished_at")
     want = None if settings is None else _settings_text(settings)
     here = (version, code) = current_code()
     out, stale = {}, []
@@ -135,17 +139,9 @@ def load_phase_points(path, *, volume: float | None = None, current: bool = Fals
     """
     import pandas as pd
 
-    conn = open_db(path, create=False)
-    try:
-        sql = ("SELECT volume, settings, label, points, finished_at, vesfem_version, "
-               "code_hash FROM candidates")
-        params: tuple = ()
-        if volume is not None:
-            sql += " WHERE abs(volume - ?) <= ?"
-            params = (float(volume), VOLUME_TOL * abs(float(volume)))
-        rows = conn.execute(sql + " ORDER BY volume, settings, label", params).fetchall()
-    finally:
-        conn.close()
+    rows = _select(Path(path), "volume, settings, label, points, finished_at, vesfem_version, "
+                   "code_hash", None if volume is None else float(volume),
+                   "volume, settings, label", create=False)
     here = current_code()
     records = []
     for V, text, label, blob, finished, version, code in rows:
