@@ -1,0 +1,458 @@
+"""The second variation of Φ for normal perturbations δn = u(s) cos(mφ), every m ≥ 0.
+
+A solved axisymmetric shape X(s, φ) is displaced along its outward normal N,
+X + ε u(s) cos(mφ) N, and Φ = G + σ̂A − pV + qM (the Lagrangian of
+:mod:`vesfem.solver.equations`; σ̂ = σ + c0²/2) is expanded to second order in ε.
+The derivation is in ``docs/second_variation.md``; per ∫cos²(mφ) dφ the ε² term is
+
+    Q[u] = ∫ r ds { a_u u² + a_d u'² + a_w w² + ½ (u'' + P)² + u (c_e u'' + c_P P) },
+
+    w = m u / r,   P = cos ψ u'/r − m² u / r²      (u'' + P is the Laplacian of u cos mφ),
+    a_u = K_G (σ̂ − ½qK... see the docs) , ...
+
+with K = C_m + C_p, K_G = C_m C_p and the multipliers of the shape.  Every term is
+a product of quantities that stay finite at the poles for a smooth mode (u ∝ s^m),
+so Gauss quadrature needs no special pole treatment.  The eigenproblem
+
+    Q[u] = λ ∫ r u² ds,   i.e.  Φ(X + ε δn N) − Φ(X) = λ ε² ∫ δn² dA / R_A⁴ + O(ε³),
+
+is discretised with C¹ cubic Hermite elements (scikit-fem's ``ElementLineHermite``)
+on a graded arclength mesh; a sphere gives C_l^(2) of (3.37) for every m ≤ l.
+For m ≥ 1 the first variations of A, V and M vanish; for m = 0 the perturbations
+are restricted to δA = δV = 0 (and δM = 0 for ΔA), and the ADE model adds the
+rank-one term 2πα (δM)²/A of its area-difference energy.  R_A = 1 units, κ = 1.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as sla
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+from scipy.interpolate import CubicHermiteSpline, CubicSpline
+from skfem import Basis, BilinearForm, ElementLineHermite, LinearForm, MeshLine
+
+from vesfem.core.errors import ConvergenceError, ParameterError
+from vesfem.core.shape import Shape
+from vesfem.fem.mesh import default_elements, shape_points
+
+__all__ = [
+    "AzimuthalModes", "MeridianFields", "ModeMesh", "azimuthal_modes", "default_mode_elements",
+    "max_resolved_m", "rigid_modes",
+]
+
+#: Gauss order of the Hermite forms (the integrands are smooth, r ≈ s at the poles).
+INTORDER = 10
+#: Elements of the mode mesh per default FEM element (Hermite cubics, h⁴ eigenvalues).
+ELEMENTS_PER_FEM_ELEMENT = 4
+#: A mode of azimuthal number m needs about this many elements per meridional
+#: wavelength 2π r_max / m of its equatorial ripples.
+ELEMENTS_PER_WAVELENGTH = 8
+
+
+# ---------------------------------------------------------------------------
+# the base shape at arbitrary arclength
+# ---------------------------------------------------------------------------
+@dataclass(frozen=True)
+class MeridianFields:
+    """r, z, ψ, C_m, C_p of a shape as smooth functions of arclength (R_A = 1 units).
+
+    r and ψ are cubic Hermite interpolants with their exact derivatives cos ψ and
+    C_m; C_m and C_p are cubic splines; z follows from z' = −sin ψ.
+    """
+
+    length: float
+    r: CubicHermiteSpline
+    z: CubicHermiteSpline
+    psi: CubicHermiteSpline
+    c_meridional: CubicSpline
+    c_parallel: CubicSpline
+
+    @classmethod
+    def of(cls, shape: Shape) -> MeridianFields:
+        s = np.asarray(shape.s, float)
+        keep = np.concatenate([[True], np.diff(s) > 0])
+        s = s[keep]
+        psi, cm = np.asarray(shape.psi, float)[keep], np.asarray(shape.c_meridional, float)[keep]
+        r, z = np.asarray(shape.r, float)[keep], np.asarray(shape.z, float)[keep]
+        cp = np.asarray(shape.c_parallel, float)[keep]
+        return cls(length=float(s[-1]), r=CubicHermiteSpline(s, r, np.cos(psi)),
+                   z=CubicHermiteSpline(s, z, -np.sin(psi)), psi=CubicHermiteSpline(s, psi, cm),
+                   c_meridional=CubicSpline(s, cm), c_parallel=CubicSpline(s, cp))
+
+    def at(self, s) -> dict:
+        """The fields at arclengths ``s`` (any array shape)."""
+        return {"r": self.r(s), "z": self.z(s), "psi": self.psi(s),
+                "cm": self.c_meridional(s), "cp": self.c_parallel(s)}
+
+
+def multipliers(shape: Shape) -> tuple[float, float, float]:
+    """(σ̂, p, q) of the shape equations, R_A = 1 units: σ̂ = σ + c0²/2."""
+    return shape.model.sigma_hat(shape.sigma), float(shape.pressure), float(shape.q)
+
+
+def coefficients(f: dict, sigma_hat: float, p: float, q: float) -> dict:
+    """The coefficients of Q[u] at the points of ``f`` (``docs/second_variation.md``).
+
+    With K = C_m + C_p, K_G = C_m C_p, T₂ = C_m² + C_p², Λ = K + q/2 (the coefficient
+    of δK) and Ω = ½K² + σ̂ + ½qK (the Lagrangian density)::
+
+        a_u = K_G (Ω − ΛK) + ½T₂² − ½pK,
+        a_d = ½(Ω − Λ²) + ½Λ(C_m − C_p),    a_w = ½(Ω − Λ²) − ½Λ(C_m − C_p),
+        c_e = T₂ − ½Λ² + Λ(C_m − C_p),      c_P = T₂ − ½Λ² − Λ(C_m − C_p).
+    """
+    cm, cp = f["cm"], f["cp"]
+    k, kg, t2 = cm + cp, cm * cp, cm * cm + cp * cp
+    lam = k + 0.5 * q
+    omega = 0.5 * k * k + sigma_hat + 0.5 * q * k
+    split = lam * (cm - cp)
+    grad = 0.5 * (omega - lam * lam)
+    return {"a_u": kg * (omega - lam * k) + 0.5 * t2 * t2 - 0.5 * p * k,
+            "a_d": grad + 0.5 * split,
+            "a_w": grad - 0.5 * split,
+            "c_e": t2 - 0.5 * lam * lam + split,
+            "c_P": t2 - 0.5 * lam * lam - split}
+
+
+# ---------------------------------------------------------------------------
+# the modes of one m
+# ---------------------------------------------------------------------------
+@dataclass
+class AzimuthalModes:
+    """Lowest eigenpairs of the second variation for one azimuthal number m.
+
+    ``eigenvalues`` (ascending) exclude the rigid motions, whose computed
+    eigenvalues are ``zero_modes`` (m = 0: the translation along the axis; m = 1:
+    the translation perpendicular to it and the rotation about a perpendicular
+    axis; none for m ≥ 2) with ``zero_overlaps`` the metric overlap (1 = exact) of
+    each with the exact rigid motions.  ``delta_n`` holds the modes u(s) at the mesh
+    vertices ``s`` (rows, normalised to ∫ δn² dA = 1 over the surface for
+    δn = u(s) cos mφ, R_A = 1 units), and ``coefficients`` their Hermite degrees of
+    freedom for :meth:`evaluate`.
+    """
+
+    m: int
+    eigenvalues: np.ndarray
+    zero_modes: np.ndarray
+    zero_overlaps: np.ndarray
+    s: np.ndarray
+    delta_n: np.ndarray
+    coefficients: np.ndarray
+    constraints: tuple
+    mesh: MeshLine
+
+    def evaluate(self, s, derivative: int = 0) -> np.ndarray:
+        """The modes (rows) or their ``derivative``-th s-derivative at arclengths ``s``."""
+        return _hermite_values(self.mesh, self.coefficients, np.asarray(s, float), derivative)
+
+    @property
+    def lowest(self) -> float:
+        return float(self.eigenvalues[0]) if len(self.eigenvalues) else np.inf
+
+
+def _hermite_values(mesh: MeshLine, coeffs: np.ndarray, s: np.ndarray, derivative: int):
+    """Values (or derivatives) of cubic Hermite fields with dofs ``coeffs`` (k, 2 n_nodes)
+    in skfem's order (value, slope per vertex)."""
+    x = mesh.p[0]
+    i = np.clip(np.searchsorted(x, s, side="right") - 1, 0, len(x) - 2)
+    h = x[i + 1] - x[i]
+    t = (s - x[i]) / h
+    if derivative == 0:
+        b = [2 * t**3 - 3 * t**2 + 1, h * (t**3 - 2 * t**2 + t), -2 * t**3 + 3 * t**2,
+             h * (t**3 - t**2)]
+    elif derivative == 1:
+        b = [(6 * t**2 - 6 * t) / h, 3 * t**2 - 4 * t + 1, (-6 * t**2 + 6 * t) / h,
+             3 * t**2 - 2 * t]
+    elif derivative == 2:
+        b = [(12 * t - 6) / h**2, (6 * t - 4) / h, (-12 * t + 6) / h**2, (6 * t - 2) / h]
+    else:
+        raise ValueError(f"derivative must be 0, 1 or 2, got {derivative}")
+    c = np.atleast_2d(coeffs)
+    return (c[:, 2 * i] * b[0] + c[:, 2 * i + 1] * b[1] + c[:, 2 * i + 2] * b[2]
+            + c[:, 2 * i + 3] * b[3])
+
+
+def default_mode_elements(shape: Shape, m_max: int = 0) -> int:
+    """Hermite elements of the mode mesh: twice :func:`~vesfem.fem.mesh.default_elements`
+    (graded at narrow necks), and at least ELEMENTS_PER_WAVELENGTH per wavelength
+    2π r_max/m of the highest m over the contour length."""
+    r_max = float(np.max(shape.r))
+    by_m = ELEMENTS_PER_WAVELENGTH * m_max * shape.length / (2 * np.pi * r_max)
+    return int(max(ELEMENTS_PER_FEM_ELEMENT * default_elements(shape), np.ceil(by_m)))
+
+
+def max_resolved_m(shape: Shape, n_elements: int) -> int:
+    """The largest m that ``n_elements`` Hermite elements resolve (the inverse of
+    :func:`default_mode_elements`'s wavelength rule)."""
+    r_max = float(np.max(shape.r))
+    return int(n_elements * 2 * np.pi * r_max / (ELEMENTS_PER_WAVELENGTH * shape.length))
+
+
+class ModeMesh:
+    """The Hermite discretisation of Q and of the metric ∫ r u² ds on one graded mesh
+    of ``n_elements`` elements (:func:`default_mode_elements` when None)."""
+
+    def __init__(self, shape: Shape, n_elements: int | None = None):
+        self.shape = shape
+        self.fields = MeridianFields.of(shape)
+        n = default_mode_elements(shape) if n_elements is None else int(n_elements)
+        self.s_nodes = self.fields.length * shape_points(shape, n)
+        self.mesh = MeshLine(self.s_nodes)
+        self.basis = Basis(self.mesh, ElementLineHermite(), intorder=INTORDER)
+        sq = self.basis.global_coordinates().value[0]
+        self.f = self.fields.at(sq)
+        self.coef = coefficients(self.f, *multipliers(shape))
+        self.metric = _metric.assemble(self.basis, r=self.f["r"])
+
+    def stiffness(self, m: int):
+        f, c = self.f, self.coef
+        return _stiffness.assemble(self.basis, m=float(m), r=f["r"], cos=np.cos(f["psi"]),
+                                   a_u=c["a_u"], a_d=c["a_d"], a_w=c["a_w"], c_e=c["c_e"],
+                                   c_P=c["c_P"])
+
+    def functional(self, density: np.ndarray) -> np.ndarray:
+        """∫ r g φ_i ds for each basis function (g at the quadrature points)."""
+        return _load.assemble(self.basis, r=self.f["r"], g=density)
+
+    def fixed_dofs(self, m: int) -> np.ndarray:
+        """Pole conditions of a smooth mode u ∝ s^m: u' = 0 (m = 0), u = 0 (m = 1),
+        u = u' = 0 (m ≥ 2) at both poles."""
+        ends = [0, 2 * (self.mesh.p.shape[1] - 1)]
+        dofs = []
+        for e in ends:
+            if m >= 1:
+                dofs.append(e)
+            if m != 1:
+                dofs.append(e + 1)
+        return np.array(dofs, int)
+
+    def hermite_dofs(self, values, slopes) -> np.ndarray:
+        """Interleaved (value, slope) dofs of a field given at the vertices."""
+        out = np.empty(2 * len(values))
+        out[0::2], out[1::2] = values, slopes
+        return out
+
+
+def _blocks(u, m, r, cos):
+    """(u, u', w = m u/r, u'', P = cos ψ u'/r − m² u/r²) at the quadrature points."""
+    d = u.grad[0]
+    return u.value, d, m * u.value / r, u.hess[0, 0], cos * d / r - m * m * u.value / r**2
+
+
+@BilinearForm
+def _stiffness(u, v, w):
+    """The symmetric bilinear form of Q[u] (times ½: Q[u] = B(u, u))."""
+    m, r, cos = w["m"], w["r"], w["cos"]
+    bu, bv = _blocks(u, m, r, cos), _blocks(v, m, r, cos)
+    lap_u, lap_v = bu[3] + bu[4], bv[3] + bv[4]
+    return r * (w["a_u"] * bu[0] * bv[0] + w["a_d"] * bu[1] * bv[1] + w["a_w"] * bu[2] * bv[2]
+                + 0.5 * lap_u * lap_v
+                + 0.5 * w["c_e"] * (bu[0] * bv[3] + bv[0] * bu[3])
+                + 0.5 * w["c_P"] * (bu[0] * bv[4] + bv[0] * bu[4]))
+
+
+@BilinearForm
+def _metric(u, v, w):
+    return w["r"] * u.value * v.value
+
+
+@LinearForm
+def _load(v, w):
+    return w["r"] * w["g"] * v.value
+
+
+# ---------------------------------------------------------------------------
+# rigid motions and constraints
+# ---------------------------------------------------------------------------
+def rigid_modes(fields: MeridianFields, s: np.ndarray, m: int) -> list[tuple[str, np.ndarray,
+                                                                              np.ndarray]]:
+    """Normal components u(s) (values, slopes) of the rigid motions with azimuthal number m.
+
+    m = 0: translation along the axis, u = N·e_z = cos ψ.  m = 1: translation along
+    x, u = sin ψ, and rotation about the y axis through the height z_c of the area
+    centroid, u = (e_y × (X − z_c e_z))·N / cos φ = (z − z_c) sin ψ − r cos ψ (zero for
+    a sphere, whose rotations move no point along its normal).
+    """
+    f = fields.at(s)
+    psi, cm, r, z = f["psi"], f["cm"], f["r"], f["z"]
+    sin, cos = np.sin(psi), np.cos(psi)
+    if m == 0:
+        return [("translation z", cos, -sin * cm)]
+    if m == 1:
+        sq = np.linspace(0.0, fields.length, 4001)
+        rq = fields.r(sq)
+        zc = np.trapezoid(rq * fields.z(sq), sq) / np.trapezoid(rq, sq)
+        zr = z - zc
+        return [("translation x", sin, cos * cm),
+                ("rotation y", zr * sin - r * cos, -1.0 + cm * (zr * cos + r * sin))]
+    return []
+
+
+def _constraint_rows(prob: ModeMesh, m: int) -> tuple[tuple, list]:
+    """m = 0: δA = ∫ K u dA, δV = ∫ u dA and, for ΔA, δM = ∫ K_G u dA."""
+    if m != 0:
+        return (), []
+    f = prob.f
+    k, kg = f["cm"] + f["cp"], f["cm"] * f["cp"]
+    names, rows = ["A", "V"], [prob.functional(k), prob.functional(np.ones_like(k))]
+    if prob.shape.model.name == "da":
+        names.append("M")
+        rows.append(prob.functional(kg))
+    return tuple(names), rows
+
+
+def _independent(rows: list, free: np.ndarray, rtol: float = 1e-8) -> np.ndarray:
+    """An orthonormal basis of the span of the constraint rows on the free dofs (rank-
+    revealing: the A and V rows of a sphere are parallel)."""
+    if not rows:
+        return np.zeros((0, free.size))
+    C = np.array([row[free] for row in rows])
+    C = C / np.linalg.norm(C, axis=1, keepdims=True)
+    _, sv, vt = np.linalg.svd(C, full_matrices=False)
+    return vt[: int(np.sum(sv > rtol * sv[0]))]
+
+
+# ---------------------------------------------------------------------------
+# the eigenproblem
+# ---------------------------------------------------------------------------
+def _banded_upper(A: sp.spmatrix, bw: int) -> np.ndarray:
+    A = A.tocsr()
+    n = A.shape[0]
+    ab = np.zeros((bw + 1, n))
+    for k in range(bw + 1):
+        ab[bw - k, k:] = A.diagonal(k)
+    return ab
+
+
+def _shift_below(H, M, bw: int) -> float:
+    """A shift τ below every eigenvalue of H u = λ M u: H − τM is positive definite
+    (banded Cholesky)."""
+    scale = max(1.0, float(np.max(np.abs(H.diagonal()) / np.maximum(M.diagonal(), 1e-300))))
+    tau = -1.0
+    while True:
+        try:
+            sla.cholesky_banded(_banded_upper(H - tau * M, bw), lower=False)
+            return tau
+        except np.linalg.LinAlgError:
+            tau *= 4.0
+            if -tau > 1e8 * scale:
+                raise ConvergenceError("no shift below the spectrum of the second variation "
+                                       "(the Hessian is not bounded below on this mesh)") from None
+
+
+def _lowest_eigenpairs(H, M, C: np.ndarray, ranks: np.ndarray | None, k: int):
+    """Lowest k eigenpairs of H u = λ M u on {C u = 0} (plus an optional PSD term
+    ρ g gᵀ, passed as ``ranks`` = (ρ, g)), by shift-invert Lanczos from a shift τ
+    below the unconstrained spectrum, so the k eigenvalues nearest τ are the lowest."""
+    n = H.shape[0]
+    bw = 3
+    tau = _shift_below(H, M, bw)
+    A = (H - tau * M).tocsc()
+    extra = [] if ranks is None else [ranks[1]]
+    rows = list(C) + extra
+    nb = len(rows)
+    if nb:
+        B = sp.csc_matrix(np.array(rows).T)
+        corner = sp.diags([0.0] * len(C) + ([-1.0 / ranks[0]] if extra else []))
+        K = sp.bmat([[A, B], [B.T, corner]], format="csc")
+    else:
+        K = A
+    lu = spla.splu(K)
+
+    def solve(b):
+        rhs = np.concatenate([b, np.zeros(nb)]) if nb else b
+        return lu.solve(rhs)[:n]
+
+    op = spla.LinearOperator((n, n), matvec=solve, dtype=float)
+    kk = min(k, n - len(C) - 1)
+    ncv = min(n - 1, max(2 * kk + 1, kk + 20))
+    mu, U = spla.eigsh(spla.aslinearoperator(H), k=kk, M=M, sigma=tau, OPinv=op, which="LM",
+                       ncv=ncv, tol=1e-13, maxiter=50 * n)
+    order = np.argsort(mu)
+    U = U[:, order]
+    if ranks is not None:
+        Hf = H @ U + ranks[0] * np.outer(ranks[1], ranks[1] @ U)
+    else:
+        Hf = H @ U
+    MU = M @ U
+    norms = np.sqrt(np.einsum("ij,ij->j", U, MU))
+    U = U / norms
+    lam = np.einsum("ij,ij->j", U, Hf / norms)        # Rayleigh quotients
+    order = np.argsort(lam)
+    return lam[order], U[:, order]
+
+
+def _split_rigid(prob: ModeMesh, free, Mf, U, rig) -> tuple[np.ndarray, np.ndarray]:
+    """Which computed eigenvectors (columns of U, M-orthonormal) are the rigid motions.
+
+    The rigid motions span a subspace R (a sphere's rotations, which move no point
+    along the normal, drop out); the dim R eigenvectors with the largest share in R
+    are the zero modes.  Returns the mask of the other (physical) modes and the
+    principal cosines between the chosen eigenvectors and R (1 = exact)."""
+    keep = np.ones(U.shape[1], bool)
+    if not rig:
+        return keep, np.zeros(0)
+    X = np.array([prob.hermite_dofs(values, slopes)[free] for _, values, slopes in rig]).T
+    size = prob.hermite_dofs(np.hypot(prob.fields.r(prob.s_nodes), 1.0),
+                             np.zeros_like(prob.s_nodes))[free]
+    gram = X.T @ (Mf @ X)
+    w, V = np.linalg.eigh(gram)
+    good = w > 1e-12 * float(size @ (Mf @ size))
+    R = X @ (V[:, good] / np.sqrt(w[good]))          # M-orthonormal basis of R
+    O = U.T @ (Mf @ R)
+    chosen = np.argsort(-np.sum(O * O, axis=1))[: R.shape[1]]
+    keep[chosen] = False
+    cosines = np.linalg.svd(O[np.sort(chosen)], compute_uv=False)
+    return keep, cosines
+
+
+def azimuthal_modes(shape: Shape, m: int, k: int = 4, n_elements: int | None = None, *,
+                    mesh: ModeMesh | None = None) -> AzimuthalModes:
+    """The ``k`` lowest non-rigid eigenvalues λ of the second variation for azimuthal
+    number ``m`` of a converged ``shape`` (SC, ΔA or ADE), with its rigid zero modes.
+
+    ``n_elements`` Hermite elements on the shape's graded mesh
+    (:func:`default_mode_elements`), or a prepared ``mesh`` shared by several m.
+    Raises :class:`~vesfem.core.errors.ParameterError`
+    for m < 0, m beyond what the mesh resolves (:func:`max_resolved_m`) or a shape that
+    did not converge.
+    """
+    if not isinstance(m, (int, np.integer)) or m < 0:
+        raise ParameterError(f"m (azimuthal number) must be an integer >= 0, got {m!r}")
+    if not isinstance(k, (int, np.integer)) or k < 1:
+        raise ParameterError(f"k (eigenvalues per m) must be an integer >= 1, got {k!r}")
+    if not shape.converged:
+        raise ParameterError("shape: the solve did not converge, so it has no second variation")
+    prob = ModeMesh(shape, n_elements) if mesh is None else mesh
+    n_el = prob.mesh.p.shape[1] - 1
+    if m > max(1, max_resolved_m(shape, n_el)):
+        raise ParameterError(f"m = {m} is not resolved by {n_el} elements: m must be <= "
+                             f"{max_resolved_m(shape, n_el)} (give more elements)")
+    H = prob.stiffness(m)
+    M = prob.metric
+    nd = H.shape[0]
+    free = np.setdiff1d(np.arange(nd), prob.fixed_dofs(m))
+    Hf, Mf = H[free][:, free], M[free][:, free]
+    names, rows = _constraint_rows(prob, m)
+    C = _independent(rows, free)
+    ranks = None
+    model = shape.model
+    if m == 0 and model.name == "ade":       # 2πα (δM)²/A, δM = 2π ∫ K_G u r ds
+        g = prob.functional(prob.f["cm"] * prob.f["cp"])[free]
+        ranks = (4 * np.pi**2 * model.alpha / shape.area, g)
+    rig = rigid_modes(prob.fields, prob.s_nodes, m)
+    lam, U = _lowest_eigenpairs(Hf, Mf, C, ranks, k + len(rig))
+    coeffs = np.zeros((U.shape[1], nd))
+    coeffs[:, free] = U.T
+    keep, overlaps = _split_rigid(prob, free, Mf, U, rig)
+    # ∫ δn² dA = 1 for δn = u cos mφ (∫cos² mφ dφ = 2π for m = 0, π for m ≥ 1)
+    coeffs_phys = coeffs[keep][:k] / np.sqrt(2 * np.pi if m == 0 else np.pi)
+    # sign: largest |u| positive, so modes are reproducible
+    vals = coeffs_phys[:, 0::2]
+    sign = np.sign(vals[np.arange(len(vals)), np.argmax(np.abs(vals), axis=1)])
+    coeffs_phys = coeffs_phys * sign[:, None]
+    return AzimuthalModes(m=int(m), eigenvalues=lam[keep][:k], zero_modes=lam[~keep],
+                          zero_overlaps=overlaps, s=prob.s_nodes,
+                          delta_n=coeffs_phys[:, 0::2], coefficients=coeffs_phys,
+                          constraints=names, mesh=prob.mesh)
