@@ -7,7 +7,10 @@ conditions (``fem_solve``, ``FEMResult``: a Shape plus the FEM information) and
 :mod:`~vesfem.fem.mirror` keeps up/down-symmetric solutions exactly symmetric;
 :mod:`~vesfem.fem.guesses` has analytic sphere and spheroid guesses;
 :mod:`~vesfem.fem.second_variation` is the constrained second variation (mode
-eigenvalues, the sphere spectrum (3.37)); :mod:`~vesfem.fem.stability` classifies
+eigenvalues, the sphere spectrum (3.37)); :mod:`~vesfem.fem.azimuthal` is the second
+variation for normal perturbations u(s) cos mφ of every azimuthal number m (cubic
+Hermite elements, ``docs/second_variation.md``) and :mod:`~vesfem.fem.spectrum` the
+verdict over all m of one shape; :mod:`~vesfem.fem.stability` classifies
 branch points and locates the loss of stability of symmetric branches; and
 :mod:`~vesfem.fem.cross_check` formats the ``--check-fem`` and ``--stability`` reports.
 Units and signs: ``docs/CONVENTIONS.md``.
