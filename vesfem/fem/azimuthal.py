@@ -31,7 +31,7 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from scipy.interpolate import CubicHermiteSpline, CubicSpline
-from skfem import Basis, BilinearForm, ElementLineHermite, LinearForm, MeshLine
+from skfem import Basis, BilinearForm, ElementLineHermite, Functional, LinearForm, MeshLine
 
 from vesfem.core.errors import ConvergenceError, ParameterError
 from vesfem.core.shape import Shape
@@ -211,6 +211,22 @@ class ModeMesh:
                                    a_u=c["a_u"], a_d=c["a_d"], a_w=c["a_w"], c_e=c["c_e"],
                                    c_P=c["c_P"])
 
+    def rayleigh(self, coeffs: np.ndarray, m: int) -> np.ndarray:
+        """Q[u] / ∫ r u² ds of each row of Hermite dofs, by quadrature of (SV.3).
+
+        Evaluating the integrand from u, u', u'' at the quadrature points loses
+        only O(ε/h²) to round-off, where the matrix form uᵀHu of this fourth-order
+        operator loses O(ε/h⁴) (8e-6 at 2048 elements on a prolate)."""
+        f, c = self.f, self.coef
+        out = []
+        for x in np.atleast_2d(coeffs):
+            u = self.basis.interpolate(x)
+            q = _energy.assemble(self.basis, u=u, m=float(m), r=f["r"], cos=np.cos(f["psi"]),
+                                 a_u=c["a_u"], a_d=c["a_d"], a_w=c["a_w"], c_e=c["c_e"],
+                                 c_P=c["c_P"])
+            out.append(q / _norm.assemble(self.basis, u=u, r=f["r"]))
+        return np.array(out)
+
     def functional(self, density: np.ndarray) -> np.ndarray:
         """∫ r g φ_i ds for each basis function (g at the quadrature points)."""
         return _load.assemble(self.basis, r=self.f["r"], g=density)
@@ -250,6 +266,20 @@ def _stiffness(u, v, w):
                 + 0.5 * lap_u * lap_v
                 + 0.5 * w["c_e"] * (bu[0] * bv[3] + bv[0] * bu[3])
                 + 0.5 * w["c_P"] * (bu[0] * bv[4] + bv[0] * bu[4]))
+
+
+@Functional
+def _energy(w):
+    """The integrand of Q[u] (SV.3) for the field ``w["u"]``."""
+    m, r, cos = w["m"], w["r"], w["cos"]
+    b = _blocks(w["u"], m, r, cos)
+    return r * (w["a_u"] * b[0] ** 2 + w["a_d"] * b[1] ** 2 + w["a_w"] * b[2] ** 2
+                + 0.5 * (b[3] + b[4]) ** 2 + b[0] * (w["c_e"] * b[3] + w["c_P"] * b[4]))
+
+
+@Functional
+def _norm(w):
+    return w["r"] * w["u"].value ** 2
 
 
 @BilinearForm
@@ -341,10 +371,11 @@ def _shift_below(H, M, bw: int) -> float:
                                        "(the Hessian is not bounded below on this mesh)") from None
 
 
-def _lowest_eigenpairs(H, M, C: np.ndarray, ranks: np.ndarray | None, k: int):
-    """Lowest k eigenpairs of H u = λ M u on {C u = 0} (plus an optional PSD term
-    ρ g gᵀ, passed as ``ranks`` = (ρ, g)), by shift-invert Lanczos from a shift τ
-    below the unconstrained spectrum, so the k eigenvalues nearest τ are the lowest."""
+def _lowest_eigenpairs(H, M, C: np.ndarray, ranks: np.ndarray | None, k: int) -> np.ndarray:
+    """M-normalised eigenvectors (columns) of the k lowest eigenvalues of H u = λ M u on
+    {C u = 0} (plus an optional PSD term ρ g gᵀ, passed as ``ranks`` = (ρ, g)), by
+    shift-invert Lanczos from a shift τ below the unconstrained spectrum, so the k
+    eigenvalues nearest τ are the lowest."""
     n = H.shape[0]
     bw = 3
     tau = _shift_below(H, M, bw)
@@ -371,16 +402,7 @@ def _lowest_eigenpairs(H, M, C: np.ndarray, ranks: np.ndarray | None, k: int):
                        ncv=ncv, tol=1e-13, maxiter=50 * n)
     order = np.argsort(mu)
     U = U[:, order]
-    if ranks is not None:
-        Hf = H @ U + ranks[0] * np.outer(ranks[1], ranks[1] @ U)
-    else:
-        Hf = H @ U
-    MU = M @ U
-    norms = np.sqrt(np.einsum("ij,ij->j", U, MU))
-    U = U / norms
-    lam = np.einsum("ij,ij->j", U, Hf / norms)        # Rayleigh quotients
-    order = np.argsort(lam)
-    return lam[order], U[:, order]
+    return U / np.sqrt(np.einsum("ij,ij->j", U, M @ U))
 
 
 def _split_rigid(prob: ModeMesh, free, Mf, U, rig) -> tuple[np.ndarray, np.ndarray]:
@@ -442,9 +464,14 @@ def azimuthal_modes(shape: Shape, m: int, k: int = 4, n_elements: int | None = N
         g = prob.functional(prob.f["cm"] * prob.f["cp"])[free]
         ranks = (4 * np.pi**2 * model.alpha / shape.area, g)
     rig = rigid_modes(prob.fields, prob.s_nodes, m)
-    lam, U = _lowest_eigenpairs(Hf, Mf, C, ranks, k + len(rig))
+    U = _lowest_eigenpairs(Hf, Mf, C, ranks, k + len(rig))
     coeffs = np.zeros((U.shape[1], nd))
     coeffs[:, free] = U.T
+    lam = prob.rayleigh(coeffs, m)
+    if ranks is not None:
+        lam = lam + ranks[0] * (U.T @ ranks[1]) ** 2
+    order = np.argsort(lam)
+    lam, U, coeffs = lam[order], U[:, order], coeffs[order]
     keep, overlaps = _split_rigid(prob, free, Mf, U, rig)
     # ∫ δn² dA = 1 for δn = u cos mφ (∫cos² mφ dφ = 2π for m = 0, π for m ≥ 1)
     coeffs_phys = coeffs[keep][:k] / np.sqrt(2 * np.pi if m == 0 else np.pi)
