@@ -45,7 +45,7 @@ __all__ = [
 #: Gauss order of the Hermite forms (the integrands are smooth, r ≈ s at the poles).
 INTORDER = 10
 #: Elements of the mode mesh per default FEM element (Hermite cubics, h⁴ eigenvalues).
-ELEMENTS_PER_FEM_ELEMENT = 4
+ELEMENTS_PER_FEM_ELEMENT = 8
 #: A mode of azimuthal number m needs about this many elements per meridional
 #: wavelength 2π r_max / m of its equatorial ripples.
 ELEMENTS_PER_WAVELENGTH = 8
@@ -174,7 +174,7 @@ def _hermite_values(mesh: MeshLine, coeffs: np.ndarray, s: np.ndarray, derivativ
 
 
 def default_mode_elements(shape: Shape, m_max: int = 0) -> int:
-    """Hermite elements of the mode mesh: twice :func:`~vesfem.fem.mesh.default_elements`
+    """Hermite elements of the mode mesh: 8 × :func:`~vesfem.fem.mesh.default_elements`
     (graded at narrow necks), and at least ELEMENTS_PER_WAVELENGTH per wavelength
     2π r_max/m of the highest m over the contour length."""
     r_max = float(np.max(shape.r))
@@ -389,7 +389,7 @@ def _lowest_eigenpairs(H, M, C: np.ndarray, ranks: np.ndarray | None, k: int) ->
         K = sp.bmat([[A, B], [B.T, corner]], format="csc")
     else:
         K = A
-    lu = spla.splu(K)
+    lu = spla.splu(K, permc_spec="NATURAL")     # banded, bordered last: no fill-in
 
     def solve(b):
         rhs = np.concatenate([b, np.zeros(nb)]) if nb else b
