@@ -38,9 +38,12 @@ _API = {
     "follow": "vesfem.solver.continuation",
     "arclength_path": "vesfem.solver.arclength",
     "trace_branch": "vesfem.solver.arclength",
-    # fem: the scikit-fem cross-check and the stability of a shape
+    # fem: the scikit-fem cross-check and the stability of a shape (every m)
     "fem_report": "vesfem.fem.cross_check",
     "stability_report": "vesfem.fem.cross_check",
+    "stability_spectrum": "vesfem.fem.spectrum",
+    "Spectrum": "vesfem.fem.spectrum",
+    "azimuthal_modes": "vesfem.fem.azimuthal",
     # phases: the fixed-volume sequence of chapter 3 and the SC phase diagram
     "necked_shape": "vesfem.phases.necked",
     "necked_near_kissing": "vesfem.phases.necked",
