@@ -30,7 +30,7 @@ def test_readme_python_api_snippets():
     _run("\n".join(blocks), "README.md")
 
 
-@pytest.mark.parametrize("module", ["vesfem", "vesfem.core.model"])
+@pytest.mark.parametrize("module", ["vesfem", "vesfem.core.model", "vesfem.fem.spectrum"])
 def test_docstring_examples(module):
     import importlib
 
