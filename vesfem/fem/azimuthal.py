@@ -355,15 +355,14 @@ def _banded_upper(A: sp.spmatrix, bw: int) -> np.ndarray:
     return ab
 
 
-def _shift_below(H, M, bw: int) -> float:
-    """A shift τ below every eigenvalue of H u = λ M u: H − τM is positive definite
-    (banded Cholesky)."""
+def _shift_below(H, M, bw: int) -> tuple[float, np.ndarray]:
+    """A shift τ below every eigenvalue of H u = λ M u, and the banded Cholesky factor of
+    H − τM, which exists exactly when τ is below the spectrum."""
     scale = max(1.0, float(np.max(np.abs(H.diagonal()) / np.maximum(M.diagonal(), 1e-300))))
     tau = -1.0
     while True:
         try:
-            sla.cholesky_banded(_banded_upper(H - tau * M, bw), lower=False)
-            return tau
+            return tau, sla.cholesky_banded(_banded_upper(H - tau * M, bw), lower=False)
         except np.linalg.LinAlgError:
             tau *= 4.0
             if -tau > 1e8 * scale:
@@ -371,37 +370,41 @@ def _shift_below(H, M, bw: int) -> float:
                                        "(the Hessian is not bounded below on this mesh)") from None
 
 
-def _lowest_eigenpairs(H, M, C: np.ndarray, ranks: np.ndarray | None, k: int) -> np.ndarray:
+def _lowest_eigenpairs(H, M, C: np.ndarray, ranks: tuple | None, k: int) -> np.ndarray:
     """M-normalised eigenvectors (columns) of the k lowest eigenvalues of H u = λ M u on
     {C u = 0} (plus an optional PSD term ρ g gᵀ, passed as ``ranks`` = (ρ, g)), by
     shift-invert Lanczos from a shift τ below the unconstrained spectrum, so the k
-    eigenvalues nearest τ are the lowest."""
+    eigenvalues nearest τ are the lowest.
+
+    The shifted solves use the banded Cholesky factor of A = H − τM; the constraints
+    and the rank-one term border it, [A B; Bᵀ D], and are eliminated through the small
+    Schur complement S = BᵀA⁻¹B − D (D = 0 for constraints, −1/ρ for the ADE term)."""
     n = H.shape[0]
-    bw = 3
-    tau = _shift_below(H, M, bw)
-    A = (H - tau * M).tocsc()
-    extra = [] if ranks is None else [ranks[1]]
-    rows = list(C) + extra
-    nb = len(rows)
-    if nb:
-        B = sp.csc_matrix(np.array(rows).T)
-        corner = sp.diags([0.0] * len(C) + ([-1.0 / ranks[0]] if extra else []))
-        K = sp.bmat([[A, B], [B.T, corner]], format="csc")
+    tau, chol = _shift_below(H, M, 3)
+
+    def a_solve(b):
+        return sla.cho_solve_banded((chol, False), b)
+
+    rows = list(C) + ([] if ranks is None else [ranks[1]])
+    if rows:
+        B = np.array(rows).T
+        Y = a_solve(B)
+        D = np.zeros(len(rows))
+        if ranks is not None:
+            D[-1] = -1.0 / ranks[0]
+        S = B.T @ Y - np.diag(D)
+
+        def solve(b):
+            z = a_solve(b)
+            return z - Y @ np.linalg.solve(S, B.T @ z)
     else:
-        K = A
-    lu = spla.splu(K, permc_spec="NATURAL")     # banded, bordered last: no fill-in
-
-    def solve(b):
-        rhs = np.concatenate([b, np.zeros(nb)]) if nb else b
-        return lu.solve(rhs)[:n]
-
+        solve = a_solve
     op = spla.LinearOperator((n, n), matvec=solve, dtype=float)
     kk = min(k, n - len(C) - 1)
     ncv = min(n - 1, max(2 * kk + 1, kk + 20))
     mu, U = spla.eigsh(spla.aslinearoperator(H), k=kk, M=M, sigma=tau, OPinv=op, which="LM",
-                       ncv=ncv, tol=1e-13, maxiter=50 * n)
-    order = np.argsort(mu)
-    U = U[:, order]
+                       ncv=ncv, tol=1e-12, maxiter=50 * n)
+    U = U[:, np.argsort(mu)]
     return U / np.sqrt(np.einsum("ij,ij->j", U, M @ U))
 
 
