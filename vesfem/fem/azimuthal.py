@@ -16,7 +16,8 @@ so Gauss quadrature needs no special pole treatment.  The eigenproblem
 
     Q[u] = λ ∫ r u² ds,   i.e.  Φ(X + ε δn N) − Φ(X) = λ ε² ∫ δn² dA / R_A⁴ + O(ε³),
 
-is discretised with C¹ cubic Hermite elements (scikit-fem's ``ElementLineHermite``)
+is discretised with C¹ cubic Hermite elements (scikit-fem's ``ElementLineHermite``,
+its basis evaluated per element: :class:`ScaledHermite`)
 on a graded arclength mesh; a sphere gives C_l^(2) of (3.37) for every m ≤ l.
 For m ≥ 1 the first variations of A, V and M vanish; for m = 0 the perturbations
 are restricted to δA = δV = 0 (and δM = 0 for ΔA), and the ADE model adds the
@@ -189,6 +190,37 @@ def max_resolved_m(shape: Shape, n_elements: int) -> int:
     return int(n_elements * 2 * np.pi * r_max / (ELEMENTS_PER_WAVELENGTH * shape.length))
 
 
+class ScaledHermite(ElementLineHermite):
+    """scikit-fem's C¹ cubic Hermite element with its basis written on each element.
+
+    ``ElementLineHermite`` (an ``ElementGlobal``) inverts a Vandermonde matrix of
+    monomials in the global coordinate, whose condition number grows like (s/h)³:
+    at the elements of a narrow neck (h ≈ 1e-5 at s ≈ 2) it is singular.  Here the
+    same basis (dofs u and du/ds at both vertices) is evaluated from the reference
+    Hermite cubics on t = (s − s₀)/h, which are exact for any h."""
+
+    def gbasis(self, mapping, X, i, tind=None):
+        from skfem.element.discrete_field import DiscreteField
+
+        mesh = mapping.mesh
+        if tind is None:
+            tind = np.arange(mesh.t.shape[1])
+        x0 = mesh.p[0, mesh.t[0, tind]][:, None]
+        h = (mesh.p[0, mesh.t[1, tind]] - mesh.p[0, mesh.t[0, tind]])[:, None]
+        t = (mapping.F(X, tind=tind)[0] - x0) / h
+        if i == 0:
+            v, d, dd = 2 * t**3 - 3 * t**2 + 1, (6 * t**2 - 6 * t) / h, (12 * t - 6) / h**2
+        elif i == 1:
+            v, d, dd = h * (t**3 - 2 * t**2 + t), 3 * t**2 - 4 * t + 1, (6 * t - 4) / h
+        elif i == 2:
+            v, d, dd = -2 * t**3 + 3 * t**2, (-6 * t**2 + 6 * t) / h, (-12 * t + 6) / h**2
+        elif i == 3:
+            v, d, dd = h * (t**3 - t**2), 3 * t**2 - 2 * t, (6 * t - 2) / h
+        else:
+            self._index_error()
+        return (DiscreteField(value=v, grad=d[None], hess=dd[None, None]),)
+
+
 class ModeMesh:
     """The Hermite discretisation of Q and of the metric ∫ r u² ds on one graded mesh
     of ``n_elements`` elements (:func:`default_mode_elements` when None)."""
@@ -199,7 +231,7 @@ class ModeMesh:
         n = default_mode_elements(shape) if n_elements is None else int(n_elements)
         self.s_nodes = self.fields.length * shape_points(shape, n)
         self.mesh = MeshLine(self.s_nodes)
-        self.basis = Basis(self.mesh, ElementLineHermite(), intorder=INTORDER)
+        self.basis = Basis(self.mesh, ScaledHermite(), intorder=INTORDER)
         sq = self.basis.global_coordinates().value[0]
         self.f = self.fields.at(sq)
         self.coef = coefficients(self.f, *multipliers(shape))
