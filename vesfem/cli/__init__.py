@@ -8,7 +8,8 @@ options and examples.  Units: docs/CONVENTIONS.md.
 * :mod:`vesfem.cli.shape`: solve, render, export, gallery;
 * :mod:`vesfem.cli.branch`: branch;
 * :mod:`vesfem.cli.phases`: phases, phase-diagram;
-* :mod:`vesfem.cli.sweep`: sweep.
+* :mod:`vesfem.cli.sweep`: sweep;
+* :mod:`vesfem.cli.stability`: stability, fluctuations.
 
 Exit status (:mod:`vesfem.cli.guard`): 0 done, 1 not converged / a check failed / cannot
 render / the time budget ran out, 2 bad input, 3 internal error (``vesfem --debug ...``
@@ -23,7 +24,7 @@ import sys
 import typer
 from typer.core import TyperGroup
 
-from vesfem.cli import branch, budding, phases, shape, sweep
+from vesfem.cli import branch, budding, phases, shape, stability, sweep
 from vesfem.cli.guard import EXIT_STATUS, report, reset_debug, set_debug
 from vesfem.cli.guard import click_exceptions as _cx
 
@@ -81,7 +82,8 @@ app = typer.Typer(
     cls=VesfemGroup, add_completion=False, no_args_is_help=True, rich_markup_mode=None,
     pretty_exceptions_show_locals=False,
     help="Equilibrium shapes of fluid lipid-bilayer vesicles (SC, ΔA, ADE): solve, render, "
-         "export, gallery, branch, phases, phase-diagram.  Energies in κ, lengths in R_A "
+         "export, gallery, branch, phases, phase-diagram, stability (against every azimuthal "
+         "mode m), fluctuations (thermal spectra).  Energies in κ, lengths in R_A "
          "(CONVENTIONS.md).",
     epilog=EXIT_STATUS + "  Every command takes --max-seconds, its time budget.  See "
                          "'vesfem COMMAND --help' for examples.")
@@ -94,7 +96,7 @@ def _options(debug: bool = typer.Option(
     set_debug(debug)
 
 
-for _module in (shape, branch, phases, sweep, budding):
+for _module in (shape, branch, phases, sweep, budding, stability):
     _module.register(app)
 del _module
 

@@ -166,7 +166,9 @@ m (4πΔa), c0_bar (−q/2: G'(m) = 2 c0_bar for ΔA, (4.4)), sigma, pressure (R
 sigma_c0, pressure_c0 (C0 = 1, null for c0 = 0), area, volume,
 neck_radius, nodes, residual, hamiltonian_max, converged; --check-fem adds fem_energy,
 fem_sigma, fem_pressure and their differences; --stability adds stability_eigenvalues,
-stable; --picture adds picture, picture_kind; --branch pear adds other_pears (energy,
+stable (axisymmetric perturbations, m = 0) and stability_all_m (modes, zero_modes, stable,
+unstable_modes, elements, m_max: every azimuthal number m <= 6, 'vesfem stability');
+--picture adds picture, picture_kind; --branch pear adds other_pears (energy,
 energy_over_8pi, m, c0_bar, neck_radius, sigma, pressure of the other pears at the state,
 when there are several: the one printed has the lowest energy).  converged is true only
 for a shape that passed its checks (residual <= tol, Hamiltonian, A = 4π, V = 4πv/3, the requested
@@ -188,14 +190,16 @@ def solve(
         False, "--check-fem", help="cross-check with the scikit-fem weak form (fem.fem_report)"),
     stability: bool = typer.Option(
         False, "--stability",
-        help="lowest constrained second-variation eigenvalues (fem.stability_report)"),
+        help="lowest constrained second-variation eigenvalues (fem.stability_report, m = 0) "
+             "and the verdict against every m <= 6 (fem.stability_all_m)"),
 ):
     """Solve one shape and print its energy, multipliers and diagnostics."""
     if picture is not None:
         check_output(picture, (".png",), "picture", "--picture")
     fem_check = _fem_function("fem_report", "--check-fem") if check_fem else None
     fem_stab = _fem_function("stability_report", "--stability") if stability else None
-    with Steps("solve", 1 + check_fem + stability + (picture is not None)) as st:
+    all_m = _fem_function("stability_all_m", "--stability") if stability else None
+    with Steps("solve", 1 + check_fem + 2 * stability + (picture is not None)) as st:
         st.step("collocation")
         shape, *others = req.solve_all()
         summary = req.summary(shape)
@@ -207,6 +211,8 @@ def solve(
         if fem_stab is not None:
             st.step("stability")
             summary.update(_run_report(fem_stab, shape, "stability analysis"))
+            st.step("stability, every m")
+            summary.update(_run_report(all_m, shape, "stability analysis (every m)"))
         if picture is not None:
             st.step("picture")
             summary["picture_kind"] = _picture(shape, prepare(picture))

@@ -2,17 +2,23 @@
 
 :func:`fem_report` solves a collocation shape's own problem with the independent FEM
 discretisation (:func:`vesfem.fem.newton.fem_solve_shape`) and compares the numbers;
-:func:`stability_report` is :func:`vesfem.fem.stability.analyse_point` as plain
-numbers.  Units: R_A = 1, κ = 1 (``docs/CONVENTIONS.md``).
+:func:`stability_report` is :func:`vesfem.fem.stability.analyse_point` (m = 0) as plain
+numbers and :func:`stability_all_m` the verdict against every azimuthal number m ≤ 6
+(:func:`vesfem.fem.spectrum.stability_spectrum`).  Units: R_A = 1, κ = 1 (``docs/CONVENTIONS.md``).
 """
 from __future__ import annotations
 
 from vesfem.core.shape import Shape
 from vesfem.fem.mesh import DEFAULT_CURVATURE_FRACTION, shape_points
 from vesfem.fem.newton import fem_solve_shape
+from vesfem.fem.spectrum import DEFAULT_M_MAX, stability_spectrum
 from vesfem.fem.stability import analyse_point
 
-__all__ = ["fem_report", "stability_report"]
+__all__ = ["fem_report", "stability_report", "stability_all_m"]
+
+#: The keys of :meth:`vesfem.fem.spectrum.Spectrum.summary` that ``solve --stability``
+#: prints under ``stability_all_m``.
+ALL_M_KEYS = ("modes", "zero_modes", "stable", "unstable_modes", "elements")
 
 
 def _relative(a: float, b: float) -> float:
@@ -103,3 +109,16 @@ def stability_report(shape: Shape, n_modes: int = 4,
         "stability_elements": int(point.elements),
         "stability_constraints": list(point.constraints),
     }
+
+
+def stability_all_m(shape: Shape, m_max: int = DEFAULT_M_MAX, k: int = 4,
+                    n_elements: int | None = None) -> dict:
+    """The second variation against every azimuthal number m = 0 … ``m_max``
+    (:func:`~vesfem.fem.spectrum.stability_spectrum`): ``{"stability_all_m": {...}}``
+    with ``modes`` (per m its ``k`` lowest eigenvalues, rigid motions excluded),
+    ``zero_modes``, ``stable`` (every eigenvalue of every m positive),
+    ``unstable_modes``, ``elements`` and ``m_max``.  Same normalisation as
+    :func:`stability_report` (a sphere gives C_l^(2) of (3.37) for every m ≤ l).
+    ParameterError for a shape that did not converge."""
+    out = stability_spectrum(shape, m=m_max, k=k, n_elements=n_elements).summary()
+    return {"stability_all_m": {**{key: out[key] for key in ALL_M_KEYS}, "m_max": int(m_max)}}
