@@ -33,8 +33,12 @@ branch in c0, and both are mapped onto m0 by (4.13)-(4.14); the bifurcation C co
 branch switching at the FEM loss of stability of the symmetric branch.  About 45 s per v.
 JSON keys: alpha, c0, rows (per v: lower_end, "bifurcation" where the pear branch of the
 vesiculation limit ends at C or "fold", m_C, c0_bar_C, g2_C = G_a''(m_C), m0_C, D,
-M_pear, L, L_computed), C_pear, M_pro, D_pear, M_pear, L_pear, L_pear_computed (each a list of
-[v, m0]), tricritical ([v, m0] where G_a''(m_C) = -alpha, or null), E.
+M_pear, L, L_computed; and against perturbations cos(m phi), m = 1..6: verdict_C, verdict_D
+(both sides), verdict_M_pear, verdict_L with stable_all_m and lowest_nonaxisymmetric {m,
+eigenvalue}, and nonaxisymmetric_onsets along that v's pear and symmetric branches),
+C_pear, M_pro, D_pear, M_pear, L_pear, L_pear_computed (each a list of [v, m0]),
+tricritical ([v, m0] where G_a''(m_C) = -alpha, or null), E, nonaxisymmetric_onsets (lines
+{branch, m, kind, points [[v, m0], ...]} where a branch loses or regains stability to m).
 
 """ + exit_status("budding", "done", "a branch could not be followed or the time budget "
                   f"(--max-seconds, default {BUDGET:g} s) ran out")
@@ -79,6 +83,10 @@ def run_budding(alpha: float, c0: float, v: str, picture: Path | None, as_json: 
         typer.echo(f"  v = {r['v']:.4f}  ({r['lower_end']})  m_C = {r['m_C']:.5f}  "
                    f"G_a''(m_C) = {r['g2_C']:.4f}  m0_C = {r['m0_C']:.5f}  D = {d}  "
                    f"L = {r['L']:.5f} (computed {r['L_computed']:.5f})")
+        for o in r.get("nonaxisymmetric_onsets", []):
+            if o.get("m0") is not None:
+                typer.echo(f"    {o['branch']} {o['kind']} stability to m = {o['m']} at "
+                           f"m0 = {o['m0']:.5f} (Δa = {o['delta_a']:.5f})")
     t = out["tricritical"]
     typer.echo("  tricritical: " + ("not inside the v range" if t is None else
                                     f"v = {t[0]:.4f}, m0 = {t[1]:.5f}"))

@@ -42,6 +42,11 @@ transitions between phases are located (first order: σ jumps; second order: it 
 JSON keys: model, volume, radius_v, excess_area, transitions (a list of delta, from, to,
 order, energy, sigma_from, sigma_to, neck_radius_from, neck_radius_to), points (the
 lowest-energy curve: phase, delta, energy, sigma, p, radii, neck_radius; C0 = 1 units).
+Against perturbations cos(mφ), m = 1..6: every point has stable_all_m and
+lowest_nonaxisymmetric {m, eigenvalue} (null where no shape was at hand), every
+transition the same for each side (..._from, ..._to) and stable_all_m of both, and
+nonaxisymmetric_onsets lists where a candidate phase loses or regains stability to some
+m (branch, m, kind, delta, energy, located).
 With --db every finished candidate is committed at once to that SQLite results database
 (one file for any number of volumes and settings, beside the points of 'vesfem sweep')
 and a rerun with the same --excess-area HI, --step and --necks resumes from it; when the
@@ -53,6 +58,16 @@ and a rerun goes on from there.
 """ + exit_status("phases", "done", "a candidate did not converge (the sequence of the others "
                   "is still printed, with complete = false and the messages under failed) or "
                   f"the time budget (--max-seconds, default {BUDGET:g} s) ran out")
+
+
+def _verdict_text(entry: dict) -> str:
+    """'  unstable to m = 2 (from)' style note of a transition's m >= 1 verdict."""
+    notes = []
+    for side in ("from", "to"):
+        low = entry.get(f"lowest_nonaxisymmetric_{side}")
+        if entry.get(f"stable_all_m_{side}") is False and low:
+            notes.append(f"{entry[side]} unstable to m = {low['m']}")
+    return ("  [" + "; ".join(notes) + "]") if notes else ""
 
 
 def _range(text: str, option: str, example: str) -> tuple[float, float]:
@@ -134,9 +149,12 @@ def phases(
             progress=progress, workers=None)     # the candidates on every core
     transitions = [t.summary() for t in result["transitions"] if lo <= t.delta <= hi]
     points = [q.summary() for q in result["points"] if lo <= q.excess_area <= hi]
+    onsets = [o for o in result.get("nonaxisymmetric_onsets", [])
+              if o.get("delta") is not None and lo <= o["delta"] <= hi]
     out = {"model": "sc", "volume": result["volume"], "radius_v": result["radius_v"],
            "excess_area": [lo, hi], "transitions": transitions, "points": points,
-           "complete": not result["failed"], "failed": result["failed"]}
+           "complete": not result["failed"], "failed": result["failed"],
+           "nonaxisymmetric_onsets": onsets}
     if picture is not None:
         from vesfem.viz.plots import plot_phase_sequence
 
@@ -151,7 +169,10 @@ def phases(
             neck = t["neck_radius_to"] if t["neck_radius_to"] is not None else t["neck_radius_from"]
             extra = f"  neck {neck:.4f}" if neck else ""
             typer.echo(f"  Δ = {t['delta']:.5f}  {t['from']:>5} -> {t['to']:<5} {kind:>6} order"
-                       f"  E = {t['energy']:.5f}{extra}")
+                       f"  E = {t['energy']:.5f}{extra}{_verdict_text(t)}")
+        for o in onsets:
+            typer.echo(f"  Δ = {o['delta']:.5f}  {o['branch']:>5} {o['kind']} stability to "
+                       f"m = {o['m']} ({o['located']})")
     if result["failed"]:
         said = "; ".join(f"{label}: {msg}" for label, msg in result["failed"].items())
         raise Failure(1, f"incomplete: candidates that did not converge were left out ({said})")
@@ -172,7 +193,9 @@ boundaries of section 3.5 as curves Δ(R_V) with their order, the special points
 Table 3.1 (H_n exact; E_n, D_n, N_n computed, each beside the thesis's value) and, for
 every --volume, the transitions of a numerical sweep (vesfem phases; about a minute
 each, resumable with --db).  JSON keys: units, radius_v_range, delta_max,
-n_max, boundaries, special_points, grey_region, numeric.  With --model ade (and --alpha,
+n_max, boundaries, special_points, grey_region, numeric, nonaxisymmetric_onsets (the
+sweeps' dots where a phase loses or regains stability to some m >= 1; every numeric
+transition carries the m >= 1 verdict of both sides).  With --model ade (and --alpha,
 --c0, --v, --picture) it is 'vesfem budding' (see its --help).
 
 """ + exit_status("phase-diagram", "done", "a numerical sweep was incomplete or failed (the "

@@ -24,7 +24,10 @@ c̄0 = c0 ("pear": the saddle, "budded": the minimum), about 45 s per v, in para
 JSON keys: model, c0, branches (prolate, pear, budded: lists of [v, E/8π]), transitions
 (D^pear first order, L^pear the vesiculation: name, v, from, to, order,
 energy_over_8pi), branch_points (M^pro bifurcation, M^pear fold: name, kind, branch, v,
-energy_over_8pi), rows (per v)."""
+energy_over_8pi), rows (per v), and against perturbations cos(m phi), m = 1..6: every
+branch point stable_all_m and lowest_nonaxisymmetric {m, eigenvalue}, every transition
+those of each side (..._from, ..._to), every root and prolate of rows its own, and
+nonaxisymmetric_onsets (branch, m, kind, v) where a branch changes it between volumes."""
 
 
 def run_section(c0: float, v: str, picture: Path | None, as_json: bool) -> None:
@@ -54,3 +57,6 @@ def run_section(c0: float, v: str, picture: Path | None, as_json: bool) -> None:
     for b in out["branch_points"]:
         typer.echo(f"  {b['name']:<7} v = {b['v']:.5f}  {b['kind']} of the {b['branch']} "
                    f"branch  E/8π = {b['energy_over_8pi']:.5f}")
+    for o in out.get("nonaxisymmetric_onsets", []):
+        typer.echo(f"  v = {o['v']:.5f}  the {o['branch']} branch {o['kind']} stability to "
+                   f"m = {o['m']} (interpolated between volumes)")

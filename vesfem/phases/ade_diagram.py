@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from vesfem.phases.budding import budding_point, end_of, pear_energy_branch
 from vesfem.phases.tricritical import bifurcation_or_end
+from vesfem.phases.verdicts import budding_verdicts, lines_of
 from vesfem.theory.vesiculation import end_point, limit_area_difference, limit_m0
 
 __all__ = ["budding_diagram", "budding_row"]
@@ -20,11 +21,17 @@ def budding_diagram(volumes, alpha: float, c0: float = 0.0, progress=None, *,
     * ``D_pear``: equal W (4.39)–(4.40); ``M_pear``: G_a'' = −α (4.23)–(4.24);
     * ``L_pear``: (4.26) in closed form, ``L_pear_computed`` extrapolated from the necks;
     * ``tricritical``: [v_T, m0_T] where G_a''(m_C) = −α (4.25), interpolated between
-      neighbouring v (None when it is not inside the range); ``E``: the end point.
+      neighbouring v (None when it is not inside the range); ``E``: the end point;
+    * ``nonaxisymmetric_onsets``: lines {branch, m, kind, points [[v, m0], ...]} where the
+      pear branch (in m) or the symmetric branch (in c0) loses ("loses") or regains
+      stability to the azimuthal number m ≥ 1 (:mod:`vesfem.phases.verdicts`; the m ≥ 1
+      spectrum of a ΔA shape is that of the ADE shape at its m0 for every α).
 
-    ``rows`` has the numbers per v; ``lower_end`` says how the pear branch that reaches
-    the vesiculation limit ends at smaller m: on the symmetric branch ("bifurcation", it
-    is then the branch of C) or in a fold of an asymmetric shape ("fold", v ≳ 0.835).
+    ``rows`` has the numbers per v (with the onsets along that v's branches and the
+    verdicts at C, D^pear, M^pear and the narrowest neck, ``verdict_*``); ``lower_end``
+    says how the pear branch that reaches the vesiculation limit ends at smaller m: on
+    the symmetric branch ("bifurcation", it is then the branch of C) or in a fold of an
+    asymmetric shape ("fold", v ≳ 0.835).
     The volumes are independent and run in parallel on ``workers`` processes (default
     one per core; :func:`vesfem.sweeps.pool.run_tasks`); ``progress`` receives each row
     as it is done.
@@ -50,7 +57,8 @@ def budding_diagram(volumes, alpha: float, c0: float = 0.0, progress=None, *,
             "M_pro": line("m0_C", lambda r: r["g2_C"] <= -alpha),
             "D_pear": line("D"), "M_pear": line("M_pear"), "L_pear": line("L"),
             "L_pear_computed": line("L_computed"), "tricritical": tricritical,
-            "E": list(end_point(alpha, c0))}
+            "E": list(end_point(alpha, c0)),
+            "nonaxisymmetric_onsets": lines_of(rows, "m0")}
 
 
 def budding_row(v: float, alpha: float, c0: float, solve_kwargs: dict) -> dict:
@@ -67,5 +75,6 @@ def budding_row(v: float, alpha: float, c0: float, solve_kwargs: dict) -> dict:
            "D": point.m0_discontinuous, "M_pear": point.m0_pear_spinodal,
            "L": float(limit_m0(limit_area_difference(v), alpha, c0)),
            "L_computed": point.m0_limit_extrapolated}
+    budding_verdicts(row, pear, point.prolate, alpha, c0)
     emit(row)
     return row

@@ -58,7 +58,9 @@ class PhasePoint:
     ``radii`` the radii of the spherical components; ``neck_radius`` the
     smallest neck of the Euler body (None without one); ``shape`` the Euler
     body (R_A = 1 units), None for a pure multiplet; ``outline`` its contour
-    (r, z) in C0 = 1 units, thinned (:func:`outline_of`).
+    (r, z) in C0 = 1 units, thinned (:func:`outline_of`); ``nonaxisymmetric`` the
+    lowest eigenvalue of every m = 1 … 6 of the body and its spheres, ((m, λ), …), when
+    computed (:func:`vesfem.phases.verdicts.with_verdict`).
     """
 
     phase: str
@@ -71,12 +73,24 @@ class PhasePoint:
     neck_radius: float | None = None
     shape: Shape | None = None
     outline: tuple[np.ndarray, np.ndarray] | None = None
+    nonaxisymmetric: tuple | None = None
 
     def summary(self, contour: bool = False) -> dict:
-        """Plain numbers for JSON; with ``contour`` also the body's outline."""
+        """Plain numbers for JSON; with ``contour`` also the body's outline.  The m ≥ 1
+        verdict: ``stable_all_m``, ``lowest_nonaxisymmetric`` {m, eigenvalue} and
+        ``nonaxisymmetric_lowest`` [[m, λ], …] (nulls when not computed)."""
         out = {"phase": self.phase, "volume": self.volume, "delta": self.excess_area,
                "energy": self.energy, "sigma": self.sigma, "p": self.pressure,
                "radii": list(self.radii), "neck_radius": self.neck_radius}
+        if self.nonaxisymmetric is None:
+            out.update(stable_all_m=None, lowest_nonaxisymmetric=None,
+                       nonaxisymmetric_lowest=None)
+        else:
+            m, lam = min(self.nonaxisymmetric, key=lambda item: item[1])
+            out.update(stable_all_m=all(x > 0 for _, x in self.nonaxisymmetric),
+                       lowest_nonaxisymmetric={"m": int(m), "eigenvalue": float(lam)},
+                       nonaxisymmetric_lowest=[[int(a), float(b)]
+                                               for a, b in self.nonaxisymmetric])
         if contour and self.outline is not None:
             out["r"], out["z"] = (x.tolist() for x in self.outline)
         return out
@@ -85,8 +99,11 @@ class PhasePoint:
     def from_summary(cls, d: dict) -> PhasePoint:
         """The inverse of :meth:`summary` (the outline if stored, no shape)."""
         outline = (np.array(d["r"]), np.array(d["z"])) if "r" in d else None
+        lowest = d.get("nonaxisymmetric_lowest")
         return cls(d["phase"], d["volume"], d["delta"], d["energy"], d["sigma"], d["p"],
-                   tuple(d["radii"]), d["neck_radius"], outline=outline)
+                   tuple(d["radii"]), d["neck_radius"], outline=outline,
+                   nonaxisymmetric=None if lowest is None else
+                   tuple((int(a), float(b)) for a, b in lowest))
 
 
 def outline_of(shape: Shape) -> tuple[np.ndarray, np.ndarray]:

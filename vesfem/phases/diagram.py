@@ -23,7 +23,11 @@ and A = 4π R_V²(1 + Δ); energies in units of κ.  :func:`phase_diagram` retur
 * the special points of Table 3.1 (:class:`~vesfem.phases.quasi_analytic.SpecialPoint`);
 * the grey region Δ ≳ R_V/2 − 1 (areas of N = V/V_H Helfrich spheres and
   more), where these arguments do not apply;
-* numerical transition dots from fixed-volume sweeps (:mod:`vesfem.phases.numeric`).
+* numerical transition dots from fixed-volume sweeps (:mod:`vesfem.phases.numeric`),
+  each with the m ≥ 1 verdict of the phases on either side, and the dots where a swept
+  Euler phase loses or regains stability to some m ≥ 1 (``nonaxisymmetric_onsets``,
+  :mod:`vesfem.phases.verdicts`; the quasi-analytic boundaries carry no shapes and no
+  verdict).
 
     from vesfem.phases.diagram import phase_diagram
     d = phase_diagram(np.linspace(2 ** (4 / 3), 10, 200), 0.7, volumes_numeric=[272.0])
@@ -125,7 +129,9 @@ class PhaseDiagram:
                 "special_points": [p.summary() for p in self.points],
                 "grey_region": {k: [float(x) for x in v] if isinstance(v, np.ndarray) else v
                                 for k, v in self.grey.items()},
-                "numeric": [nv.summary() for nv in self.numeric]}
+                "numeric": [nv.summary() for nv in self.numeric],
+                "nonaxisymmetric_onsets": [o for nv in self.numeric
+                                           for o in nv.summary()["nonaxisymmetric_onsets"]]}
 
 
 # --- the boundaries -------------------------------------------------------------

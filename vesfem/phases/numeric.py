@@ -34,11 +34,15 @@ class NumericTransition:
     order: int
     energy: float
     located: str = "interpolated"   # as Transition.located
+    verdict: dict | None = None     # m ≥ 1 of both sides, as Transition.verdict
 
     def summary(self) -> dict:
+        from vesfem.phases.verdicts import transition_fields
+
         return {"radius_v": self.radius_v, "volume": self.volume, "delta": self.delta,
                 "from": self.before, "to": self.after, "order": self.order,
-                "energy": self.energy, "located": self.located}
+                "energy": self.energy, "located": self.located,
+                **(self.verdict or transition_fields(None, None))}
 
 
 @dataclass
@@ -66,6 +70,7 @@ class NumericVolume:
     dropped: list[NumericTransition] = field(default_factory=list)
     seconds: float = 0.0
     warnings: list[str] = field(default_factory=list)
+    onsets: list[dict] = field(default_factory=list)   # nonaxisymmetric_onsets of the sweep
 
     def summary(self) -> dict:
         def finite(x):
@@ -75,7 +80,9 @@ class NumericVolume:
                 "delta_max": self.delta_max,
                 "status": self.status, "message": self.message, "seconds": self.seconds,
                 "transitions": [t.summary() for t in self.transitions],
-                "dropped": [t.summary() for t in self.dropped], "warnings": list(self.warnings)}
+                "dropped": [t.summary() for t in self.dropped], "warnings": list(self.warnings),
+                "nonaxisymmetric_onsets": [dict(o, radius_v=finite(self.radius_v))
+                                           for o in self.onsets]}
 
 
 def closure_warnings(candidates: dict) -> list[str]:
@@ -151,9 +158,10 @@ def _one_volume(item, delta_max: float, sweep_options: dict, db) -> NumericVolum
         if t.delta <= 0.0:
             continue
         nt = NumericTransition(R, V, float(t.delta), t.before, t.after, int(t.order),
-                               float(t.energy), t.located)
+                               float(t.energy), t.located, t.verdict)
         (dropped if t.delta > dmax - 0.5 * step else keep).append(nt)
     status = "partial" if missing else "ok"
     message = f"candidates not computed: {', '.join(missing)}" if missing else ""
     return NumericVolume(V, R, dmax, status, message, keep, dropped,
-                         time.perf_counter() - t0, notes)
+                         time.perf_counter() - t0, notes,
+                         list(res.get("nonaxisymmetric_onsets", [])))

@@ -17,6 +17,10 @@ where it falls is the ``pear`` saddle.  Along v:
 * ``D^pear`` (first order): the budded shape's energy crosses the prolate's;
 * ``L^pear`` (vesiculation, continuous): the budded neck closes where the kissing
   multiplier c̄0_L(v) of (4.26), (E.4) equals c0 (closed form, on c0 ≥ 2√2).
+
+Every solved shape also gets its verdict against m ≥ 1 (:mod:`vesfem.phases.verdicts`),
+the transitions and branch points theirs (interpolated per m between the volumes), and
+``nonaxisymmetric_onsets`` lists where a branch changes it between neighbouring volumes.
 """
 from __future__ import annotations
 
@@ -26,8 +30,11 @@ import numpy as np
 
 from vesfem.core.errors import ConvergenceError
 from vesfem.core.model import Model
+from vesfem.fem.onsets import verdict_fields
 from vesfem.phases.budding import pear_energy_branch
 from vesfem.phases.tricritical import bifurcation_or_end
+from vesfem.phases.verdicts import onset_rows, section_verdicts, transition_fields
+from vesfem.phases.verdicts import verdict_of_lowest as _verdict
 from vesfem.solver.branches import solve_shape
 from vesfem.solver.collocation import solve
 from vesfem.solver.continuation import follow
@@ -63,9 +70,11 @@ def section_point(v: float, c0_values, solve_kwargs: dict | None = None) -> dict
             shape = list(follow(shape, Model("sc", v=v, c0=at), "c0", list(steps),
                                 on_failure="raise", solve_kwargs=solve_kwargs))[-1]
         prolate_at[c0], at = shape, c0
+    shapes = {}
     for c0 in c0_values:
         model = Model("sc", v=v, c0=c0)
         prolate = prolate_at[c0]
+        shapes[(c0, "prolate")] = prolate
         roots = []
         excess = pear.c0_bar - c0
         for k in np.flatnonzero(excess[:-1] * excess[1:] <= 0.0):
@@ -80,10 +89,12 @@ def section_point(v: float, c0_values, solve_kwargs: dict | None = None) -> dict
             if not min(pear.m[k], pear.m[k + 1]) - gap <= shape.m <= \
                     max(pear.m[k], pear.m[k + 1]) + gap:
                 continue
+            shapes[(c0, len(roots))] = shape
             roots.append({"kind": "budded" if g2[near] > 0 else "pear",
                           "energy_over_8pi": shape.energy / EIGHT_PI, "m": shape.m,
                           "neck_radius": shape.neck_radius})
         out["sections"][c0] = {"prolate": prolate.energy / EIGHT_PI, "roots": roots}
+    section_verdicts(out, shapes)
     return out
 
 
@@ -104,6 +115,21 @@ def _lowest(roots, kind):
     return min(energies) if energies else math.nan
 
 
+def _lowest_verdict(roots, kind):
+    """The stored verdict of the lowest root of ``kind`` (None without one)."""
+    found = [r for r in roots if r["kind"] == kind and "nonaxisymmetric_lowest" in r]
+    if not found:
+        return None
+    return _verdict(min(found, key=lambda r: r["energy_over_8pi"])["nonaxisymmetric_lowest"])
+
+
+def _between(a, b, t):
+    """The verdict a fraction t of the way from row verdict a to b (per m, linear)."""
+    if a is None or b is None:
+        return None
+    return _verdict([[m, (1 - t) * x + t * b.of(m)] for m, x in a.lowest])
+
+
 def _limit_state(c0: float) -> tuple[float, float] | None:
     """(v, E/8π) on L^pear where c̄0_L = c0 (4.26), (E.4): 2Δa/(Δa² − 1) = c0, and the
     SC energy 16π − 2c0·4πΔa + 2πc0² of the two spheres; None for c0 < 2√2 (the limit
@@ -122,30 +148,46 @@ def _section(c0: float, points: list[dict]) -> dict:
     branches = {"prolate": prolate, "pear": np.array([_lowest(x["roots"], "pear") for x in s]),
                 "budded": np.array([_lowest(x["roots"], "budded") for x in s])}
 
+    verdicts = {"prolate": [_verdict(x["prolate_verdict"]["nonaxisymmetric_lowest"])
+                            if "prolate_verdict" in x else None for x in s],
+                "pear": [_lowest_verdict(x["roots"], "pear") for x in s],
+                "budded": [_lowest_verdict(x["roots"], "budded") for x in s]}
+
     def at(y, t, k):
         return float(y[k] + t * (y[k + 1] - y[k]))
+
+    def verdict_at(kind, t, k):
+        return _between(verdicts[kind][k], verdicts[kind][k + 1], t)
 
     transitions, branch_points = [], []
     for x, t, k in _crossings(v, branches["budded"] - prolate):
         high = "prolate" if branches["budded"][k + 1] > prolate[k + 1] else "budded"
+        low = "budded" if high == "prolate" else "prolate"
         transitions.append({"name": "D^pear", "v": float(x), "from": high,
-                            "to": "budded" if high == "prolate" else "prolate", "order": 1,
-                            "energy_over_8pi": at(prolate, t, k)})
+                            "to": low, "order": 1,
+                            "energy_over_8pi": at(prolate, t, k),
+                            **transition_fields(verdict_at(high, t, k), verdict_at(low, t, k))})
     limit = _limit_state(c0)
     if limit is not None and v.min() <= limit[0] <= v.max():
         v_l, energy = limit
         transitions.append({"name": "L^pear", "v": v_l, "from": "budded",
-                            "to": "vesiculated", "order": 2, "energy_over_8pi": energy})
+                            "to": "vesiculated", "order": 2, "energy_over_8pi": energy,
+                            **transition_fields(None, None)})
     for x, t, k in _crossings(v, np.array([p["c0_bar_C"] for p in points]) - c0):
         branch_points.append({"name": "M^pro", "kind": "bifurcation", "branch": "prolate",
-                              "v": float(x), "energy_over_8pi": at(prolate, t, k)})
+                              "v": float(x), "energy_over_8pi": at(prolate, t, k),
+                              **verdict_fields(verdict_at("prolate", t, k))})
     fold = np.array([p["fold_energy"] for p in points])
     for x, t, k in _crossings(v, np.array([p["c0_bar_min"] for p in points]) - c0):
+        near = [verdict_at(kind, t, k) for kind in ("budded", "pear")]
         branch_points.append({"name": "M^pear", "kind": "fold", "branch": "budded",
-                              "v": float(x), "energy_over_8pi": at(fold, t, k)})
+                              "v": float(x), "energy_over_8pi": at(fold, t, k),
+                              **verdict_fields(next((w for w in near if w), None))})
     lines = {name: [[float(a), float(b)] for a, b in zip(v, y, strict=True) if np.isfinite(b)]
              for name, y in branches.items()}
+    onsets = [o for kind, rows in verdicts.items() for o in onset_rows(v, rows, kind)]
     return {"model": "sc", "c0": c0, "branches": lines,
+            "nonaxisymmetric_onsets": sorted(onsets, key=lambda r: -r["v"]),
             "transitions": sorted(transitions, key=lambda r: -r["v"]),
             "branch_points": sorted(branch_points, key=lambda r: -r["v"]),
             "rows": [{"v": p["v"], "c0_bar_C": p["c0_bar_C"], "c0_bar_min": p["c0_bar_min"],

@@ -22,6 +22,7 @@ from vesfem.core.shape import Shape
 from vesfem.core.units import radius_of_volume
 from vesfem.phases import candidates as landscape
 from vesfem.phases import necked as necked_phase
+from vesfem.phases import verdicts
 from vesfem.phases.candidates import PhasePoint
 from vesfem.phases.crossings import (
     SOLVED_TOL,
@@ -104,13 +105,16 @@ class Transition:
     neck_before: float | None = None
     neck_after: float | None = None
     located: str = "interpolated"
+    verdict: dict | None = None     # m ≥ 1 of both sides (vesfem.phases.verdicts)
 
     def summary(self) -> dict:
+        from vesfem.phases.verdicts import transition_fields
+
         return {"delta": self.delta, "from": self.before, "to": self.after,
                 "order": self.order, "energy": self.energy,
                 "sigma_from": self.sigma_before, "sigma_to": self.sigma_after,
                 "neck_radius_from": self.neck_before, "neck_radius_to": self.neck_after,
-                "located": self.located}
+                "located": self.located, **(self.verdict or transition_fields(None, None))}
 
 
 SIGMA_JUMP = 0.02
@@ -330,35 +334,43 @@ def euler_candidate(label: str, volume: float, delta_max: float, step: float, ne
                     ) -> list[PhasePoint] | str:
     """The samples of one Euler candidate of :func:`fixed_volume_candidates` ("E", "N",
     "E+ns" or "S+dn"), or the message of its ConvergenceError (a pool task)."""
-    grid = _grid(delta_max, step)
+    from vesfem.phases.verdicts import with_verdict
+
     try:
-        if label == "E":
-            n_max = multiplet_count(volume, delta_max)
-            points = []
-            near_sphere = [d for d in (0.0005, 0.001, 0.002, 0.0035) if d < step]
-            for q in landscape.ellipse_branch(volume, near_sphere + list(grid)):
-                points.append(q)
-                if q.energy > _floor(volume, n_max, q.excess_area) + ELLIPSE_MARGIN:
-                    break
-            return points
-        if label == "N":
-            half = multiplet_special_points(volume, 1)["sigma_half"]
-            if not half:
-                raise ConvergenceError(f"no S+s point on sigma = 1/2 at V = {volume:g}")
-            start = float(necking_boundary(radius_of_volume(volume)))
-            return (necked_phase.necked_branch(volume, necks, start=start)
-                    + [kissing_limit("N", half[0])])
-        if label.startswith("S+d"):
-            parts = int(label[3:])
-            closing = multiplet_special_points(volume, parts)["sigma_eq_p"][0]
-            return (landscape.dumbbell_plus_sphere(volume, necks, parts=parts)
-                    + [kissing_limit(label, closing)])
-        n = 1 if label == "E+s" else int(label[2:-1])
-        return landscape.ellipse_plus_spheres(volume, grid, n)
+        points = _euler_samples(label, volume, delta_max, step, necks)
     except BudgetExceeded:
         raise
     except ConvergenceError as e:
         return str(e)
+    return [with_verdict(q) for q in points]     # the m ≥ 1 verdict of every sample
+
+
+def _euler_samples(label: str, volume: float, delta_max: float, step: float, necks
+                   ) -> list[PhasePoint]:
+    grid = _grid(delta_max, step)
+    if label == "E":
+        n_max = multiplet_count(volume, delta_max)
+        points = []
+        near_sphere = [d for d in (0.0005, 0.001, 0.002, 0.0035) if d < step]
+        for q in landscape.ellipse_branch(volume, near_sphere + list(grid)):
+            points.append(q)
+            if q.energy > _floor(volume, n_max, q.excess_area) + ELLIPSE_MARGIN:
+                break
+        return points
+    if label == "N":
+        half = multiplet_special_points(volume, 1)["sigma_half"]
+        if not half:
+            raise ConvergenceError(f"no S+s point on sigma = 1/2 at V = {volume:g}")
+        start = float(necking_boundary(radius_of_volume(volume)))
+        return (necked_phase.necked_branch(volume, necks, start=start)
+                + [kissing_limit("N", half[0])])
+    if label.startswith("S+d"):
+        parts = int(label[3:])
+        closing = multiplet_special_points(volume, parts)["sigma_eq_p"][0]
+        return (landscape.dumbbell_plus_sphere(volume, necks, parts=parts)
+                + [kissing_limit(label, closing)])
+    n = 1 if label == "E+s" else int(label[2:-1])
+    return landscape.ellipse_plus_spheres(volume, grid, n)
 
 
 def multiplet_count(volume: float, delta_max: float) -> int:
@@ -483,6 +495,16 @@ def fixed_volume_sequence(volume: float, delta_max: float, *, step: float = 0.00
                             settings)
         points, transitions = lowest_sequence(candidates, delta_max, references)
     transitions = [replace(t, located=_located(candidates, t)) for t in transitions]
+    # the m ≥ 1 verdicts: of the solved crossing states, the points, both sides of each
+    # transition, and the onsets along every Euler candidate (vesfem.phases.verdicts)
+    candidates = {label: [verdicts.with_verdict(q) for q in pts]
+                  for label, pts in candidates.items()}
+    points = [verdicts.with_verdict(q) for q in points]
+    transitions = [replace(t, verdict=verdicts.transition_fields(
+        verdicts.phase_at(volume, t.before, candidates.get(t.before, []), t.delta),
+        verdicts.phase_at(volume, t.after, candidates.get(t.after, []), t.delta)))
+        for t in transitions]
     return {"volume": float(volume), "radius_v": float(radius_of_volume(volume)),
             "transitions": transitions, "points": points, "candidates": candidates,
-            "failed": failures}
+            "failed": failures,
+            "nonaxisymmetric_onsets": verdicts.sequence_onsets(volume, candidates)}

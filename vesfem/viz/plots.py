@@ -138,7 +138,8 @@ def plot_curve(
 def plot_phase_sequence(result: dict, path, *, excess_area: tuple[float, float] | None = None,
                         figsize: tuple[float, float] = (7.0, 5.0), dpi: int = 120) -> str:
     """E(Δ) at fixed V (Fig. 3.7): every candidate thin, the lowest curve thick,
-    first-order transitions as open circles and second-order ones filled.
+    first-order transitions as open circles and second-order ones filled, and crosses
+    where a candidate phase loses or regains stability to some m ≥ 1 (labelled with m).
 
     ``result`` is what :func:`vesfem.phases.sequence.fixed_volume_sequence` returns.
     """
@@ -156,6 +157,12 @@ def plot_phase_sequence(result: dict, path, *, excess_area: tuple[float, float] 
                 mfc="white" if t.order == 1 else "k", zorder=5)
         ax.annotate(f"{t.before}→{t.after}", (t.delta, t.energy), textcoords="offset points",
                     xytext=(4, 6), fontsize=7)
+    for o in result.get("nonaxisymmetric_onsets", []):
+        if o.get("delta") is None or o.get("energy") is None:
+            continue
+        ax.plot([o["delta"]], [o["energy"]], "x", color="C3", ms=7, zorder=6)
+        ax.annotate(f"{o['branch']} m={o['m']}", (o["delta"], o["energy"]),
+                    textcoords="offset points", xytext=(4, -10), fontsize=7, color="C3")
     if excess_area is not None:
         ax.set_xlim(*excess_area)
     ax.set_xlabel("excess area Δ")
@@ -169,7 +176,8 @@ def plot_phase_sequence(result: dict, path, *, excess_area: tuple[float, float] 
 def plot_budding_diagram(diagram: dict, path, trajectories: dict | None = None) -> str:
     """The (v, m0) budding diagram of the ADE model (Fig. 4.2) from
     :func:`vesfem.phases.ade_diagram.budding_diagram`: C^pear, M^pro, D^pear, M^pear and
-    L^pear (computed dots on the closed-form line), T and E; ``trajectories`` maps a
+    L^pear (computed dots on the closed-form line), T and E, and dashed the lines where
+    a branch becomes unstable to some m ≥ 1 (labelled with m); ``trajectories`` maps a
     label to m̂0 of a temperature trajectory m0 = m̂0/v (4.48), drawn thin (Fig. 4.6)."""
     fig = Figure(figsize=(6.4, 4.8))
     FigureCanvasAgg(fig)
@@ -186,6 +194,13 @@ def plot_budding_diagram(diagram: dict, path, trajectories: dict | None = None) 
         pts = np.array(diagram[key], float).reshape(-1, 2)
         if len(pts):
             ax.plot(pts[:, 0], pts[:, 1], fmt, color=colour, label=label)
+    for i, line in enumerate(diagram.get("nonaxisymmetric_onsets", [])):
+        pts = np.array(line["points"], float).reshape(-1, 2)
+        if not len(pts) or line["kind"] != "loses":
+            continue
+        ax.plot(pts[:, 0], pts[:, 1], "--x", color=f"C{4 + i % 6}", lw=0.9, ms=5,
+                label=f"{line['branch']} unstable to m = {line['m']}")
+        ax.annotate(f"m={line['m']}", tuple(pts[-1]), fontsize=7, color=f"C{4 + i % 6}")
     if diagram["tricritical"] is not None:
         ax.plot(*diagram["tricritical"], "o", mfc="white", mec="k", ms=9, label="T")
     ax.plot(*diagram["E"], "D", color="k", ms=6, label="E")
@@ -216,7 +231,8 @@ def draw_section(ax, section: dict) -> None:
     """F(v) = E/8π of the prolate, pear and budded branches of a fixed-c0 SC section on
     the matplotlib axes ``ax``, with its transitions (solid verticals, stars) and branch
     points (dotted, circles), as in the classic SC diagrams; the L^pear star is the
-    energy of the two limiting spheres."""
+    energy of the two limiting spheres.  Dashed red verticals: where a branch loses or
+    regains stability to an azimuthal number m ≥ 1 (``nonaxisymmetric_onsets``)."""
     styles = {"prolate": ("C0", "-o"), "pear": ("C2", "--^"), "budded": ("C3", "-s")}
     for name, (colour, fmt) in styles.items():
         pts = np.array(section["branches"][name], float).reshape(-1, 2)
@@ -230,6 +246,10 @@ def draw_section(ax, section: dict) -> None:
         ax.axvline(b["v"], color="0.5", lw=0.8, ls=":")
         ax.plot(b["v"], b["energy_over_8pi"], "o", mfc="white", mec="0.3", ms=6)
         ax.annotate(" " + b["name"], (b["v"], b["energy_over_8pi"]), fontsize=8, color="0.3")
+    for o in section.get("nonaxisymmetric_onsets", []):
+        ax.axvline(o["v"], color="C3", lw=0.8, ls="--")
+        ax.annotate(f" {o['branch']}: m={o['m']} {o['kind']}", (o["v"], ax.get_ylim()[0]),
+                    fontsize=7, color="C3", rotation=90, va="bottom")
     ax.set_xlabel("reduced volume v")
     ax.set_ylabel("E / 8π")
     ax.set_title(f"SC model, c0 = {section['c0']:g} (R_A = 1 units)")
