@@ -32,6 +32,7 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from scipy.interpolate import CubicHermiteSpline, CubicSpline
+from scipy.linalg.lapack import dtbtrs
 from skfem import Basis, BilinearForm, ElementLineHermite, Functional, LinearForm, MeshLine
 
 from vesfem.core.errors import ConvergenceError, ParameterError
@@ -404,40 +405,63 @@ def _shift_below(H, M, bw: int) -> tuple[float, np.ndarray]:
 
 def _lowest_eigenpairs(H, M, C: np.ndarray, ranks: tuple | None, k: int) -> np.ndarray:
     """M-normalised eigenvectors (columns) of the k lowest eigenvalues of H u = λ M u on
-    {C u = 0} (plus an optional PSD term ρ g gᵀ, passed as ``ranks`` = (ρ, g)), by
-    shift-invert Lanczos from a shift τ below the unconstrained spectrum, so the k
-    eigenvalues nearest τ are the lowest.
+    {C u = 0} (plus an optional PSD term ρ g gᵀ, passed as ``ranks`` = (ρ, g)).
 
-    The shifted solves use the banded Cholesky factor of A = H − τM; the constraints
-    and the rank-one term border it, [A B; Bᵀ D], and are eliminated through the small
-    Schur complement S = BᵀA⁻¹B − D (D = 0 for constraints, −1/ρ for the ADE term)."""
+    With a shift τ below the unconstrained spectrum, A = H − τM (+ ρggᵀ) = LLᵀ is
+    positive definite, and the lowest λ are the largest μ = 1/(λ − τ) of the
+    *standard* symmetric problem L⁻¹ M L⁻ᵀ y = μ y, u = L⁻ᵀ y, restricted to
+    y ⊥ L⁻¹Cᵀ (Lanczos, ``eigsh``).  Unlike the M-inner-product iteration of the
+    generalised problem, this needs no well-conditioned M: the metric ∫ r u² of a
+    graded mesh with tiny neck elements is not.  L is a banded Cholesky factor, the
+    rank-one ADE term a factor (I + β ĝĝᵀ) beside it."""
     n = H.shape[0]
-    tau, chol = _shift_below(H, M, 3)
+    # symmetric diagonal scaling: on graded meshes the Hermite dofs differ in size by
+    # powers of h (value ~ r/h³, slope ~ r/h on the diagonal of H)
+    d = 1.0 / np.sqrt(np.abs(H.diagonal()) + M.diagonal())
+    Ds = sp.diags(d)
+    H, M = (Ds @ H @ Ds).tocsr(), (Ds @ M @ Ds).tocsr()
+    tau, upper = _shift_below(H, M, 3)                 # A = Uᵀ U, L = Uᵀ
+    lower = np.zeros_like(upper)
+    for j in range(4):
+        lower[j, : n - j] = upper[3 - j, j:]
 
-    def a_solve(b):
-        return sla.cho_solve_banded((chol, False), b)
+    def l_inv(b):                                       # L⁻¹ b
+        return dtbtrs(lower, b.reshape(n, -1), uplo="L")[0].reshape(b.shape)
 
-    rows = list(C) + ([] if ranks is None else [ranks[1]])
-    if rows:
-        B = np.array(rows).T
-        Y = a_solve(B)
-        D = np.zeros(len(rows))
-        if ranks is not None:
-            D[-1] = -1.0 / ranks[0]
-        S = B.T @ Y - np.diag(D)
+    def lt_inv(b):                                      # L⁻ᵀ b
+        return dtbtrs(upper, b.reshape(n, -1), uplo="U")[0].reshape(b.shape)
 
-        def solve(b):
-            z = a_solve(b)
-            return z - Y @ np.linalg.solve(S, B.T @ z)
+    if ranks is None:
+        def r_inv(y):
+            return y
+    else:                                               # A + ρggᵀ = L R² Lᵀ, R = I + βĝĝᵀ
+        g = l_inv(ranks[1] * d)
+        g2 = float(g @ g)
+        gamma = (1.0 / np.sqrt(1.0 + ranks[0] * g2) - 1.0) / g2     # R⁻¹ = I + γĝĝᵀ
+
+        def r_inv(y):
+            return y + gamma * np.outer(g, g @ y).reshape(y.shape)
+    if len(C):
+        Q, _ = np.linalg.qr(r_inv(l_inv((C * d[None, :]).T)))     # y ⊥ R⁻¹L⁻¹Cᵀ
+
+        def project(y):
+            return y - Q @ (Q.T @ y)
     else:
-        solve = a_solve
-    op = spla.LinearOperator((n, n), matvec=solve, dtype=float)
+        def project(y):
+            return y
+
+    def op(y):
+        y = project(y)
+        return project(r_inv(l_inv(M @ lt_inv(r_inv(y)))))
+
     kk = min(k, n - len(C) - 1)
     ncv = min(n - 1, max(2 * kk + 1, kk + 20))
-    mu, U = spla.eigsh(spla.aslinearoperator(H), k=kk, M=M, sigma=tau, OPinv=op, which="LM",
-                       ncv=ncv, tol=1e-12, maxiter=50 * n)
-    U = U[:, np.argsort(mu)]
-    return U / np.sqrt(np.einsum("ij,ij->j", U, M @ U))
+    B = spla.LinearOperator((n, n), matvec=op, dtype=float)
+    mu, Y = spla.eigsh(B, k=kk, which="LA", ncv=ncv, tol=1e-12, maxiter=50 * n)
+    Y = Y[:, np.argsort(-mu)]
+    U = lt_inv(r_inv(project(Y)))
+    U = U / np.sqrt(np.einsum("ij,ij->j", U, M @ U))
+    return d[:, None] * U
 
 
 def _split_rigid(prob: ModeMesh, free, Mf, U, rig) -> tuple[np.ndarray, np.ndarray]:
