@@ -194,6 +194,13 @@ def _stability_table(out: dict) -> None:
         typer.echo(f"{item['m']:>4}  " + "  ".join(cells))
     zero = ", ".join(f"m = {z['m']}: {z['eigenvalue']:.2e}" for z in out["zero_modes"])
     typer.echo(f"rigid motions: {zero or 'none among these m'}")
+    if not out["resolved"]:
+        typer.echo(f"warning: the rigid motions come out at up to {out['zero_mode_error']:.2g} "
+                   "instead of 0: the mesh does not resolve this shape (give more --elements)")
+    if out["marginal_modes"]:
+        typer.echo("warning: eigenvalues within the discretisation error of 0: "
+                   + ", ".join(f"m = {u['m']} (λ = {u['eigenvalue']:.3g})"
+                               for u in out["marginal_modes"]))
     if out["stable"]:
         typer.echo("verdict: stable against every m checked")
     else:

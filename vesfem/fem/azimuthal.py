@@ -5,14 +5,14 @@ X + ε u(s) cos(mφ) N, and Φ = G + σ̂A − pV + qM (the Lagrangian of
 :mod:`vesfem.solver.equations`; σ̂ = σ + c0²/2) is expanded to second order in ε.
 The derivation is in ``docs/second_variation.md``; per ∫cos²(mφ) dφ the ε² term is
 
-    Q[u] = ∫ r ds { a_u u² + a_d u'² + a_w w² + ½ (u'' + P)² + u (c_e u'' + c_P P) },
+    Q[u] = ∫ r ds { ½ δK² + a_u u² + a_d u'² + a_w w² + u (c_e u'' + c_P P) },
 
     w = m u / r,   P = cos ψ u'/r − m² u / r²      (u'' + P is the Laplacian of u cos mφ),
-    a_u = K_G (σ̂ − ½qK... see the docs) , ...
+    δK = −(u'' + P + T₂ u)                            (the first variation of C1 + C2),
 
-with K = C_m + C_p, K_G = C_m C_p and the multipliers of the shape.  Every term is
-a product of quantities that stay finite at the poles for a smooth mode (u ∝ s^m),
-so Gauss quadrature needs no special pole treatment.  The eigenproblem
+with coefficients (:func:`coefficients`) of the principal curvatures and the
+multipliers.  Every term is a product of quantities that stay finite at the poles for
+a smooth mode (u ∝ s^m), so Gauss quadrature needs no special pole treatment.  The eigenproblem
 
     Q[u] = λ ∫ r u² ds,   i.e.  Φ(X + ε δn N) − Φ(X) = λ ε² ∫ δn² dA / R_A⁴ + O(ε³),
 
@@ -46,8 +46,11 @@ __all__ = [
 
 #: Gauss order of the Hermite forms (the integrands are smooth, r ≈ s at the poles).
 INTORDER = 10
-#: Elements of the mode mesh per default FEM element (Hermite cubics, h⁴ eigenvalues).
-ELEMENTS_PER_FEM_ELEMENT = 8
+#: Elements of the mode mesh per default FEM element (Hermite cubics, h⁴ eigenvalues),
+#: and at least MIN_MODE_ELEMENTS.  More elements in a neck do not help once the
+#: round-off of the fourth-order form takes over (``docs/second_variation.md``, §9).
+ELEMENTS_PER_FEM_ELEMENT = 4
+MIN_MODE_ELEMENTS = 1024
 #: A mode of azimuthal number m needs about this many elements per meridional
 #: wavelength 2π r_max / m of its equatorial ripples.
 ELEMENTS_PER_WAVELENGTH = 8
@@ -95,14 +98,17 @@ def multipliers(shape: Shape) -> tuple[float, float, float]:
 
 
 def coefficients(f: dict, sigma_hat: float, p: float, q: float) -> dict:
-    """The coefficients of Q[u] at the points of ``f`` (``docs/second_variation.md``).
+    """The coefficients of Q[u] at the points of ``f`` (``docs/second_variation.md``, (SV.3)).
 
     With K = C_m + C_p, K_G = C_m C_p, T₂ = C_m² + C_p², Λ = K + q/2 (the coefficient
     of δK) and Ω = ½K² + σ̂ + ½qK (the Lagrangian density)::
 
-        a_u = K_G (Ω − ΛK) + ½T₂² − ½pK,
+        a_u = K_G (Ω − ΛK) − ½pK,
         a_d = ½(Ω − Λ²) + ½Λ(C_m − C_p),    a_w = ½(Ω − Λ²) − ½Λ(C_m − C_p),
-        c_e = T₂ − ½Λ² + Λ(C_m − C_p),      c_P = T₂ − ½Λ² − Λ(C_m − C_p).
+        c_e = −½Λ² + Λ(C_m − C_p),          c_P = −½Λ² − Λ(C_m − C_p).
+
+    The O(1/a⁴) terms of a neck of radius a are all in ½δK² (small for the Jacobi
+    fields of a catenoid-like neck), so they are squared, not cancelled.
     """
     cm, cp = f["cm"], f["cp"]
     k, kg, t2 = cm + cp, cm * cp, cm * cm + cp * cp
@@ -110,11 +116,11 @@ def coefficients(f: dict, sigma_hat: float, p: float, q: float) -> dict:
     omega = 0.5 * k * k + sigma_hat + 0.5 * q * k
     split = lam * (cm - cp)
     grad = 0.5 * (omega - lam * lam)
-    return {"a_u": kg * (omega - lam * k) + 0.5 * t2 * t2 - 0.5 * p * k,
+    return {"t2": t2, "a_u": kg * (omega - lam * k) - 0.5 * p * k,
             "a_d": grad + 0.5 * split,
             "a_w": grad - 0.5 * split,
-            "c_e": t2 - 0.5 * lam * lam + split,
-            "c_P": t2 - 0.5 * lam * lam - split}
+            "c_e": -0.5 * lam * lam + split,
+            "c_P": -0.5 * lam * lam - split}
 
 
 # ---------------------------------------------------------------------------
@@ -176,12 +182,14 @@ def _hermite_values(mesh: MeshLine, coeffs: np.ndarray, s: np.ndarray, derivativ
 
 
 def default_mode_elements(shape: Shape, m_max: int = 0) -> int:
-    """Hermite elements of the mode mesh: 8 × :func:`~vesfem.fem.mesh.default_elements`
-    (graded at narrow necks), and at least ELEMENTS_PER_WAVELENGTH per wavelength
-    2π r_max/m of the highest m over the contour length."""
+    """Hermite elements of the mode mesh: 4 × :func:`~vesfem.fem.mesh.default_elements`
+    (graded at narrow necks) and at least MIN_MODE_ELEMENTS, and at least
+    ELEMENTS_PER_WAVELENGTH per wavelength 2π r_max/m of the highest m over the
+    contour length."""
     r_max = float(np.max(shape.r))
     by_m = ELEMENTS_PER_WAVELENGTH * m_max * shape.length / (2 * np.pi * r_max)
-    return int(max(ELEMENTS_PER_FEM_ELEMENT * default_elements(shape), np.ceil(by_m)))
+    return int(max(ELEMENTS_PER_FEM_ELEMENT * default_elements(shape), MIN_MODE_ELEMENTS,
+                   np.ceil(by_m)))
 
 
 def max_resolved_m(shape: Shape, n_elements: int) -> int:
@@ -241,8 +249,7 @@ class ModeMesh:
     def stiffness(self, m: int):
         f, c = self.f, self.coef
         return _stiffness.assemble(self.basis, m=float(m), r=f["r"], cos=np.cos(f["psi"]),
-                                   a_u=c["a_u"], a_d=c["a_d"], a_w=c["a_w"], c_e=c["c_e"],
-                                   c_P=c["c_P"])
+                                   **c)
 
     def rayleigh(self, coeffs: np.ndarray, m: int) -> np.ndarray:
         """Q[u] / ∫ r u² ds of each row of Hermite dofs, by quadrature of (SV.3).
@@ -255,8 +262,7 @@ class ModeMesh:
         for x in np.atleast_2d(coeffs):
             u = self.basis.interpolate(x)
             q = _energy.assemble(self.basis, u=u, m=float(m), r=f["r"], cos=np.cos(f["psi"]),
-                                 a_u=c["a_u"], a_d=c["a_d"], a_w=c["a_w"], c_e=c["c_e"],
-                                 c_P=c["c_P"])
+                                 **c)
             out.append(q / _norm.assemble(self.basis, u=u, r=f["r"]))
         return np.array(out)
 
@@ -283,46 +289,46 @@ class ModeMesh:
         return out
 
 
-def _blocks(u, m, r, cos):
-    """(u, u', w = m u/r, u'', P = cos ψ u'/r − m² u/r²) at the quadrature points."""
-    d = u.grad[0]
-    return u.value, d, m * u.value / r, u.hess[0, 0], cos * d / r - m * m * u.value / r**2
+def _blocks(u, w):
+    """(u, u', w = m u/r, u'', P = cos ψ u'/r − m² u/r², −δK = u'' + P + T₂u) at the
+    quadrature points."""
+    m, r = w["m"], w["r"]
+    value, d, e = np.asarray(u), u.grad[0], u.hess[0, 0]
+    p = w["cos"] * d / r - m * m * value / r**2
+    return value, d, m * value / r, e, p, e + p + w["t2"] * value
 
 
 @BilinearForm
 def _stiffness(u, v, w):
-    """The symmetric bilinear form of Q[u] (times ½: Q[u] = B(u, u))."""
-    m, r, cos = w["m"], w["r"], w["cos"]
-    bu, bv = _blocks(u, m, r, cos), _blocks(v, m, r, cos)
-    lap_u, lap_v = bu[3] + bu[4], bv[3] + bv[4]
-    return r * (w["a_u"] * bu[0] * bv[0] + w["a_d"] * bu[1] * bv[1] + w["a_w"] * bu[2] * bv[2]
-                + 0.5 * lap_u * lap_v
-                + 0.5 * w["c_e"] * (bu[0] * bv[3] + bv[0] * bu[3])
-                + 0.5 * w["c_P"] * (bu[0] * bv[4] + bv[0] * bu[4]))
+    """The symmetric bilinear form B of Q (B(u, u) = Q[u])."""
+    bu, bv = _blocks(u, w), _blocks(v, w)
+    return w["r"] * (0.5 * bu[5] * bv[5] + w["a_u"] * bu[0] * bv[0] + w["a_d"] * bu[1] * bv[1]
+                     + w["a_w"] * bu[2] * bv[2]
+                     + 0.5 * w["c_e"] * (bu[0] * bv[3] + bv[0] * bu[3])
+                     + 0.5 * w["c_P"] * (bu[0] * bv[4] + bv[0] * bu[4]))
 
 
 @Functional
 def _energy(w):
     """The integrand of Q[u] (SV.3) for the field ``w["u"]``."""
-    m, r, cos = w["m"], w["r"], w["cos"]
-    b = _blocks(w["u"], m, r, cos)
-    return r * (w["a_u"] * b[0] ** 2 + w["a_d"] * b[1] ** 2 + w["a_w"] * b[2] ** 2
-                + 0.5 * (b[3] + b[4]) ** 2 + b[0] * (w["c_e"] * b[3] + w["c_P"] * b[4]))
+    b = _blocks(w["u"], w)
+    return w["r"] * (0.5 * b[5] ** 2 + w["a_u"] * b[0] ** 2 + w["a_d"] * b[1] ** 2
+                     + w["a_w"] * b[2] ** 2 + b[0] * (w["c_e"] * b[3] + w["c_P"] * b[4]))
 
 
 @Functional
 def _norm(w):
-    return w["r"] * w["u"].value ** 2
+    return w["r"] * np.asarray(w["u"]) ** 2
 
 
 @BilinearForm
 def _metric(u, v, w):
-    return w["r"] * u.value * v.value
+    return w["r"] * np.asarray(u) * np.asarray(v)
 
 
 @LinearForm
 def _load(v, w):
-    return w["r"] * w["g"] * v.value
+    return w["r"] * w["g"] * np.asarray(v)
 
 
 # ---------------------------------------------------------------------------

@@ -24,10 +24,15 @@ from vesfem.fem.azimuthal import (
     max_resolved_m,
 )
 
-__all__ = ["DEFAULT_M_MAX", "Spectrum", "stability_spectrum"]
+__all__ = ["DEFAULT_M_MAX", "ZERO_MODE_TOL", "Spectrum", "stability_spectrum"]
 
 #: Azimuthal numbers checked by default (``vesfem stability``, ``solve --stability``).
 DEFAULT_M_MAX = 6
+#: Largest |computed eigenvalue| of a rigid motion for which the discretisation is
+#: called resolved.  The rigid motions are exact zero modes, so their computed
+#: eigenvalues measure the eigenvalue error (1e-9 … 1e-7 on smooth shapes; about
+#: 3e-3 at a neck of radius 2e-3 R_A, O(1) at 2e-5: ``docs/second_variation.md`` §9).
+ZERO_MODE_TOL = 1e-2
 
 
 @dataclass
@@ -61,6 +66,25 @@ class Spectrum:
         return [(md.m, float(x)) for md in self.modes for x in md.zero_modes]
 
     @property
+    def zero_mode_error(self) -> float:
+        """max |λ| of the rigid motions: the size of the eigenvalue error (0 if none)."""
+        return max((abs(x) for _, x in self.zero_modes), default=0.0)
+
+    @property
+    def resolved(self) -> bool:
+        """Whether the rigid motions come out as zero modes to ZERO_MODE_TOL, so that the
+        verdict can be trusted for eigenvalues farther than that from zero."""
+        return self.zero_mode_error <= ZERO_MODE_TOL
+
+    @property
+    def marginal_modes(self) -> list[tuple[int, float]]:
+        """(m, λ) of eigenvalues within 10 zero-mode errors of zero: their sign, and so
+        the verdict, is not certain at this resolution."""
+        margin = 10.0 * self.zero_mode_error
+        return [(md.m, float(x)) for md in self.modes for x in md.eigenvalues
+                if abs(x) <= margin]
+
+    @property
     def lowest(self) -> tuple[int, float]:
         """(m, λ) of the lowest non-rigid eigenvalue over all m."""
         return min(((md.m, md.lowest) for md in self.modes), key=lambda item: item[1])
@@ -71,7 +95,8 @@ class Spectrum:
 
     def summary(self, mode_shapes: bool = False, samples: int = 201) -> dict:
         """Plain numbers for ``--json``: ``modes``, ``zero_modes``, ``stable``,
-        ``unstable_modes`` and the shape's multipliers (R_A = 1 units).  With
+        ``unstable_modes``, ``zero_mode_error``, ``resolved``, ``marginal_modes`` and the
+        shape's multipliers (R_A = 1 units).  With
         ``mode_shapes`` every item of ``modes`` carries ``vectors``: for each
         eigenvalue the contour and the mode sampled at ``samples`` points,
         ``{"s", "r", "z", "psi", "delta_n"}`` (s from the north pole, ∫ δn² dA = 1)."""
@@ -98,6 +123,8 @@ class Spectrum:
             "zero_modes": [{"m": m, "eigenvalue": x} for m, x in self.zero_modes],
             "stable": self.stable,
             "unstable_modes": [{"m": m, "eigenvalue": x} for m, x in self.unstable_modes],
+            "zero_mode_error": self.zero_mode_error, "resolved": self.resolved,
+            "marginal_modes": [{"m": m, "eigenvalue": x} for m, x in self.marginal_modes],
             "sigma": f(shape.sigma), "pressure": f(shape.pressure), "c0": f(shape.c0),
             "m": f(shape.m), "m0": f(shape.m0), "alpha": f(shape.alpha),
             "energy": f(shape.energy), "elements": int(self.n_elements),
