@@ -44,6 +44,7 @@ _API = {
     "stability_spectrum": "vesfem.fem.spectrum",
     "Spectrum": "vesfem.fem.spectrum",
     "azimuthal_modes": "vesfem.fem.azimuthal",
+    "thermal_fluctuations": "vesfem.fem.fluctuations",
     # phases: the fixed-volume sequence of chapter 3 and the SC phase diagram
     "necked_shape": "vesfem.phases.necked",
     "necked_near_kissing": "vesfem.phases.necked",

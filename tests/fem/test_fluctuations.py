@@ -17,7 +17,11 @@ import pytest
 
 from vesfem.core.errors import ParameterError
 from vesfem.core.model import Model
-from vesfem.fem.fluctuations import SECTION_POINTS, effective_tension, thermal_fluctuations
+from vesfem.fem.fluctuations import (
+    SECTION_POINTS,
+    milner_safran_tension,
+    thermal_fluctuations,
+)
 from vesfem.fem.spectrum import stability_spectrum
 from vesfem.solver.branches import solve_shape
 from vesfem.theory import fluctuations as ms
@@ -45,7 +49,7 @@ def prolate_fluct():
 
 def l_cut(fl) -> int:
     """The largest l of a sphere below the cut-off Λ_c."""
-    bar = effective_tension(fl.shape)
+    bar = milner_safran_tension(fl.shape)
     ls = np.arange(2, 200)
     return int(ls[0.5 * (ls - 1) * (ls + 2) * (ls * (ls + 1) + bar) < fl.cutoff][-1])
 
@@ -55,7 +59,7 @@ def l_cut(fl) -> int:
 # --------------------------------------------------------------------------
 def test_sphere_mode_amplitudes_are_milner_safran(sphere_fluct):
     fl = sphere_fluct
-    bar = effective_tension(fl.shape)
+    bar = milner_safran_tension(fl.shape)
     assert bar == pytest.approx(ms.effective_tension(SIGMA, fl.shape.c0), rel=1e-12)
     for m in range(M_MAX + 1):
         ls = max(m, 2) + np.arange(K)
@@ -64,7 +68,7 @@ def test_sphere_mode_amplitudes_are_milner_safran(sphere_fluct):
 
 def test_sphere_equatorial_spectrum_is_milner_safran(sphere_fluct):
     fl = sphere_fluct
-    bar = effective_tension(fl.shape)
+    bar = milner_safran_tension(fl.shape)
     assert fl.s_equator == pytest.approx(math.pi / 2, abs=1e-9)
     eq = fl.equatorial_spectrum()
     for m in range(M_MAX + 1):   # the same modes: l = max(m, 2) ... max(m, 2) + K − 1
@@ -76,7 +80,7 @@ def test_sphere_equatorial_spectrum_is_milner_safran(sphere_fluct):
 
 def test_sphere_axis_section_is_a_great_circle(sphere_fluct):
     fl = sphere_fluct
-    bar = effective_tension(fl.shape)
+    bar = milner_safran_tension(fl.shape)
     top = l_cut(fl)
     assert top == M_MAX - 1                    # m = 12 bounds the cut-off: l <= 11 summed
     q = np.arange(9)
@@ -86,7 +90,7 @@ def test_sphere_axis_section_is_a_great_circle(sphere_fluct):
 
 def test_sphere_mean_square_normal_and_truncation(sphere_fluct):
     fl = sphere_fluct
-    bar = effective_tension(fl.shape)
+    bar = milner_safran_tension(fl.shape)
     top = l_cut(fl)
     s = np.linspace(0.0, math.pi, 9)
     inside = ms.mean_square_displacement(bar, 1.0, l_max=top)
@@ -153,7 +157,7 @@ def test_quasi_spherical_prolates_approach_milner_safran():
         fl = thermal_fluctuations(solve_shape(Model("sc", v=v, c0=0.0), "prolate"), kappa=1.0,
                                   m=6, k=K)
         assert fl.quasi_spherical
-        bar = effective_tension(fl.shape)
+        bar = milner_safran_tension(fl.shape)
         eq = fl.equatorial_spectrum()
         ref = [ms.equatorial_spectrum(m, bar, 1.0, l_max=m + K - 1) for m in range(3, 7)]
         devs.append(float(np.max(np.abs(eq[3:7] / ref - 1))))

@@ -43,7 +43,7 @@ from vesfem.fem.spectrum import Spectrum, stability_spectrum
 from vesfem.theory import fluctuations as ms
 
 __all__ = ["DEFAULT_M_MAX", "DEFAULT_K", "QUASI_SPHERICAL_V", "Fluctuations",
-           "thermal_fluctuations", "spectral_cutoff", "effective_tension"]
+           "thermal_fluctuations", "spectral_cutoff", "milner_safran_tension"]
 
 #: Azimuthal numbers and modes per m of ``vesfem fluctuations`` by default: the sums
 #: (F2)-(F5) then hold every mode below Λ_c ≈ λ(l = 24) of a sphere, ≈ 0.3 % left out.
@@ -59,8 +59,8 @@ CUTOFF_MARGIN = 1e-3
 SECTION_POINTS = 512
 
 
-def effective_tension(shape: Shape) -> float:
-    """σ̄ = σ̂ + q (R_A = 1): the tension of Milner–Safran's (MS1) for a sphere with the
+def milner_safran_tension(shape: Shape) -> float:
+    """σ̄ = σ̂ + q (R_A = 1), any model: the tension of Milner–Safran's (MS1) for a sphere with the
     shape's multipliers ((3.37): σ + c0²/2 − 2c0 for SC)."""
     sigma_hat, _, q = multipliers(shape)
     return float(sigma_hat + q)
@@ -177,7 +177,7 @@ class Fluctuations:
     def milner_safran(self, orders) -> np.ndarray | None:
         """(MS2) at the shape's effective tension for the Fourier orders ``orders`` (R_A²
         units), or None where σ̄ ≤ −6 (no quasi-spherical equilibrium)."""
-        tension = effective_tension(self.shape)
+        tension = milner_safran_tension(self.shape)
         if not tension > -6.0:
             return None
         return np.atleast_1d(ms.equatorial_spectrum(np.asarray(orders), tension, self.kappa))
@@ -207,7 +207,7 @@ class Fluctuations:
             "model": shape.model.name, "branch": shape.branch, "v": float(shape.v),
             "c0": float(shape.c0), "sigma": float(shape.sigma),
             "pressure": float(shape.pressure), "energy": float(shape.energy),
-            "kappa": self.kappa, "effective_tension": effective_tension(shape),
+            "kappa": self.kappa, "effective_tension": milner_safran_tension(shape),
             "m_max": max(self.spectrum.m_values),
             "k": int(self.spectrum.modes[0].eigenvalues.size),
             "elements": int(self.spectrum.n_elements),
