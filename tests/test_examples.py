@@ -92,3 +92,53 @@ def test_example_runs_quick_and_writes_its_png(runs, name):
             s = mesh.read_surface(line)
             assert s.n_triangles > 0 and s.volume() > 0
 
+
+
+# --- examples/nonaxisymmetric_scan.py: the m >= 1 scans of issue 21, item 4 -----------
+@pytest.fixture(scope="module")
+def nonaxisymmetric(tmp_path_factory):
+    """The quick scans, by the script's own main (its JSON records and its PNG)."""
+    import json
+
+    d = tmp_path_factory.mktemp("nonaxisymmetric")
+    p = subprocess.run([sys.executable, str(EXAMPLES / "nonaxisymmetric_scan.py"), "--quick",
+                        "--out", str(d), "--meshes", str(d)], capture_output=True, text=True,
+                       timeout=TIMEOUT, cwd=d)
+    assert p.returncode == 0, p.stderr[-3000:]
+    return d, p.stdout, json.loads((d / "nonaxisymmetric_scan_quick.json").read_text())
+
+
+def test_nonaxisymmetric_scan_quick_writes_its_png(nonaxisymmetric):
+    d, stdout, _ = nonaxisymmetric
+    png = d / "nonaxisymmetric_scan.png"
+    assert str(png) in stdout.splitlines()
+    background, n_colours, _, _ = stats(rgb(png))
+    assert background < 0.97 and n_colours > 20
+
+
+def test_nonaxisymmetric_scan_finds_the_oblate_m2_onset(nonaxisymmetric):
+    """SC, c0 = 0: the oblate is a saddle toward the triaxial shapes (m = 2) near the
+    sphere and a minimum against every m ≤ 6 below an onset between v = 0.7 and 0.8,
+    located (solved) where its m = 2 eigenvalue changes sign between the bracketing
+    shapes; the prolate at v = 0.8 stays stable for every m over c0 in [0, 4]."""
+    _, _, out = nonaxisymmetric
+    records = {r["name"]: r for r in out["records"]}
+    obl = records["oblate/discocyte"]
+    (onset,) = obl["onsets"]
+    assert onset["m"] == 2 and onset["kind"] == "regains" and onset["located"] == "solved"
+    assert 0.7 < onset["value"] < 0.8
+    lo, hi = onset["eigenvalues"]
+    assert lo < 0 < hi                                      # v decreases along the branch
+    assert records["prolate (symmetric)"]["onsets"] == []
+
+
+def test_nonaxisymmetric_scan_ade_oblate_is_the_mapped_da_oblate(nonaxisymmetric):
+    """The ΔA oblate at v = 0.7 first goes unstable to m = 2 as Δa grows; the ADE shape
+    solved at m0 = m + 2c̄0/α of that onset (α = 1.4 and 4) has the same vanishing
+    eigenvalue (the m ≥ 1 spectrum depends only on the contour and multipliers)."""
+    _, _, out = nonaxisymmetric
+    da = next(r for r in out["records"] if r["name"] == "oblate (ΔA)")
+    assert da["first_unstable"]["m"] == 2
+    assert len(out["ade_checks"]) == 2
+    for c in out["ade_checks"]:
+        assert abs(c["lambda_ade"]) < 1e-5 and abs(c["lambda_ade"] - c["lambda_da"]) < 1e-6

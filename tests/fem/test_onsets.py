@@ -129,3 +129,31 @@ def test_ade_shape_at_the_mapped_m0_has_the_same_m_ge_1_spectrum(oblates):
         for m in range(1, 5):
             assert other.of(m) == pytest.approx(base.of(m), rel=1e-5, abs=1e-6)
     assert math.isfinite(base.eigenvalue)
+
+
+def test_fixed_volume_sequence_carries_the_verdicts_of_its_phases():
+    """The chapter-3 sequence at V = 272 (C0 = 1 units, Δ ≤ 0.1): every point and both
+    sides of every transition carry a verdict whose flag is the sign of its lowest
+    eigenvalue; the sphere S is the closed form (3.37) and sits on the l = 2 line
+    (S → E is second order: C_2 = 0 for every m ≤ 2), and along E the m = 2 eigenvalue
+    grows out of that zero; E and N at their solved crossing are minima for every m."""
+    from vesfem.phases.sequence import fixed_volume_sequence
+
+    res = fixed_volume_sequence(272.0, 0.1, step=0.01, workers=1)
+    for q in res["points"]:
+        d = q.summary()
+        low = d["lowest_nonaxisymmetric"]
+        assert d["stable_all_m"] is all(x > 0 for _, x in d["nonaxisymmetric_lowest"])
+        assert low["eigenvalue"] == min(x for _, x in d["nonaxisymmetric_lowest"])
+    sphere = res["points"][0]
+    assert sphere.phase == "S"
+    exact = sphere_verdict(sphere.sigma, sphere.pressure, sphere.radii[0])
+    assert dict(sphere.nonaxisymmetric) == pytest.approx(dict(exact.lowest))
+    assert abs(exact.of(2)) < 1e-9 * exact.of(3)
+    e = [q for q in res["candidates"]["E"] if q.nonaxisymmetric][:3]
+    lam2 = [dict(q.nonaxisymmetric)[2] for q in e]
+    assert 0 < lam2[0] < lam2[1] < lam2[2]
+    (en,) = [t.summary() for t in res["transitions"] if (t.before, t.after) == ("E", "N")]
+    assert en["located"] == "solved" and en["stable_all_m"] is True
+    assert en["stable_all_m_from"] is True and en["stable_all_m_to"] is True
+    assert isinstance(res["nonaxisymmetric_onsets"], list)

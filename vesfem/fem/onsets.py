@@ -43,7 +43,7 @@ from vesfem.theory.perturbation import quadratic_coefficient
 
 __all__ = ["M_MAX", "Verdict", "Onset", "BranchScan", "verdict", "verdicts",
            "sphere_verdict", "combined", "verdict_fields", "scan_branch", "chord_solver",
-           "natural_solver", "lowest_of_m"]
+           "natural_solver", "lowest_of_m", "first_losses"]
 
 #: Azimuthal numbers 1 … M_MAX are checked (as ``vesfem stability`` does by default).
 M_MAX = 6
@@ -230,7 +230,8 @@ class Onset:
         out = {"branch": self.branch, "parameter": self.parameter, "m": int(self.m),
                "value": float(self.value), "kind": self.kind, "located": self.located,
                "bracket": [float(x) for x in self.bracket],
-               "eigenvalues": [float(x) for x in self.eigenvalues]}
+               "eigenvalues": [float(x) for x in self.eigenvalues],
+               "eigenvalue": finite_or_none(self.eigenvalue)}
         out.update(self.extra)
         return out
 

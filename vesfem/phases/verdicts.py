@@ -259,16 +259,17 @@ def sequence_onsets(volume: float, candidates: dict, xtol: float = 1e-4) -> list
             continue
         samples = [(q, point_verdict(q)) for q in pts]
         samples = [(q, v) for q, v in samples if v is not None]
-        necked = bool(samples) and all(q.shape is not None and q.shape.state.ensemble.kind
-                                       == "neck_V" for q, _ in samples)
-        if necked:
-            samples = [(q, v) for q, v in samples if q.neck_radius]
+        solved = [(q, v) for q, v in samples if q.shape is not None]
+        refine = len(solved) >= 2         # else loaded from the database: interpolate
+        if refine:                        # the analytic ends (kissing limit, onset) out
+            samples = solved
+        necked = refine and all(q.shape.state.ensemble.kind == "neck_V" and q.neck_radius
+                                for q, _ in samples)
         if len(samples) < 2:
             continue
         qs = [q for q, _ in samples]
         values = [math.log(q.neck_radius) if necked else q.excess_area for q in qs]
         by_id = {id(q.shape): q for q in qs if q.shape is not None}
-        refine = all(q.shape is not None for q in qs)
 
         def solve_at(x, near, label=label, necked=necked, by_id=by_id):
             q = by_id[id(near)]

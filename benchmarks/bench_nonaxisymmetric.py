@@ -1,0 +1,64 @@
+"""Issue 21 item 7 (second half): the m ≥ 1 scan of a whole diagram costs no more than
+1.5× the diagram itself.
+
+Times each diagram twice in one process, one core (workers=1): with the m ≥ 1 verdicts
+and onsets of :mod:`vesfem.phases.verdicts`, and with them switched off (the attaching
+functions replaced by no-ops), and prints both times and their ratio:
+
+* ``sequence``: ``vesfem phases --volume V`` (fixed_volume_sequence, V = 272, Δ ≤ DMAX);
+* ``budding``: one row of ``vesfem budding`` (budding_row, α = 4, c0 = 0, v = 0.85);
+* ``section``: one volume of ``vesfem phases --c0 3`` (section_point, v = 0.85).
+
+Run:  python benchmarks/bench_nonaxisymmetric.py [sequence|budding|section ...] [DMAX]
+"""
+import sys
+import time
+import warnings
+from contextlib import contextmanager
+
+from vesfem.phases import ade_diagram, section, sequence, verdicts
+
+
+@contextmanager
+def scan_off():
+    """Every verdict hook a no-op: the diagram as it was before the m ≥ 1 scan."""
+    saved = (verdicts.with_verdict, verdicts.sequence_onsets, verdicts.phase_at,
+             ade_diagram.budding_verdicts, section.section_verdicts)
+    verdicts.with_verdict = lambda q: q
+    verdicts.sequence_onsets = lambda volume, candidates, **kw: []
+    verdicts.phase_at = lambda *a, **kw: None
+    ade_diagram.budding_verdicts = lambda row, *a, **kw: row
+    section.section_verdicts = lambda point, shapes: None
+    try:
+        yield
+    finally:
+        (verdicts.with_verdict, verdicts.sequence_onsets, verdicts.phase_at,
+         ade_diagram.budding_verdicts, section.section_verdicts) = saved
+
+
+def run(name: str, dmax: float):
+    if name == "sequence":
+        return sequence.fixed_volume_sequence(272.0, dmax, step=0.01, workers=1)
+    if name == "budding":
+        return ade_diagram.budding_row(0.85, 4.0, 0.0, {})
+    return section.section_point(0.85, [3.0])
+
+
+def main(argv):
+    warnings.simplefilter("ignore")
+    names = [a for a in argv if not a[0].isdigit() and a[0] != "."] or ["sequence"]
+    dmax = float(next((a for a in argv if a[0].isdigit() or a[0] == "."), 0.1))
+    for name in names:
+        t0 = time.perf_counter()
+        with scan_off():
+            run(name, dmax)
+        plain = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        run(name, dmax)
+        full = time.perf_counter() - t0
+        print(f"{name:9} without the m >= 1 scan {plain:7.1f} s, with it {full:7.1f} s: "
+              f"ratio {full / plain:.2f} (scan alone {full - plain:.1f} s)", flush=True)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
