@@ -7,9 +7,10 @@ functions replaced by no-ops), and prints both times and their ratio:
 
 * ``sequence``: ``vesfem phases --volume V`` (fixed_volume_sequence, V = 272, Δ ≤ DMAX);
 * ``budding``: one row of ``vesfem budding`` (budding_row, α = 4, c0 = 0, v = 0.85);
-* ``section``: one volume of ``vesfem phases --c0 3`` (section_point, v = 0.85).
+* ``section``: one volume of ``vesfem phases --c0 3`` (section_point, v = 0.85);
+* ``da``: one volume of each line of Fig. 4.1 (da_diagram: C^pear and C^sto at v = 0.8).
 
-Run:  python benchmarks/bench_nonaxisymmetric.py [sequence|budding|section ...] [DMAX]
+Run:  python benchmarks/bench_nonaxisymmetric.py [sequence|budding|section|da ...] [DMAX]
 """
 import sys
 import time
@@ -22,8 +23,14 @@ from vesfem.phases import ade_diagram, section, sequence, verdicts
 @contextmanager
 def scan_off():
     """Every verdict hook a no-op: the diagram as it was before the m ≥ 1 scan."""
+    from vesfem.fem import onsets
+
     saved = (verdicts.with_verdict, verdicts.sequence_onsets, verdicts.phase_at,
-             ade_diagram.budding_verdicts, section.section_verdicts)
+             ade_diagram.budding_verdicts, section.section_verdicts, verdicts.oblate_verdicts,
+             onsets.verdict_fields, onsets.verdict)
+    verdicts.oblate_verdicts = lambda onset: {}
+    onsets.verdict_fields = lambda v: {}          # the verdict at C of tricritical.bifurcation
+    onsets.verdict = lambda shape, *a, **kw: None
     verdicts.with_verdict = lambda q: q
     verdicts.sequence_onsets = lambda volume, candidates, **kw: []
     verdicts.phase_at = lambda *a, **kw: None
@@ -33,7 +40,8 @@ def scan_off():
         yield
     finally:
         (verdicts.with_verdict, verdicts.sequence_onsets, verdicts.phase_at,
-         ade_diagram.budding_verdicts, section.section_verdicts) = saved
+         ade_diagram.budding_verdicts, section.section_verdicts, verdicts.oblate_verdicts,
+         onsets.verdict_fields, onsets.verdict) = saved
 
 
 def run(name: str, dmax: float):
@@ -41,6 +49,10 @@ def run(name: str, dmax: float):
         return sequence.fixed_volume_sequence(272.0, dmax, step=0.01, workers=1)
     if name == "budding":
         return ade_diagram.budding_row(0.85, 4.0, 0.0, {})
+    if name == "da":
+        from vesfem.phases.da_diagram import da_diagram
+
+        return da_diagram([0.8], [0.8], workers=1)
     return section.section_point(0.85, [3.0])
 
 

@@ -8,7 +8,9 @@ branches lose stability to an antisymmetric mode (FEM second variation):
   (:func:`vesfem.phases.tricritical.bifurcation_or_end`);
 * C^sto, oblates → stomatocytes (:func:`vesfem.fem.stability.stomatocyte_instability`);
 
-and the vesiculation lines are closed forms: L^pear (4.26), external buds, Δa in
+each with the m ≥ 1 verdict of its shape (:mod:`vesfem.phases.verdicts`) and the
+lines where the oblates lose stability to some m ≥ 1; and the vesiculation lines are
+closed forms: L^pear (4.26), external buds, Δa in
 [1, √2], and L^sto, internal ones, Δa in [0, 1] (the same cubic v = (3Δa − Δa³)/2,
 :mod:`vesfem.theory.vesiculation`).
 """
@@ -35,17 +37,24 @@ def stomatocyte_line(volumes, *, workers: int | None = None) -> list[dict]:
 
 def _stomatocyte_point(v: float) -> dict:
     from vesfem.fem.stability import stomatocyte_instability
+    from vesfem.phases import verdicts
 
     onset = stomatocyte_instability(v)
     return {"v": v, "c0_bar": float(onset.value),
-            "delta_a": float(onset.shape.m / (4.0 * math.pi))}
+            "delta_a": float(onset.shape.m / (4.0 * math.pi)),
+            **verdicts.oblate_verdicts(onset)}
 
 
 def da_diagram(pear_volumes, stomatocyte_volumes, *, workers: int | None = None,
                points: int = 200) -> dict:
     """Fig. 4.1: ``C_pear`` and ``C_sto`` (computed, [v, Δa] per volume), ``L_pear``
-    and ``L_sto`` (closed forms, ``points`` each), and ``rows`` with the numbers."""
+    and ``L_sto`` (closed forms, ``points`` each), and ``rows`` with the numbers (the
+    C^pear rows with ``verdict_C``, the C^sto rows with ``stable_all_m`` and
+    ``lowest_nonaxisymmetric`` of the oblate there and the onsets along the oblates);
+    ``nonaxisymmetric_onsets``: lines {branch, m, kind, points [[v, Δa], ...]} where the
+    oblates (c0 from C^sto up to 2) lose or regain stability to some m ≥ 1."""
     from vesfem.phases.tricritical import tricritical_line
+    from vesfem.phases.verdicts import lines_of
 
     line = tricritical_line(pear_volumes, workers=workers)
     sto = stomatocyte_line(stomatocyte_volumes, workers=workers)
@@ -55,4 +64,5 @@ def da_diagram(pear_volumes, stomatocyte_volumes, *, workers: int | None = None,
             "C_sto": [[r["v"], r["delta_a"]] for r in sto],
             "L_pear": np.column_stack([limit_volume(outer), outer]).tolist(),
             "L_sto": np.column_stack([inner_limit_volume(inner), inner]).tolist(),
-            "rows": {"pear": line, "stomatocyte": sto}}
+            "rows": {"pear": line, "stomatocyte": sto},
+            "nonaxisymmetric_onsets": lines_of(sto, "delta_a")}

@@ -44,7 +44,9 @@ def bifurcation(v: float, c0_values=None, offsets=(0.005, 0.01, 0.015, 0.02),
     (4.3), so they sample c̄0(m) on the pear branch next to C: G_a''(m_C) is 2 dc̄0/dm
     of a quadratic through them, evaluated at m_C.  Keys as
     :func:`vesfem.phases.budding.end_of`, plus ``c0_bar_C_branch``, that quadratic's c̄0
-    at m_C (equal to c̄0_C when the pears found are the ones that bifurcate at C)."""
+    at m_C (equal to c̄0_C when the pears found are the ones that bifurcate at C), and
+    ``verdict_C``, the m ≥ 1 verdict of the symmetric shape at C
+    (:func:`vesfem.fem.onsets.verdict_fields`)."""
     from vesfem.fem.stability import asymmetry, pear_instability, pear_seed
 
     onset = None
@@ -73,8 +75,11 @@ def bifurcation(v: float, c0_values=None, offsets=(0.005, 0.01, 0.015, 0.02),
     m = np.array([p.m for p in pears]) - m_c
     fit = np.polyfit(m, [p.c0_bar for p in pears], 2)
     g2 = 2.0 * float(np.polyval(np.polyder(fit), 0.0))
+    from vesfem.fem.onsets import verdict, verdict_fields
+
     out = {"v": v, "kind": "bifurcation", "m_C": m_c, "c0_bar_C": cbar_c, "g2_C": g2,
-           "alpha_T": None, "m0_T": None, "c0_bar_C_branch": float(np.polyval(fit, 0.0))}
+           "alpha_T": None, "m0_T": None, "c0_bar_C_branch": float(np.polyval(fit, 0.0)),
+           "verdict_C": verdict_fields(verdict(onset.shape))}    # m ≥ 1 of the shape at C
     if g2 < 0:
         out["alpha_T"] = -g2
         out["m0_T"] = m_c + 2.0 * cbar_c / -g2

@@ -167,6 +167,24 @@ def budding_verdicts(row: dict, pear, prolate, alpha: float, c0: float) -> dict:
     return row
 
 
+def oblate_verdicts(onset) -> dict:
+    """The m ≥ 1 verdict of the oblate at C^sto (an :class:`~vesfem.fem.stability.
+    Instability` of :func:`~vesfem.fem.stability.stomatocyte_instability`) and the onsets
+    along the oblates: its branch (c0 from 0 down) continued to c0 = 2 (larger Δa,
+    toward the prolates), in increasing c0, each with Δa and c̄0 (Fig. 4.1)."""
+    from vesfem.fem.onsets import verdict
+    from vesfem.solver.continuation import follow
+
+    lower = [st.shape for st in onset.branch][::-1]
+    start = lower[-1]                                  # c0 = 0
+    upper = list(follow(start, start.model, "c0", list(np.arange(0.5, 2.01, 0.5)),
+                        on_failure="stop"))
+    scan = scan_branch(lower + upper, "c0", branch="oblate")
+    return {**verdict_fields(verdict(onset.shape)),
+            "nonaxisymmetric_onsets": mapped_onsets(
+                scan, lambda s: {"delta_a": s.m / FOUR_PI, "c0_bar": float(s.c0_bar)})}
+
+
 def section_verdicts(point: dict, shapes: dict) -> None:
     """The verdict of every shape of a :func:`vesfem.phases.section.section_point`:
     ``shapes`` maps (c0, "prolate") or (c0, root index) to the solved shape; each gets
