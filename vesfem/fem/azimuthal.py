@@ -46,6 +46,8 @@ __all__ = [
 
 #: Gauss order of the Hermite forms (the integrands are smooth, r ≈ s at the poles).
 INTORDER = 10
+#: Restarts of the shift-invert Lanczos iteration before the solve gives up.
+MAX_LANCZOS = 300
 #: Elements of the mode mesh per default FEM element (Hermite cubics, h⁴ eigenvalues),
 #: and at least MIN_MODE_ELEMENTS.  More elements in a neck do not help once the
 #: round-off of the fourth-order form takes over (``docs/second_variation.md``, §9).
@@ -395,18 +397,47 @@ def _banded_upper(A: sp.spmatrix, bw: int) -> np.ndarray:
 
 
 def _shift_below(H, M, bw: int) -> tuple[float, np.ndarray]:
-    """A shift τ below every eigenvalue of H u = λ M u, and the banded Cholesky factor of
-    H − τM, which exists exactly when τ is below the spectrum."""
-    scale = max(1.0, float(np.max(np.abs(H.diagonal()) / np.maximum(M.diagonal(), 1e-300))))
-    tau = -1.0
-    while True:
+    """A shift τ just below every eigenvalue of H u = λ M u, and the banded Cholesky
+    factor of H − τM, which exists exactly when τ is below the spectrum.
+
+    τ is bracketed by factorisations at τ = ±2^j and bisected to within 1/64 of the
+    bracket: shift-invert Lanczos converges in a few steps when λ_min − τ is small
+    against the gaps of the spectrum (a far shift, such as −1 below λ_min = 2000 or
+    below the soft modes of a narrow neck, took thousands of steps)."""
+    def factor(tau):
         try:
-            return tau, sla.cholesky_banded(_banded_upper(H - tau * M, bw), lower=False)
+            return sla.cholesky_banded(_banded_upper(H - tau * M, bw), lower=False)
         except np.linalg.LinAlgError:
-            tau *= 4.0
-            if -tau > 1e8 * scale:
+            return None
+
+    scale = max(1.0, float(np.max(np.abs(H.diagonal()) / np.maximum(M.diagonal(), 1e-300))))
+    below, chol, above = -1.0, factor(-1.0), None
+    if chol is None:
+        above = below
+        while chol is None:
+            below *= 4.0
+            if -below > 1e8 * scale:
                 raise ConvergenceError("no shift below the spectrum of the second variation "
-                                       "(the Hessian is not bounded below on this mesh)") from None
+                                       "(the Hessian is not bounded below on this mesh)")
+            chol = factor(below)
+            if chol is None:
+                above = below
+    else:
+        trial = 1.0
+        while above is None and trial < 1e8 * scale:
+            f = factor(trial)
+            if f is None:
+                above = trial
+            else:
+                below, chol, trial = trial, f, 4.0 * trial
+    for _ in range(6 if above is not None else 0):
+        mid = 0.5 * (below + above)
+        f = factor(mid)
+        if f is None:
+            above = mid
+        else:
+            below, chol = mid, f
+    return below, chol
 
 
 def _lowest_eigenpairs(H, M, C: np.ndarray, ranks: tuple | None, k: int) -> np.ndarray:
@@ -463,7 +494,12 @@ def _lowest_eigenpairs(H, M, C: np.ndarray, ranks: tuple | None, k: int) -> np.n
     kk = min(k, n - len(C) - 1)
     ncv = min(n - 1, max(2 * kk + 1, kk + 20))
     B = spla.LinearOperator((n, n), matvec=op, dtype=float)
-    mu, Y = spla.eigsh(B, k=kk, which="LA", ncv=ncv, tol=1e-12, maxiter=50 * n)
+    try:
+        mu, Y = spla.eigsh(B, k=kk, which="LA", ncv=ncv, tol=1e-10, maxiter=MAX_LANCZOS)
+    except spla.ArpackNoConvergence as e:
+        raise ConvergenceError(f"the mode eigenproblem did not converge in {MAX_LANCZOS} "
+                               f"Lanczos restarts ({len(e.eigenvalues)} of {kk} "
+                               "eigenvalues)") from None
     Y = Y[:, np.argsort(-mu)]
     U = lt_inv(r_inv(project(Y)))
     U = U / np.sqrt(np.einsum("ij,ij->j", U, M @ U))

@@ -68,16 +68,25 @@ class Verdict:
     note: str = "fem"
 
     @property
-    def stable_all_m(self) -> bool:
-        return all(x > 0.0 for _, x in self.lowest)
+    def stable_all_m(self) -> bool | None:
+        """None when the eigenproblem of some m did not converge (λ = nan) and every
+        other m is stable: no verdict then."""
+        if any(x <= 0.0 for _, x in self.lowest):
+            return False
+        return None if any(math.isnan(x) for _, x in self.lowest) else True
 
     @property
     def m(self) -> int:
-        return min(self.lowest, key=lambda item: item[1])[0]
+        return min(self._known, key=lambda item: item[1])[0]
 
     @property
     def eigenvalue(self) -> float:
-        return min(x for _, x in self.lowest)
+        return min(x for _, x in self._known)
+
+    @property
+    def _known(self) -> tuple[tuple[int, float], ...]:
+        known = tuple(item for item in self.lowest if not math.isnan(item[1]))
+        return known or self.lowest[:1]
 
     @property
     def m_max(self) -> int:
@@ -89,7 +98,8 @@ class Verdict:
     def summary(self) -> dict:
         """``{"stable_all_m", "lowest_nonaxisymmetric": {"m", "eigenvalue"}}``."""
         return {"stable_all_m": self.stable_all_m,
-                "lowest_nonaxisymmetric": {"m": int(self.m), "eigenvalue": float(self.eigenvalue)}}
+                "lowest_nonaxisymmetric": {"m": int(self.m),
+                                           "eigenvalue": finite_or_none(self.eigenvalue)}}
 
 
 def verdict_fields(v: Verdict | None) -> dict:
@@ -101,8 +111,13 @@ def verdict_fields(v: Verdict | None) -> dict:
 
 def lowest_of_m(shape: Shape, m: int, mesh: ModeMesh | None = None,
                 n_elements: int | None = None) -> float:
-    """λ_min of azimuthal number m (rigid motions excluded)."""
-    return float(azimuthal_modes(shape, m, 1, n_elements, mesh=mesh).lowest)
+    """λ_min of azimuthal number m (rigid motions excluded); nan when the eigenproblem
+    does not converge (a neck far narrower than the mesh resolves,
+    ``docs/second_variation.md`` §9)."""
+    try:
+        return float(azimuthal_modes(shape, m, 1, n_elements, mesh=mesh).lowest)
+    except ConvergenceError:
+        return math.nan
 
 
 def verdict(shape: Shape, m_max: int = M_MAX, n_elements: int | None = None) -> Verdict:
