@@ -495,7 +495,11 @@ def _lowest_eigenpairs(H, M, C: np.ndarray, ranks: tuple | None, k: int) -> np.n
     ncv = min(n - 1, max(2 * kk + 1, kk + 20))
     B = spla.LinearOperator((n, n), matvec=op, dtype=float)
     try:
-        mu, Y = spla.eigsh(B, k=kk, which="LA", ncv=ncv, tol=1e-10, maxiter=MAX_LANCZOS)
+        # a fixed start vector: ARPACK's random one makes λ differ between runs at 1e-12,
+        # and a resumed diagram must print what an uninterrupted one does
+        v0 = project(np.random.default_rng(0).standard_normal(n))
+        mu, Y = spla.eigsh(B, k=kk, which="LA", ncv=ncv, tol=1e-10, maxiter=MAX_LANCZOS,
+                           v0=v0)
     except spla.ArpackNoConvergence as e:
         raise ConvergenceError(f"the mode eigenproblem did not converge in {MAX_LANCZOS} "
                                f"Lanczos restarts ({len(e.eigenvalues)} of {kk} "
