@@ -49,8 +49,8 @@ INTORDER = 10
 #: Restarts of the shift-invert Lanczos iteration before the solve gives up.
 MAX_LANCZOS = 300
 #: Elements of the mode mesh per default FEM element (Hermite cubics, h⁴ eigenvalues),
-#: and at least MIN_MODE_ELEMENTS.  More elements in a neck do not help once the
-#: round-off of the fourth-order form takes over (``docs/second_variation.md``, §9).
+#: and at least MIN_MODE_ELEMENTS.  More elements in a narrow neck do not help once the
+#: cancellation of its large terms takes over (``docs/second_variation.md``, §9).
 ELEMENTS_PER_FEM_ELEMENT = 4
 MIN_MODE_ELEMENTS = 1024
 #: A mode of azimuthal number m needs about this many elements per meridional
