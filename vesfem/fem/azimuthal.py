@@ -28,15 +28,12 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg as sla
-import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 from scipy.interpolate import CubicHermiteSpline, CubicSpline
-from scipy.linalg.lapack import dtbtrs
 from skfem import Basis, BilinearForm, ElementLineHermite, Functional, LinearForm, MeshLine
 
-from vesfem.core.errors import ConvergenceError, ParameterError
+from vesfem.core.errors import ParameterError
 from vesfem.core.shape import Shape
+from vesfem.fem.banded_eigen import lowest_eigenpairs
 from vesfem.fem.mesh import default_elements, shape_points
 
 __all__ = [
@@ -46,8 +43,6 @@ __all__ = [
 
 #: Gauss order of the Hermite forms (the integrands are smooth, r ≈ s at the poles).
 INTORDER = 10
-#: Restarts of the shift-invert Lanczos iteration before the solve gives up.
-MAX_LANCZOS = 300
 #: Elements of the mode mesh per default FEM element (Hermite cubics, h⁴ eigenvalues),
 #: and at least MIN_MODE_ELEMENTS.  More elements in a narrow neck do not help once the
 #: cancellation of its large terms takes over (``docs/second_variation.md``, §9).
@@ -387,129 +382,6 @@ def _independent(rows: list, free: np.ndarray, rtol: float = 1e-8) -> np.ndarray
 # ---------------------------------------------------------------------------
 # the eigenproblem
 # ---------------------------------------------------------------------------
-def _banded_upper(A: sp.spmatrix, bw: int) -> np.ndarray:
-    A = A.tocsr()
-    n = A.shape[0]
-    ab = np.zeros((bw + 1, n))
-    for k in range(bw + 1):
-        ab[bw - k, k:] = A.diagonal(k)
-    return ab
-
-
-def _shift_below(H, M, bw: int) -> tuple[float, np.ndarray]:
-    """A shift τ just below every eigenvalue of H u = λ M u, and the banded Cholesky
-    factor of H − τM, which exists exactly when τ is below the spectrum.
-
-    τ is bracketed by factorisations at τ = ±2^j and bisected to within 1/64 of the
-    bracket: shift-invert Lanczos converges in a few steps when λ_min − τ is small
-    against the gaps of the spectrum (a far shift, such as −1 below λ_min = 2000 or
-    below the soft modes of a narrow neck, took thousands of steps)."""
-    def factor(tau):
-        try:
-            return sla.cholesky_banded(_banded_upper(H - tau * M, bw), lower=False)
-        except np.linalg.LinAlgError:
-            return None
-
-    scale = max(1.0, float(np.max(np.abs(H.diagonal()) / np.maximum(M.diagonal(), 1e-300))))
-    below, chol, above = -1.0, factor(-1.0), None
-    if chol is None:
-        above = below
-        while chol is None:
-            below *= 4.0
-            if -below > 1e8 * scale:
-                raise ConvergenceError("no shift below the spectrum of the second variation "
-                                       "(the Hessian is not bounded below on this mesh)")
-            chol = factor(below)
-            if chol is None:
-                above = below
-    else:
-        trial = 1.0
-        while above is None and trial < 1e8 * scale:
-            f = factor(trial)
-            if f is None:
-                above = trial
-            else:
-                below, chol, trial = trial, f, 4.0 * trial
-    for _ in range(6 if above is not None else 0):
-        mid = 0.5 * (below + above)
-        f = factor(mid)
-        if f is None:
-            above = mid
-        else:
-            below, chol = mid, f
-    return below, chol
-
-
-def _lowest_eigenpairs(H, M, C: np.ndarray, ranks: tuple | None, k: int) -> np.ndarray:
-    """M-normalised eigenvectors (columns) of the k lowest eigenvalues of H u = λ M u on
-    {C u = 0} (plus an optional PSD term ρ g gᵀ, passed as ``ranks`` = (ρ, g)).
-
-    With a shift τ below the unconstrained spectrum, A = H − τM (+ ρggᵀ) = LLᵀ is
-    positive definite, and the lowest λ are the largest μ = 1/(λ − τ) of the
-    *standard* symmetric problem L⁻¹ M L⁻ᵀ y = μ y, u = L⁻ᵀ y, restricted to
-    y ⊥ L⁻¹Cᵀ (Lanczos, ``eigsh``).  Unlike the M-inner-product iteration of the
-    generalised problem, this needs no well-conditioned M: the metric ∫ r u² of a
-    graded mesh with tiny neck elements is not.  L is a banded Cholesky factor, the
-    rank-one ADE term a factor (I + β ĝĝᵀ) beside it."""
-    n = H.shape[0]
-    # symmetric diagonal scaling: on graded meshes the Hermite dofs differ in size by
-    # powers of h (value ~ r/h³, slope ~ r/h on the diagonal of H)
-    d = 1.0 / np.sqrt(np.abs(H.diagonal()) + M.diagonal())
-    Ds = sp.diags(d)
-    H, M = (Ds @ H @ Ds).tocsr(), (Ds @ M @ Ds).tocsr()
-    tau, upper = _shift_below(H, M, 3)                 # A = Uᵀ U, L = Uᵀ
-    lower = np.zeros_like(upper)
-    for j in range(4):
-        lower[j, : n - j] = upper[3 - j, j:]
-
-    def l_inv(b):                                       # L⁻¹ b
-        return dtbtrs(lower, b.reshape(n, -1), uplo="L")[0].reshape(b.shape)
-
-    def lt_inv(b):                                      # L⁻ᵀ b
-        return dtbtrs(upper, b.reshape(n, -1), uplo="U")[0].reshape(b.shape)
-
-    if ranks is None:
-        def r_inv(y):
-            return y
-    else:                                               # A + ρggᵀ = L R² Lᵀ, R = I + βĝĝᵀ
-        g = l_inv(ranks[1] * d)
-        g2 = float(g @ g)
-        gamma = (1.0 / np.sqrt(1.0 + ranks[0] * g2) - 1.0) / g2     # R⁻¹ = I + γĝĝᵀ
-
-        def r_inv(y):
-            return y + gamma * np.outer(g, g @ y).reshape(y.shape)
-    if len(C):
-        Q, _ = np.linalg.qr(r_inv(l_inv((C * d[None, :]).T)))     # y ⊥ R⁻¹L⁻¹Cᵀ
-
-        def project(y):
-            return y - Q @ (Q.T @ y)
-    else:
-        def project(y):
-            return y
-
-    def op(y):
-        y = project(y)
-        return project(r_inv(l_inv(M @ lt_inv(r_inv(y)))))
-
-    kk = min(k, n - len(C) - 1)
-    ncv = min(n - 1, max(2 * kk + 1, kk + 20))
-    B = spla.LinearOperator((n, n), matvec=op, dtype=float)
-    try:
-        # a fixed start vector: ARPACK's random one makes λ differ between runs at 1e-12,
-        # and a resumed diagram must print what an uninterrupted one does
-        v0 = project(np.random.default_rng(0).standard_normal(n))
-        mu, Y = spla.eigsh(B, k=kk, which="LA", ncv=ncv, tol=1e-10, maxiter=MAX_LANCZOS,
-                           v0=v0)
-    except spla.ArpackNoConvergence as e:
-        raise ConvergenceError(f"the mode eigenproblem did not converge in {MAX_LANCZOS} "
-                               f"Lanczos restarts ({len(e.eigenvalues)} of {kk} "
-                               "eigenvalues)") from None
-    Y = Y[:, np.argsort(-mu)]
-    U = lt_inv(r_inv(project(Y)))
-    U = U / np.sqrt(np.einsum("ij,ij->j", U, M @ U))
-    return d[:, None] * U
-
-
 def _split_rigid(prob: ModeMesh, free, Mf, U, rig) -> tuple[np.ndarray, np.ndarray]:
     """Which computed eigenvectors (columns of U, M-orthonormal) are the rigid motions.
 
@@ -569,7 +441,7 @@ def azimuthal_modes(shape: Shape, m: int, k: int = 4, n_elements: int | None = N
         g = prob.functional(prob.f["cm"] * prob.f["cp"])[free]
         ranks = (4 * np.pi**2 * model.alpha / shape.area, g)
     rig = rigid_modes(prob.fields, prob.s_nodes, m)
-    U = _lowest_eigenpairs(Hf, Mf, C, ranks, k + len(rig))
+    U = lowest_eigenpairs(Hf, Mf, C, ranks, k + len(rig))
     coeffs = np.zeros((U.shape[1], nd))
     coeffs[:, free] = U.T
     lam = prob.rayleigh(coeffs, m)
