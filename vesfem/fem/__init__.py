@@ -12,8 +12,9 @@ variation for normal perturbations u(s) cos mφ of every azimuthal number m (cub
 Hermite elements, ``docs/second_variation.md``; its banded eigensolver is
 :mod:`~vesfem.fem.banded_eigen`), :mod:`~vesfem.fem.spectrum` the verdict over all m of
 one shape, :mod:`~vesfem.fem.onsets` where branches lose it and
-:mod:`~vesfem.fem.fluctuations` the thermal spectra that follow; :mod:`~vesfem.fem.stability` classifies
-branch points and locates the loss of stability of symmetric branches; and
+:mod:`~vesfem.fem.fluctuations` the thermal spectra that follow;
+:mod:`~vesfem.fem.stability` classifies branch points and locates the loss of stability
+of symmetric branches; and
 :mod:`~vesfem.fem.cross_check` formats the ``--check-fem`` and ``--stability`` reports.
 Units and signs: ``docs/CONVENTIONS.md``.
 """
