@@ -23,11 +23,12 @@ import pytest
 
 import vesfem
 from vesfem.core.errors import ConvergenceError, ParameterError
+from vesfem.io import database
+from vesfem.io.database import code_hash, open_db
 from vesfem.phases import candidates as landscape
-from vesfem.phases import database, necked
+from vesfem.phases import necked
 from vesfem.phases import sequence as phase
 from vesfem.phases.candidates import PhasePoint, multiplet_points
-from vesfem.phases.database import code_hash, open_db
 from vesfem.phases.store import (
     CheckpointWarning,
     load_candidates,

@@ -22,7 +22,7 @@ from pathlib import Path
 
 import pytest
 
-from vesfem.phases.database import code_hash
+from vesfem.io.database import code_hash
 from vesfem.phases.store import load_candidates
 
 # One BLAS thread per process: the processes run side by side, and each one's

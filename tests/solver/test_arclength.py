@@ -6,6 +6,7 @@ narrower neck.  Natural continuation stalls there, pseudo-arclength passes it.
 """
 import math
 from dataclasses import replace
+from functools import partial
 
 import numpy as np
 import pytest
@@ -281,6 +282,9 @@ def test_branch_points_are_sign_changes_away_from_folds(prolate08):
 
 def test_stability_along_a_path(prolate08):
     """The prolate at c0 = 0 near v = 0.8 is stable to antisymmetric (pear) modes."""
+    from vesfem.fem.stability import lowest_eigenvalue
+
     path = list(arclength_path(prolate08, Model("sc", v=0.8), "v", ds=0.01, direction=-1,
-                               max_points=3, stability=True, parity=-1))
+                               max_points=3,
+                               stability=partial(lowest_eigenvalue, parity=-1)))
     assert all(p.eigenvalue is not None and p.eigenvalue > 0 for p in path)

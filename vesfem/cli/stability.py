@@ -98,6 +98,24 @@ def _check_elements(elements: int | None) -> None:
                              f"got {elements}")
 
 
+def _check_mode_options(k: int, elements: int | None, samples: int) -> None:
+    """--k, --elements and --samples, shared by both commands."""
+    _check_count(k, "--k", MAX_K)
+    _check_elements(elements)
+    if not 2 <= samples <= 10001:
+        raise ParameterError(f"--samples must be an integer in 2..10001, got {samples}")
+
+
+def _solved_shape(req: SolveRequest, validated, m_max: int, elements: int | None, st):
+    """The collocation step of both commands: the shape, the checks of solve (a failed
+    one is exit 1) and whether the mode mesh resolves m_max."""
+    st.step("collocation")
+    shape = req.solve(validated)
+    req.summary(shape)
+    _resolved(shape, m_max, elements)
+    return shape
+
+
 def _resolved(shape, m_max: int, elements: int | None) -> None:
     """ParameterError naming --m / --elements when the mode mesh cannot resolve m_max."""
     if elements is None:
@@ -155,18 +173,12 @@ def stability(
     """The second variation against every azimuthal number m: the lowest eigenvalues of
     each m, the rigid zero modes and the verdict."""
     values = parse_m(m)
-    _check_count(k, "--k", MAX_K)
-    _check_elements(elements)
-    if not 2 <= samples <= 10001:
-        raise ParameterError(f"--samples must be an integer in 2..10001, got {samples}")
+    _check_mode_options(k, elements, samples)
     if picture is not None:
         check_output(picture, (".png",), "picture", "--picture")
     validated = _validate(req)
     with Steps("stability", 2 + (picture is not None)) as st:
-        st.step("collocation")
-        shape = req.solve(validated)
-        req.summary(shape)          # the checks of solve: a failed one is exit 1
-        _resolved(shape, max(values), elements)
+        shape = _solved_shape(req, validated, max(values), elements, st)
         st.step("second variation")
         from vesfem.fem.spectrum import stability_spectrum
 
@@ -261,20 +273,14 @@ def fluctuations(
         raise ParameterError(f"--kappa (κ in k_BT) must be a finite number > 0, got {kappa}")
     if not 0 <= m_max <= MAX_M:
         raise ParameterError(f"--m-max must be an integer in 0..{MAX_M}, got {m_max}")
-    _check_count(k, "--k", MAX_K)
-    _check_elements(elements)
-    if not 2 <= samples <= 10001:
-        raise ParameterError(f"--samples must be an integer in 2..10001, got {samples}")
+    _check_mode_options(k, elements, samples)
     if not 0 <= q_max <= 200:
         raise ParameterError(f"--q-max must be an integer in 0..200, got {q_max}")
     if picture is not None:
         check_output(picture, (".png",), "picture", "--picture")
     validated = _validate(req)
     with Steps("fluctuations", 2 + (picture is not None)) as st:
-        st.step("collocation")
-        shape = req.solve(validated)
-        req.summary(shape)
-        _resolved(shape, m_max, elements)
+        shape = _solved_shape(req, validated, m_max, elements, st)
         st.step("second variation")
         from vesfem.fem.fluctuations import thermal_fluctuations
 

@@ -120,7 +120,7 @@ def sweep_command(
     max_seconds: float,
 ):
     """Solve a branch at every point of a grid or list, in parallel, into a database."""
-    from vesfem.phases.database import open_db
+    from vesfem.io.database import open_db
     from vesfem.sweeps.results import read_rows
     from vesfem.sweeps.runner import plan, sweep
 

@@ -2,8 +2,8 @@
 
 * :mod:`~vesfem.phases.candidates`: the candidate phases S, E, N, S+ns, E+ns, S+d2;
 * :mod:`~vesfem.phases.sequence`: the lowest-energy sequence and its transitions;
-* :mod:`~vesfem.phases.database`: the results database (SQLite) and its schema;
-* :mod:`~vesfem.phases.store`: the candidates in it, committed as each is done;
+* :mod:`~vesfem.phases.store`: the candidates in the results database
+  (:mod:`vesfem.io.database`), committed as each is done;
 * :mod:`~vesfem.phases.kissing`: necked ellipse + sphere shapes near kissing (C.52);
 * :mod:`~vesfem.phases.quasi_analytic`: the boundaries and special points of Fig. 3.11;
 * :mod:`~vesfem.phases.numeric`: numerical sweeps as dots of the diagram;

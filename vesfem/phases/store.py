@@ -1,6 +1,6 @@
 """The candidate phases of fixed-volume sequences in the results database.
 
-One row of the ``candidates`` table (:mod:`vesfem.phases.database`) per candidate phase
+One row of the ``candidates`` table (:mod:`vesfem.io.database`) per candidate phase
 of a sweep: the ``volume`` V (C0 = 1 units), the sweep's ``settings`` (canonical JSON of
 plain numbers: how the candidates were computed), the phase ``label``, its
 :class:`~vesfem.phases.candidates.PhasePoint` samples (``points``: zlib-compressed JSON
@@ -24,8 +24,8 @@ import zlib
 from collections.abc import Mapping
 from pathlib import Path
 
+from vesfem.io.database import current_code, open_db, transaction, worker_name
 from vesfem.phases.candidates import PhasePoint
-from vesfem.phases.database import current_code, open_db, transaction, worker_name
 
 __all__ = ["CheckpointWarning", "load_candidates", "save_candidates", "load_phase_points"]
 

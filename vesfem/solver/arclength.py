@@ -31,8 +31,9 @@ solve_bvp parameters: one row and one parameter more, two boundary conditions mo
   the chord coordinate σ = ⟨u − u_a, τ_ac⟩ between the points a, c around it, each
   evaluation a bordered solve on that hyperplane; λ(σ) = λ_f ∓ ½ κ (σ − σ_f)², so the
   parabola's vertex converges to the fold.
-* Branch points: optionally the lowest FEM eigenvalue (:func:`vesfem.fem.stability.
-  lowest_eigenvalue`) at every point; a sign change without a fold is a branch point.
+* Branch points: optionally a lowest eigenvalue at every point, from a function the
+  caller passes (e.g. :func:`vesfem.fem.stability.lowest_eigenvalue`, which sits a layer
+  above the solver); a sign change without a fold is a branch point.
 
 Shapes are ordinary collocation Shapes (R_A = 1 numbers, a SolverState that warm-starts
 :func:`vesfem.solver.collocation.solve` at their parameter value).
@@ -40,7 +41,7 @@ Shapes are ordinary collocation Shapes (R_A = 1 numbers, a SolverState that warm
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -167,7 +168,7 @@ def arclength_path(start: Shape, model: Model, parameter: str | Parameter, *,
                    ds_min: float | None = None, ds_max: float | None = None,
                    theta: float | None = None, bounds: tuple[float, float] | None = None,
                    locate_folds: bool = True, fold_tol: float = 1e-8,
-                   stability: bool = False, parity: int | None = None,
+                   stability: Callable[[Shape], float] | None = None,
                    max_turn: float = 0.6, target: float = 0.1, on_failure: str = "raise",
                    solve_kwargs: dict | None = None) -> Iterator[ArclengthPoint]:
     """Yield points (shape, λ, s, dλ/ds) of the branch through ``start`` by pseudo-arclength.
@@ -181,8 +182,9 @@ def arclength_path(start: Shape, model: Model, parameter: str | Parameter, *,
     below ``ds_min`` (default ds/64; ``ds_min = ds_max`` fixes the step) it raises
     ConvergenceError (``on_failure="raise"``) or ends (``"stop"``).  Folds are located to
     ``fold_tol`` in λ (a failure raises ConvergenceError) and attached to the point after
-    them; ``stability`` evaluates :func:`vesfem.fem.stability.lowest_eigenvalue`
-    (``parity``) at every point.
+    them; ``stability`` (shape → lowest eigenvalue, such as
+    ``functools.partial(vesfem.fem.stability.lowest_eigenvalue, parity=-1)``) is
+    evaluated at every point.
     """
     par = _parameter(parameter)
     ensemble = start.state.ensemble if ensemble is None else ensemble
@@ -199,7 +201,7 @@ def arclength_path(start: Shape, model: Model, parameter: str | Parameter, *,
     ds_max = 10.0 * ds if ds_max is None else ds_max
     prob = family.problem(value0)
     rows = np.concatenate([k * NSTATE + np.array(prob.rows) for k in range(prob.nseg)])
-    eigen = _eigenvalue(stability, parity)
+    eigen = stability if stability is not None else (lambda shape: None)
     fail = _failure(on_failure, par.name)
 
     recent = [ArclengthPoint(start, value0, 0.0, None, 0.0, 0, eigenvalue=eigen(start))]
@@ -294,14 +296,6 @@ def _failure(on_failure: str, name: str):
     return fail
 
 
-def _eigenvalue(stability: bool, parity: int | None):
-    if not stability:
-        return lambda shape: None
-    from vesfem.fem.stability import lowest_eigenvalue
-
-    return lambda shape: lowest_eigenvalue(shape, parity=parity)
-
-
 def _locate_fold(family: Family, metric: Metric, rows, prob, triple, tol: float,
                  opts: dict, max_evaluations: int = 16) -> Fold:
     """The extremum of λ between points a and c (b is the extremal point of the three).
@@ -384,7 +378,7 @@ def find_branch_points(points: list[ArclengthPoint], folds: list[Fold],
 def trace_branch(start: Shape, model: Model, parameter: str | Parameter,
                  **kw) -> ArclengthBranch:
     """Collect :func:`arclength_path` into an :class:`ArclengthBranch` (points, folds
-    and, when ``stability=True``, branch points)."""
+    and, when ``stability`` is given, branch points)."""
     name = _parameter(parameter).name
     points = list(arclength_path(start, model, parameter, **kw))
     folds = [p.fold for p in points if p.fold is not None]

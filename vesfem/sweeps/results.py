@@ -12,9 +12,9 @@ unit system, the point's parameters and the solver settings, as canonical JSON):
 * how: ``chain``, ``position`` in it, ``route`` ("direct": solved from the branch's
   guess; "continued": warm-started from the chain's previous point), ``seconds``,
   ``finished_at`` (Unix time), ``worker`` (host:pid), ``vesfem_version``, ``code_hash``
-  (:func:`vesfem.phases.database.code_hash` of the code that computed it).
+  (:func:`vesfem.io.database.code_hash` of the code that computed it).
 
-The table lives in the results database of :mod:`vesfem.phases.database`, beside the
+The table lives in the results database of :mod:`vesfem.io.database`, beside the
 candidate phases of fixed-volume sequences.  Only the sweep's parent process writes,
 one short transaction per point (WAL journal, so readers never block it and a process
 killed at any moment leaves the last committed point); a later sweep upserts, so a
@@ -32,7 +32,7 @@ from collections.abc import Iterable, Mapping
 import numpy as np
 
 from vesfem.core.errors import ParameterError
-from vesfem.phases.database import POINT_COLUMNS, RESULT_COLUMNS, current_code, open_db, transaction
+from vesfem.io.database import POINT_COLUMNS, RESULT_COLUMNS, current_code, open_db, transaction
 
 __all__ = ["done_keys", "write_record", "read_rows", "load_results", "load_contour",
            "encode_contour", "decode_contour"]

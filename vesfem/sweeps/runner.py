@@ -27,7 +27,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from vesfem.core.errors import ConvergenceError, ParameterError
-from vesfem.phases.database import RESULT_COLUMNS, current_code, open_db, worker_name
+from vesfem.io.database import RESULT_COLUMNS, current_code, open_db, worker_name
 from vesfem.sweeps import grid as _grid
 from vesfem.sweeps import results as _results
 
