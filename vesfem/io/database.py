@@ -105,9 +105,13 @@ def open_db(path, *, create: bool = True) -> sqlite3.Connection:
     try:
         conn = sqlite3.connect(path, timeout=60.0, isolation_level=None)
         conn.execute("PRAGMA busy_timeout = 60000")
+        # one read transaction: a writer creating the schema commits between the three
+        # reads otherwise, and its tables would be seen without its application id
+        conn.execute("BEGIN")
         app, = conn.execute("PRAGMA application_id").fetchone()
         version, = conn.execute("PRAGMA user_version").fetchone()
         tables = {r[0] for r in conn.execute("SELECT name FROM sqlite_master WHERE type='table'")}
+        conn.execute("COMMIT")
     except sqlite3.DatabaseError as e:
         raise ParameterError(f"db {str(path)!r} is not a results database ({e})") from None
     problem = None
