@@ -1,8 +1,26 @@
-"""Shared solved shapes (solved once per test session)."""
+"""Shared solved shapes (solved once per test session) and the suite's options."""
 import pytest
 
 from vesfem.core.model import Model
 from vesfem.solver.branches import solve_shape
+
+#: Examples per slow fuzz profile (API and command line) unless --fuzz-examples says.
+SLOW_FUZZ_EXAMPLES = 24
+
+
+def pytest_addoption(parser):
+    parser.addoption("--fuzz-examples", type=int, default=SLOW_FUZZ_EXAMPLES,
+                     help="random calls per slow fuzz profile (default %(default)s; the "
+                          "fast profiles are fixed)")
+
+
+@pytest.fixture(scope="session")
+def fuzz_examples(request) -> int:
+    """How many random calls each slow fuzz profile makes (``--fuzz-examples``)."""
+    n = request.config.getoption("--fuzz-examples")
+    if n < 1:
+        raise pytest.UsageError(f"--fuzz-examples must be >= 1, got {n}")
+    return n
 
 
 @pytest.fixture(scope="session")

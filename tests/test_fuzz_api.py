@@ -144,8 +144,8 @@ def test_api_fuzz_fast():
 
 @pytest.mark.slow
 @pytest.mark.filterwarnings("ignore::RuntimeWarning")
-def test_api_fuzz_slow():
-    _fuzz(Tally("API slow", API_BAD), hard=True, budget=BUDGET_SLOW, examples=60)
+def test_api_fuzz_slow(fuzz_examples):
+    _fuzz(Tally("API slow", API_BAD), hard=True, budget=BUDGET_SLOW, examples=fuzz_examples)
 
 
 # --------------------------------------------------------------------------

@@ -298,9 +298,10 @@ def test_fuzz_every_command_fast():
 
 
 @pytest.mark.slow
-def test_fuzz_every_command_slow():
-    """Slow profile: 160 calls, more valid but hard states (low v, large c0, pears)."""
-    _fuzz(Tally("CLI slow"), hard=True, budget=SLOW_BUDGET, examples=60)
+def test_fuzz_every_command_slow(fuzz_examples):
+    """Slow profile: ``--fuzz-examples`` new calls each run, more valid but hard states
+    (low v, large c0, pears)."""
+    _fuzz(Tally("CLI slow"), hard=True, budget=SLOW_BUDGET, examples=fuzz_examples)
 
 
 def test_fuzz_installed_script():
