@@ -1,25 +1,36 @@
-"""Core solver benchmark: cold solve, warm step, whole prolate branch, CLI start to end.
+"""Core solver benchmark: cold solve, warm step, whole prolate branch, pear step, CLI.
 
 Run:  python benchmarks/bench_core.py [--no-cli]
+      python benchmarks/bench_core.py --compare REV [--rounds N]
 Goals on a 2-core machine (issue "Sweeps at scale and speed"): cold solve < 0.3 s,
 warm step < 15 ms, prolate branch v = 0.99 → 0.6 in steps of 0.01 < 1 s,
 `vesfem solve --model sc --v 0.8 --c0 0 --branch prolate --json` < 1 s wall,
 energy accurate to 1e-8.  Each line gives the best and median wall time and, in
 brackets, the best CPU time of the process (less sensitive to a shared machine).
+
+``--compare REV`` checks REV out in a git worktree (/tmp/core_old) and measures the
+same cases with it and with this checkout in subprocesses, alternately, ``--rounds``
+times (default 3): the before/after ratios of one run, on one machine.  The energy
+errors of both are against tol = 1e-10 solves of this checkout.
 """
+import json
+import os
 import shutil
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 
 from vesfem.core.model import Model
-from vesfem.solver.branches import solve_shape
+from vesfem.solver.branches import initial_guess, solve_shape
 from vesfem.solver.collocation import solve
 from vesfem.solver.continuation import follow
 
 CLI = ["solve", "--model", "sc", "--v", "0.8", "--c0", "0", "--branch", "prolate", "--json"]
+OLD_TREE = Path("/tmp/core_old")
+ROOT = Path(__file__).resolve().parent.parent
 
 
 def best_of(fn, repeat=5):
@@ -44,34 +55,95 @@ def cli_wall(repeat=3):
     return min(walls), float(np.median(walls))
 
 
+def whole_branch():
+    start_model = Model("sc", v=0.99)
+    start = solve_shape(start_model, "prolate")
+    values = np.round(np.arange(0.98, 0.6 - 1e-9, -0.01), 10)
+    return [start] + list(follow(start, start_model, "v", values))
+
+
+def pear_start():
+    """The two-segment SC pear at (v, c0) = (0.85, 3) from its guess."""
+    return solve(Model("sc", v=0.85, c0=3.0), initial_guess("pear", 0.85, 3.0), branch="pear",
+                 junction="neck")
+
+
+def cases():
+    """Each case: (name, timed function, repeats, the shape whose energy and nodes count)."""
+    cold = solve_shape(Model("sc", v=0.8), "prolate")
+    pear = pear_start()
+    return [
+        ("cold solve v=0.8 prolate", lambda: solve_shape(Model("sc", v=0.8), "prolate"), 5,
+         lambda out: out),
+        ("warm step 0.80 -> 0.79",
+         lambda: solve(Model("sc", v=0.79), cold.state.warm, branch="prolate"), 10,
+         lambda out: out),
+        ("prolate branch v=0.99 -> 0.60 (40 shapes)", whole_branch, 3, lambda out: out[-1]),
+        ("pear step v=0.85 -> 0.84, c0=3",
+         lambda: solve(Model("sc", v=0.84, c0=3.0), pear.state.warm, branch="pear",
+                       junction="neck"), 5, lambda out: out),
+    ]
+
+
+def references():
+    """tol = 1e-10 energies of the shapes the cases end on."""
+    pear = solve(Model("sc", v=0.84, c0=3.0), pear_start().state.warm, branch="pear",
+                 junction="neck", tol=1e-10)
+    return [solve_shape(Model("sc", v=v), "prolate", tol=1e-10).energy
+            for v in (0.8, 0.79, 0.6)] + [pear.energy]
+
+
+def measure():
+    """One line of JSON per case: best and median wall, best CPU, nodes, energy."""
+    for name, fn, repeat, shape_of in cases():
+        wall, med, cpu, out = best_of(fn, repeat)
+        shape = shape_of(out)
+        print(json.dumps(dict(name=name, wall=wall, median=med, cpu=cpu, nodes=shape.nodes,
+                              energy=shape.energy)), flush=True)
+
+
+def compare(rev: str, rounds: int):
+    if not OLD_TREE.exists():
+        subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "--detach", str(OLD_TREE),
+                        rev], check=True, capture_output=True)
+    else:
+        subprocess.run(["git", "-C", str(OLD_TREE), "checkout", "--detach", rev], check=True,
+                       capture_output=True)
+    refs = references()
+    runs = {"old": [], "new": []}
+    for _ in range(rounds):
+        for label, tree in (("old", OLD_TREE), ("new", ROOT)):
+            env = dict(os.environ, PYTHONPATH=str(tree))
+            out = subprocess.run([sys.executable, str(Path(__file__).resolve()), "--measure"],
+                                 env=env, cwd="/tmp", check=True, capture_output=True, text=True)
+            runs[label].append([json.loads(line) for line in out.stdout.splitlines()])
+    print("| case | old wall (cpu) | new wall (cpu) | cpu ratio | nodes old → new | "
+          "|E − E_ref|/E old → new |")
+    print("|---|---|---|---|---|---|")
+    for i, ref in enumerate(refs):
+        old, new = ([r[i] for r in runs[label]] for label in ("old", "new"))
+        wall = [min(r["wall"] for r in rs) * 1e3 for rs in (old, new)]
+        cpu = [min(r["cpu"] for r in rs) * 1e3 for rs in (old, new)]
+        err = [abs(rs[0]["energy"] - ref) / abs(ref) for rs in (old, new)]
+        print(f"| {old[0]['name']} | {wall[0]:.1f} ({cpu[0]:.1f}) ms | {wall[1]:.1f} "
+              f"({cpu[1]:.1f}) ms | {cpu[0] / cpu[1]:.2f} | {old[0]['nodes']} → "
+              f"{new[0]['nodes']} | {err[0]:.1e} → {err[1]:.1e} |")
+
+
 def main():
-    model = Model("sc", v=0.8)
-    t_cold, med_cold, cpu_cold, cold = best_of(lambda: solve_shape(model, "prolate"))
-    ref = solve_shape(model, "prolate", tol=1e-10)
-    print(f"cold solve v=0.8 prolate: best {t_cold * 1e3:.1f} ms, median {med_cold * 1e3:.1f} ms "
-          f"[cpu {cpu_cold * 1e3:.1f} ms], {cold.nodes} nodes, "
-          f"|E - E_ref|/E = {abs(cold.energy - ref.energy) / ref.energy:.1e}")
-
-    warm = cold.state.warm
-    nxt = Model("sc", v=0.79)
-    t_warm, med_warm, cpu_warm, step = best_of(lambda: solve(nxt, warm, branch="prolate"),
-                                               repeat=10)
-    print(f"warm step 0.80 -> 0.79: best {t_warm * 1e3:.1f} ms, median {med_warm * 1e3:.1f} ms "
-          f"[cpu {cpu_warm * 1e3:.1f} ms], {step.nodes} nodes")
-
-    def whole_branch():
-        start_model = Model("sc", v=0.99)
-        start = solve_shape(start_model, "prolate")
-        values = np.round(np.arange(0.98, 0.6 - 1e-9, -0.01), 10)
-        return [start] + list(follow(start, start_model, "v", values))
-
-    t_branch, med_branch, cpu_branch, shapes = best_of(whole_branch, repeat=3)
-    end_ref = solve_shape(Model("sc", v=0.6), "prolate", tol=1e-10)
-    err = abs(shapes[-1].energy - end_ref.energy) / end_ref.energy
-    print(f"prolate branch v=0.99 -> 0.60 ({len(shapes)} shapes): best {t_branch:.2f} s, "
-          f"median {med_branch:.2f} s [cpu {cpu_branch:.2f} s], "
-          f"|E - E_ref|/E at v=0.6 = {err:.1e}")
-
+    if "--measure" in sys.argv:
+        return measure()
+    if "--compare" in sys.argv:
+        args = sys.argv[sys.argv.index("--compare") + 1:]
+        rounds = int(args[args.index("--rounds") + 1]) if "--rounds" in args else 3
+        return compare(args[0], rounds)
+    refs = references()
+    for (name, fn, repeat, shape_of), ref in zip(cases(), refs, strict=True):
+        wall, med, cpu, out = best_of(fn, repeat)
+        shape = shape_of(out)
+        print(f"{name}: best {wall * 1e3:.1f} ms, median {med * 1e3:.1f} ms "
+              f"[cpu {cpu * 1e3:.1f} ms], {shape.nodes} nodes, "
+              f"|E - E_ref|/E = {abs(shape.energy - ref) / abs(ref):.1e}")
     if "--no-cli" not in sys.argv:
         best, med = cli_wall()
         print(f"vesfem {' '.join(CLI)}: best {best:.2f} s, median {med:.2f} s wall")

@@ -10,8 +10,9 @@ from vesfem.core.model import SC_C0_UNITS, Model
 from vesfem.core.state import Ensemble, Guess
 from vesfem.core.units import Units
 from vesfem.solver.branches import initial_guess, solve_shape
-from vesfem.solver.collocation import solve
+from vesfem.solver.collocation import AREA_AND_VOLUME, _BoundaryValueProblem, solve
 from vesfem.solver.guesses import guess_from_contour, spheroid_with_volume
+from vesfem.solver.mesh_adaptation import collocate, residual_mesh, rms_residuals, state_on
 
 
 def on_uniform_mesh(g: Guess, n: int) -> Guess:
@@ -38,7 +39,7 @@ def test_energy_converged_under_refinement(prolate08):
     """Relative change of E below 1e-8 when the converged mesh is refined twice."""
     model = Model("sc", v=0.8)
     g = refined(refined(prolate08.state.warm))
-    fine = solve(model, g)
+    fine = solve(model, g, remesh=False)
     assert abs(fine.energy - prolate08.energy) / prolate08.energy < 1e-8
     assert fine.nodes >= 4 * prolate08.nodes - 3
 
@@ -50,7 +51,7 @@ def test_fourth_order_convergence_on_fixed_meshes(prolate08):
     errors = []
     for n in (20, 40, 80):
         s = solve(model, on_uniform_mesh(ref.state.warm, n), tol=1.0, max_nodes=n,
-                  hamiltonian_tol=1.0)
+                  hamiltonian_tol=1.0, remesh=False)
         assert s.nodes == n
         errors.append(abs(s.energy - ref.energy))
     orders = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
@@ -182,3 +183,60 @@ def test_integral_scaling_leaves_the_solution_unchanged(length_scale, prolate08)
         out.append((sol.p, full[8, -1]))
     np.testing.assert_allclose(out[0][0], out[1][0], rtol=1e-7)
     assert out[0][1] == pytest.approx(out[1][1], rel=1e-9)              # G
+
+
+def _problem(model: Model, g: Guess):
+    prob = _BoundaryValueProblem(model, AREA_AND_VOLUME, g.symmetric, 0.5)
+    return prob, prob.active(g.y), prob.pack(g)
+
+
+def test_residual_estimate_is_solve_bvps(prolate08):
+    """rms_residuals reproduces solve_bvp's own estimate, and state_on its interpolant."""
+    from scipy.integrate import solve_bvp
+
+    model = Model("sc", v=0.8)
+    prob, y, params = _problem(model, prolate08.state.warm)
+    sol = solve_bvp(prob.fun, prob.bc, prolate08.state.warm.x, y, p=params, fun_jac=prob.fun_jac,
+                    bc_jac=prob.bc_jac, tol=1e-7)
+    rms, f, middle = rms_residuals(prob.fun, sol.x, sol.y, sol.p)
+    np.testing.assert_allclose(rms, sol.rms_residuals, rtol=1e-6)
+    assert middle < 0.05 * 1e-7     # a converged collocation solution
+    new = residual_mesh(sol.x, rms, 1e-7)
+    np.testing.assert_allclose(state_on(sol.x, sol.y, f, new), sol.sol(new), atol=1e-14)
+
+
+def test_residual_mesh_needs_fewer_nodes_for_the_same_error(prolate08):
+    """Equidistributing the residual meets tol with fewer nodes than solve_bvp's node
+    insertion from the same guess, at an energy error as small."""
+    model = Model("sc", v=0.8)
+    ref = solve_shape(model, "prolate", tol=1e-10)
+    guess = initial_guess("prolate", 0.8, 0.0)
+    inserted = solve(model, guess, branch="prolate", remesh=False)
+    equidistributed = solve(model, guess, branch="prolate")
+    assert equidistributed.residual < 1e-7
+    assert equidistributed.nodes < 0.97 * inserted.nodes
+    errors = [abs(s.energy - ref.energy) / ref.energy for s in (inserted, equidistributed)]
+    assert errors[1] < 1.5 * errors[0] and errors[1] < 3e-11, errors
+
+
+def test_warm_step_converges_in_one_round(prolate08):
+    """From a solved shape the next continuation step needs one Newton round of solve_bvp
+    and no node insertion: the residual mesh leaves a margin of 2 below tol."""
+    prob, y, params = _problem(Model("sc", v=0.79), prolate08.state.warm)
+    sol = collocate(prob, prolate08.state.warm.x, y, params, 1e-7, 20000)
+    assert sol.status == 0 and sol.niter == 1
+    assert np.max(sol.rms_residuals) < 1e-7
+
+
+def test_energy_converges_with_the_residual_tolerance():
+    """On residual meshes h ∝ tol^(1/3) (the residual is ∝ h³), so the nodes grow by
+    10^(1/3) and the energy error, ∝ h⁴, falls by 10^(4/3) per decade of tol."""
+    model = Model("sc", v=0.8)
+    ref = solve_shape(model, "prolate", tol=1e-11)
+    coarse = solve_shape(model, "prolate", tol=1e-4).state.warm
+    shapes = [solve(model, coarse, tol=tol) for tol in (1e-6, 1e-7, 1e-8)]
+    nodes = np.array([s.nodes for s in shapes], float)
+    errors = np.array([abs(s.energy - ref.energy) / ref.energy for s in shapes])
+    assert np.all((nodes[1:] / nodes[:-1] > 1.8) & (nodes[1:] / nodes[:-1] < 2.6)), nodes
+    orders = np.log10(errors[:-1] / errors[1:])
+    assert np.all((orders > 1.1) & (orders < 1.6)), (errors, orders)

@@ -262,7 +262,7 @@ def test_solve_agrees_with_finite_difference_jacobians(prolate08):
     prob = _BoundaryValueProblem(model, Ensemble(), True, 0.5)
     warm = prolate08.state.warm
     fd = solve_bvp(prob.fun, prob.bc, warm.x, prob.active(warm.y), p=prob.pack(warm), tol=1e-7)
-    shape = solve(model, warm)
+    shape = solve(model, warm, remesh=False)   # solve_bvp on the same mesh
     assert fd.status == 0
     assert shape.nodes == fd.x.size
     np.testing.assert_allclose(shape.state.warm.lengths, fd.p[:1], rtol=1e-9)

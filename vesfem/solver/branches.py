@@ -136,7 +136,10 @@ def _sphere_shape(model: Model) -> Shape:
     (3.28) is a solution.  It is solved in the (σ, p) ensemble at σ̂ = 2c0 + 1,
     above all bifurcation lines (3.38), where the solution is isolated.  The unit
     sphere has M = 4π, so ΔA needs m = 4π, and the ADE q of (4.14) is
-    −2 c0 + α (4π − m0): with it the solution is the sphere R_A = 1 itself."""
+    −2 c0 + α (4π − m0): with it the solution is the sphere R_A = 1 itself.  It is
+    solved on the guess's uniform mesh, refined by solve_bvp's halving: there the
+    collocation errors of a sphere cancel (V to 1e-12, where a residual-equidistributed
+    mesh leaves 3e-10), which the degenerate (σ, V) FEM check at v = 1 needs."""
     q = None
     if model.name == "da":
         if abs(model.m - FOUR_PI) > 1e-9 * FOUR_PI:
@@ -147,4 +150,4 @@ def _sphere_shape(model: Model) -> Shape:
         q = -2.0 * model.c0 + model.alpha * (FOUR_PI - model.m0)
     g = sphere_guess(model.c0, q=q)
     return solve(model, g, branch="sphere",
-                 ensemble=Ensemble("sigma_p", sigma_hat=g.sigma_hat, p=g.p))
+                 ensemble=Ensemble("sigma_p", sigma_hat=g.sigma_hat, p=g.p), remesh=False)

@@ -56,9 +56,9 @@ from vesfem.core.state import (
 from vesfem.core.units import FOUR_PI, Units
 from vesfem.solver import equations as eq
 from vesfem.solver import jacobians as jac
+from vesfem.solver.mesh_adaptation import collocate, run_solve_bvp
 
 DEFAULT_MAX_NODES = 20000
-INTEGRALS = (Z, AREA, VOLUME, MEANCURV, BENDING)   # the order of eq.integral_rates
 
 
 class _BoundaryValueProblem:
@@ -89,7 +89,6 @@ class _BoundaryValueProblem:
             [VOLUME] if self.av or self.neck_v else []) + ([MEANCURV] if self.q_free else [])
         self.nrow = len(self.rows)
         self._at = {row: i for i, row in enumerate(self.rows)}
-        self._integrals = [INTEGRALS.index(row) for row in self.rows[5:]]
         self.length_scale = (length_scale_of(model, ensemble) if length_scale is None
                              else float(length_scale))
         sphere = {AREA: FOUR_PI * self.length_scale**2,
@@ -138,13 +137,14 @@ class _BoundaryValueProblem:
         running integrals, all segments at once."""
         ys = y.reshape(self.nseg, self.nrow, -1)
         psi, j, gamma, r, d = ys[:, 0], ys[:, 1], ys[:, 2], ys[:, 3], ys[:, 4]
+        sin, cos = np.sin(psi), np.cos(psi)
         out = np.empty_like(ys)
-        for i, rate in enumerate(eq.core_rates(x, psi, j, gamma, r, d, sigma_hat, p, q)):
+        for i, rate in enumerate(eq.core_rates(x, psi, j, gamma, r, d, sigma_hat, p, q,
+                                               sin=sin, cos=cos)):
             out[:, i] = rate
-        if self._integrals:
-            integral = eq.integral_rates(psi, j, r, d)
-            for i, which in enumerate(self._integrals, 5):
-                out[:, i] = integral[which] * self.row_scale[i]
+        for i, row in enumerate(self.rows[5:], 5):
+            out[:, i] = eq.integral_rate(row, psi, j, r, d, sin)
+            out[:, i] *= self.row_scale[i]
         return out
 
     def fun(self, x, y, params):
@@ -304,10 +304,11 @@ class _BoundaryValueProblem:
         The running integrals that were not collocated are integrated with the
         collocation's own Simpson rule, y_{i+1} − y_i = h/6 (f_i + 4 f_mid + f_{i+1})
         at the collocation midpoint state, so they are exactly what collocating
-        them would have given.
+        them would have given.  f at the nodes is solve_bvp's own (``sol.yp``) where
+        the solution carries it.
         """
         x, y, h = sol.x, sol.y, np.diff(sol.x)
-        f = self.fun(x, y, sol.p)
+        f = sol.yp if hasattr(sol, "yp") else self.fun(x, y, sol.p)
         ym = 0.5 * (y[:, 1:] + y[:, :-1]) - 0.125 * h * (f[:, 1:] - f[:, :-1])
         lengths, _, _, _ = self.unpack(sol.p)
         out = np.zeros((NSTATE * self.nseg, x.size))
@@ -319,7 +320,7 @@ class _BoundaryValueProblem:
             core = (PSI, J, R, DIFF)
             ends = eq.integral_rates(*(seg[self._at[row]] for row in core))
             mids = eq.integral_rates(*(segm[self._at[row]] for row in core))
-            for row, fe, fm in zip(INTEGRALS, ends, mids, strict=True):
+            for row, fe, fm in zip(eq.INTEGRALS, ends, mids, strict=True):
                 if row in self._at:
                     full[row] = seg[self._at[row]] / self.scale_of(row)
                     continue
@@ -346,7 +347,7 @@ def length_scale_of(model: Model, ensemble: Ensemble) -> float:
 def solve(model: Model, guess: Guess, *, branch: str = "", ensemble: Ensemble = AREA_AND_VOLUME,
           junction: float | str = 0.5, tol: float = DEFAULT_TOL,
           max_nodes: int = DEFAULT_MAX_NODES,
-          hamiltonian_tol: float | None = None) -> Shape:
+          hamiltonian_tol: float | None = None, remesh: bool = True) -> Shape:
     """Solve the shape equations from ``guess``; raise ConvergenceError on failure.
 
     The solve runs in the model's units (``model.units``): the guess, the ensemble's
@@ -354,12 +355,14 @@ def solve(model: Model, guess: Guess, *, branch: str = "", ensemble: Ensemble = 
     units with ``shape.state`` recording the solve.  ``junction`` is where the two
     segments meet on a full contour: a fraction of the total arclength, or ``"neck"``
     for the point where ψ = π/2 that the guess places there (an equator or a neck).
+    The meshes are residual-equidistributed
+    (:func:`~vesfem.solver.mesh_adaptation.collocate`); ``remesh=False`` keeps
+    the guess's mesh, with solve_bvp's node insertion where the residual exceeds tol
+    (fixed-mesh convergence studies).
     """
-    from scipy.integrate import solve_bvp
-
     prob = _BoundaryValueProblem(model, ensemble, guess.symmetric, junction)
-    sol = solve_bvp(prob.fun, prob.bc, guess.x, prob.active(guess.y), p=prob.pack(guess),
-                    fun_jac=prob.fun_jac, bc_jac=prob.bc_jac, tol=tol, max_nodes=max_nodes)
+    start = (prob, guess.x, prob.active(guess.y), prob.pack(guess), tol, max_nodes)
+    sol = collocate(*start) if remesh else run_solve_bvp(*start)
     if sol.status != 0:
         raise ConvergenceError(f"solve_bvp did not converge ({branch or 'shape'}): {sol.message}")
     return shape_from_solution(model, prob, sol, branch=branch, tol=tol,

@@ -56,14 +56,13 @@ def follow_path(start: Shape, solve_at: Callable[[float, Guess], Shape], start_v
     """
     history = [(start_value, start.state.warm)]
     current = start_value
-    start_nodes = start.state.warm.x.size
     for target in values:
         step = target - current
         failures = 0
         while abs(target - current) > 1e-15:
             nxt = current + step if abs(step) < abs(target - current) else target
             try:
-                shape = _try_step(history, solve_at, nxt, start_nodes)
+                shape = _try_step(history, solve_at, nxt)
             except BudgetExceeded as e:
                 raise BudgetExceeded(f"{e}: continuation in {name} went from {start_value:.6g} "
                                      f"to {current:.6g} (target {target:.6g})") from None
@@ -89,22 +88,23 @@ def follow_path(start: Shape, solve_at: Callable[[float, Guess], Shape], start_v
 def remeshed(guess: Guess, start_nodes: int) -> Guess:
     """``guess`` re-meshed by curvature once it has twice ``start_nodes`` mesh nodes.
 
-    solve_bvp only ever adds nodes, so warm starts pile them up along a branch; every
-    continuation (natural or pseudo-arclength) re-meshes its predictors through here.
+    solve_bvp only ever adds nodes, so warm starts would pile them up along a branch.
+    :func:`~vesfem.solver.collocation.solve` re-meshes every solution-like guess by its
+    residual, so natural continuation needs nothing more; the bordered solves of
+    pseudo-arclength continuation re-mesh their predictors through here.
     """
     if guess.x.size > 2 * start_nodes:
         return adapted(guess, FINE_NODES_PER_RADIAN)
     return guess
 
 
-def _try_step(history, solve_at, value, start_nodes: int) -> Shape | None:
+def _try_step(history, solve_at, value) -> Shape | None:
     (v_last, g_last) = history[-1]
     if len(history) > 1:
         v_prev, g_prev = history[-2]
         guess = secant_guess(g_prev, g_last, (value - v_last) / (v_last - v_prev))
     else:
         guess = g_last
-    guess = remeshed(guess, start_nodes)
     try:
         return solve_at(value, guess)
     except BudgetExceeded:

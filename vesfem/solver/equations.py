@@ -39,9 +39,23 @@ import numpy as np
 
 from vesfem.core.state import AREA, BENDING, DIFF, GAMMA, MEANCURV, PSI, VOLUME, J, R, Z
 
+#: The running integrals, in the order of :func:`integral_rates`.
+INTEGRALS = (Z, AREA, VOLUME, MEANCURV, BENDING)
 
-def core_rates(t, psi, j, gamma, r, d, sigma_hat, p, q):
-    """dψ/ds, dJ/ds, dγ/ds, dr/ds, dD/ds (pole limits at t = 0).
+
+def inverse_radius(t, r):
+    """1/r, and 0 at the pole t = 0, where it multiplies D and γ sin ψ: their quotients
+    by r take their regular limit 0 there.  Only a mesh's first node is at the pole."""
+    at_pole = np.asarray(t) == 0.0
+    if not at_pole.any():
+        return 1.0 / r
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(at_pole, 0.0, 1.0 / r)
+
+
+def core_rates(t, psi, j, gamma, r, d, sigma_hat, p, q, sin=None, cos=None):
+    """dψ/ds, dJ/ds, dγ/ds, dr/ds, dD/ds (pole limits at t = 0); ``sin``, ``cos`` are
+    sin ψ and cos ψ where the caller has them.
 
     The curvatures are carried as J = C_m + C_p and D = C_p − C_m rather than
     as u = ψ' = (J − D)/2.  With C_p' = −cos ψ D / r and the u' equation,
@@ -54,22 +68,35 @@ def core_rates(t, psi, j, gamma, r, d, sigma_hat, p, q):
     and at a narrow neck of radius a the bounded J is not the difference of
     C_m ≈ −1/a and C_p ≈ 1/a.
     """
-    at_pole = t == 0.0
-    sin, cos = np.sin(psi), np.cos(psi)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        d_over_r = np.where(at_pole, 0.0, d / r)
-        g_over_r = np.where(at_pole, 0.0, gamma * sin / r)
-    force = g_over_r - 0.5 * p * r * cos
+    sin = np.sin(psi) if sin is None else sin
+    cos = np.cos(psi) if cos is None else cos
+    inv_r = inverse_radius(t, r)
+    force = gamma * sin * inv_r - 0.5 * p * r * cos
     u = 0.5 * (j - d)
     dgamma = -0.5 * d * j + 0.5 * q * u + sigma_hat - p * r * sin
-    return u, force, dgamma, cos, -2.0 * cos * d_over_r - force
+    return u, force, dgamma, cos, -2.0 * cos * d * inv_r - force
 
 
-def integral_rates(psi, j, r, d):
-    """d/ds of z, A, V, M and G: they depend on ψ, J, r, D only."""
-    sin = np.sin(psi)
-    return (-sin, 2.0 * np.pi * r, np.pi * r * r * sin, np.pi * (0.5 * r * (j - d) + sin),
-            np.pi * r * j * j)
+def integral_rate(row: int, psi, j, r, d, sin):
+    """d/ds of the running integral ``row`` (z, A, V, M or G) of (ψ, J, r, D)."""
+    if row == Z:
+        return -sin
+    if row == AREA:
+        return 2.0 * np.pi * r
+    if row == VOLUME:
+        return np.pi * r * r * sin
+    if row == MEANCURV:
+        return np.pi * (0.5 * r * (j - d) + sin)
+    if row == BENDING:
+        return np.pi * r * j * j
+    raise ValueError(f"row {row} is not a running integral")
+
+
+def integral_rates(psi, j, r, d, rows=INTEGRALS, sin=None):
+    """d/ds of the running integrals ``rows`` (all five: z, A, V, M, G); they depend on
+    ψ, J, r, D only."""
+    sin = np.sin(psi) if sin is None else sin
+    return tuple(integral_rate(row, psi, j, r, d, sin) for row in rows)
 
 
 def segment_rhs(t, y, length, sigma_hat, p, q):

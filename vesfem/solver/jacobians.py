@@ -28,6 +28,7 @@ import numpy as np
 from vesfem.core.model import Model
 from vesfem.core.state import AREA, BENDING, MEANCURV, VOLUME, Z
 from vesfem.core.units import FOUR_PI
+from vesfem.solver.equations import inverse_radius
 
 
 def core_jacobian(t, psi, j, gamma, r, d, p, q, out=None, columns=None):
@@ -38,8 +39,7 @@ def core_jacobian(t, psi, j, gamma, r, d, p, q, out=None, columns=None):
     ``t`` broadcasts against ``psi``.
     """
     sin, cos = np.sin(psi), np.cos(psi)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        inv_r = np.where(t == 0.0, 0.0, 1.0 / r)
+    inv_r = inverse_radius(t, r)
     shape = np.broadcast(psi, t).shape
     dy = np.zeros((5, 5) + shape) if out is None else out
     dc = np.zeros((5, 3) + shape) if columns is None else columns
