@@ -1,4 +1,6 @@
 """Shared solved shapes (solved once per test session) and the suite's options."""
+from pathlib import Path
+
 import pytest
 
 from vesfem.core.model import Model
@@ -21,6 +23,17 @@ def fuzz_examples(request) -> int:
     if n < 1:
         raise pytest.UsageError(f"--fuzz-examples must be >= 1, got {n}")
     return n
+
+
+@pytest.fixture(scope="session")
+def branch_db(tmp_path_factory, worker_id) -> Path:
+    """One results database for the ΔA/SC energy branches of the whole run, shared by
+    the xdist workers (vesfem.phases.branch_store): a branch that several test files
+    need is computed once, by whichever test comes first, and read by the others.
+    tests/phases/test_branch_store.py checks that what it gives back is what computing
+    gives."""
+    root = tmp_path_factory.getbasetemp()
+    return (root if worker_id == "master" else root.parent) / "branches.sqlite"
 
 
 @pytest.fixture(scope="session")

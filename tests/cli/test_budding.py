@@ -30,8 +30,8 @@ def test_phase_diagram_model_ade_is_budding_with_its_checks(args, name):
 
 
 @pytest.mark.slow
-def test_json_has_every_line_of_the_diagram():
-    r = run("budding", "--alpha", "2", "--v", "0.78", "--json")
+def test_json_has_every_line_of_the_diagram(branch_db):
+    r = run("budding", "--alpha", "2", "--v", "0.78", "--db", branch_db, "--json")
     assert r.exit_code == 0, r.stderr
     out = json.loads(r.stdout)
     for key in ("C_pear", "M_pro", "D_pear", "M_pear", "L_pear", "L_pear_computed", "E"):

@@ -8,12 +8,12 @@ from vesfem.theory.vesiculation import end_point
 
 
 @pytest.mark.slow
-def test_diagram_has_a_tricritical_point_between_two_volumes():
+def test_diagram_has_a_tricritical_point_between_two_volumes(branch_db):
     # G_a''(m_C) grows in magnitude with v (property (iii)) and passes −4 between
     # v = 0.8 and 0.85: there the α = 4 budding turns from continuous to discontinuous.
     # At 0.85 the pear branch of the vesiculation limit ends in a fold, not at C: C
     # comes from branch switching there
-    out = budding_diagram([0.8, 0.85], 4.0)
+    out = budding_diagram([0.8, 0.85], 4.0, db=branch_db)
     assert [r["lower_end"] for r in out["rows"]] == ["bifurcation", "fold"]
     g2 = [r["g2_C"] for r in out["rows"]]
     assert g2[1] < -4.0 < g2[0] < 0

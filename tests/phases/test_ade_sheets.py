@@ -15,8 +15,8 @@ V = 0.8
 
 
 @pytest.fixture(scope="module")
-def sheets():
-    return budding_sheets(V, [0.125, 0.25, 0.5, 10.0])
+def sheets(branch_db):
+    return budding_sheets(V, [0.125, 0.25, 0.5, 10.0], db=branch_db)
 
 
 def test_budding_is_discontinuous_below_alpha_t_and_continuous_above(sheets):

@@ -54,8 +54,8 @@ def test_lowest_takes_the_lower_sheet_of_a_wing():
 
 
 @pytest.fixture(scope="module")
-def pear_082():
-    return pear_energy_branch(0.82)
+def pear_082(branch_db):
+    return pear_energy_branch(0.82, db=branch_db)
 
 
 @pytest.mark.slow
@@ -69,10 +69,10 @@ def test_pear_branch_second_derivative_has_the_properties_of_sec_4_2_1(pear_082)
 
 
 @pytest.mark.slow
-def test_symmetric_branch_has_a_positive_second_derivative():
+def test_symmetric_branch_has_a_positive_second_derivative(branch_db):
     """Property (i) of Sec. 4.2.1: G_s'' = 2 dc̄0/dm > 0 along the up/down-symmetric
     branch (its m grows with c̄0 = c0), here from c0 = −2 to 6 at v = 0.82."""
-    g2 = prolate_energy_branch(0.82, (-2.0, 6.0)).second_derivative
+    g2 = prolate_energy_branch(0.82, (-2.0, 6.0), db=branch_db).second_derivative
     assert np.all(g2 > 0.0)
 
 

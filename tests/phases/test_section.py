@@ -17,8 +17,8 @@ VOLUMES = (0.74, 0.80, 0.86)
 
 
 @pytest.fixture(scope="module")
-def section():
-    return fixed_c0_sections([C0], VOLUMES)[C0]
+def section(branch_db):
+    return fixed_c0_sections([C0], VOLUMES, db=branch_db)[C0]
 
 
 def _named(items, name):

@@ -12,6 +12,7 @@ from vesfem.cli.common import (
     epilog,
     pear_branch_volumes,
     prepare,
+    results_db,
     volume_ticks,
 )
 from vesfem.cli.guard import exit_status, guarded
@@ -51,13 +52,16 @@ def budding(
     v: str = typer.Option("0.8,0.85,0.9", help="reduced volumes: VALUE, START:STOP:N or "
                           "V1,V2,... in (√2/2, 1)"),
     picture: Path | None = typer.Option(None, help="draw the (v, m0) diagram (.png)"),
+    db: Path | None = typer.Option(None, help="SQLite results database: the ΔA branches "
+                                   "are read from it when there, saved to it when computed"),
     as_json: bool = typer.Option(False, "--json", help="print one JSON object"),
 ):
     """The ADE budding diagram in (v, m0) at fixed α and c0 (Fig. 4.2, (4.35)-(4.41))."""
-    run_budding(alpha, c0, v, picture, as_json)
+    run_budding(alpha, c0, v, picture, as_json, db)
 
 
-def run_budding(alpha: float, c0: float, v: str, picture: Path | None, as_json: bool) -> None:
+def run_budding(alpha: float, c0: float, v: str, picture: Path | None, as_json: bool,
+                db: Path | None = None) -> None:
     """Validate, compute and print the diagram (also ``phase-diagram --model ade``)."""
     if not (math.isfinite(alpha) and alpha > 0):
         raise ParameterError(f"alpha must be a finite number > 0, got {alpha}")
@@ -66,10 +70,11 @@ def run_budding(alpha: float, c0: float, v: str, picture: Path | None, as_json: 
     volumes = pear_branch_volumes(v)
     if picture is not None:
         check_output(picture, (".png",), "picture", "--picture")
+    results_db(db)
     from vesfem.phases.ade_diagram import budding_diagram
 
     with volume_ticks("budding", len(volumes)) as tick:
-        out = budding_diagram(volumes, alpha, c0, progress=lambda row: tick(row["v"]))
+        out = budding_diagram(volumes, alpha, c0, progress=lambda row: tick(row["v"]), db=db)
     if picture is not None:
         from vesfem.viz.plots import plot_budding_diagram
 

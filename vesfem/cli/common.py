@@ -21,7 +21,7 @@ from vesfem.core.errors import ParameterError
 
 __all__ = [
     "interactive", "Steps", "Ticker", "progress_bar", "ticking", "plain", "dumps", "emit",
-    "numbers", "check_output", "not_a_directory", "prepare", "epilog", "ModelName",
+    "numbers", "check_output", "not_a_directory", "results_db", "prepare", "epilog", "ModelName",
     "FieldName", "SURFACE_FIELDS", "IMAGE_FORMATS",
 ]
 
@@ -190,6 +190,17 @@ def not_a_directory(path: Path, option: str) -> Path:
     """ParameterError when the output file ``path`` of ``option`` is a directory."""
     if path.is_dir():
         raise ParameterError(f"{option} {str(path)!r} is a directory")
+    return path
+
+
+def results_db(path: Path | None, option: str = "--db") -> Path | None:
+    """``path`` checked as a results database (created when missing): ParameterError
+    naming ``option`` when it is a directory or another kind of file."""
+    if path is None:
+        return None
+    from vesfem.io.database import open_db
+
+    open_db(not_a_directory(path, option)).close()
     return path
 
 

@@ -100,7 +100,8 @@ def phases(
     necks: int = typer.Option(15, help="neck radii sampled on each necked family, "
                               "geometric from 0.3 to 1e-3 (C0 = 1 units), 4..100"),
     db: Path | None = typer.Option(None, help="SQLite results database: commit candidates "
-                                   "as they finish, resume from it"),
+                                   "(with --c0: the ΔA branches) as they finish, resume "
+                                   "from it"),
     picture: Path | None = typer.Option(None, help="PNG of E(Δ) with the transitions"),
     as_json: bool = typer.Option(False, "--json", help="print one JSON object"),
 ):
@@ -121,7 +122,7 @@ def phases(
             raise ParameterError("a fixed-c0 section needs both --c0 and --v")
         from vesfem.cli.section import run_section
 
-        return run_section(c0, v, picture, as_json)
+        return run_section(c0, v, picture, as_json, db)
     if volume is None:
         raise ParameterError("--volume is required (or --c0 with --v for a fixed-c0 section)")
     if not (math.isfinite(volume) and volume > 0):
@@ -218,8 +219,9 @@ def phase_diagram_command(
     n_max: int = typer.Option(4, help="boundaries through the n_max-th vesiculation, 1..6"),
     volume: list[float] | None = typer.Option(None, help="a volume V for a numerical sweep "
                                               "(repeatable)"),
-    db: Path | None = typer.Option(None, help="SQLite results database of the sweeps: "
-                                   "commit candidates as they finish, resume from it"),
+    db: Path | None = typer.Option(None, help="SQLite results database of the sweeps "
+                                   "(ade: of the ΔA branches): commit what is computed as "
+                                   "it finishes, resume from it"),
     as_json: bool = typer.Option(False, "--json", help="print one JSON object"),
 ):
     """The large-volume phase diagram of the SC model (Fig. 3.11, Table 3.1), or with
@@ -227,7 +229,7 @@ def phase_diagram_command(
     if model is ModelName.ade:
         from vesfem.cli.budding import run_budding
 
-        return run_budding(alpha, c0, v, picture, as_json)
+        return run_budding(alpha, c0, v, picture, as_json, db)
     if model is not ModelName.sc:
         raise ParameterError(f"--model must be sc or ade for phase-diagram, got {model.value}")
     import numpy as np

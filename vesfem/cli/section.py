@@ -12,6 +12,7 @@ from vesfem.cli.common import (
     dumps,
     pear_branch_volumes,
     prepare,
+    results_db,
     volume_ticks,
 )
 from vesfem.core.errors import ParameterError
@@ -30,7 +31,8 @@ those of each side (..._from, ..._to), every root and prolate of rows its own, a
 nonaxisymmetric_onsets (branch, m, kind, v) where a branch changes it between volumes."""
 
 
-def run_section(c0: float, v: str, picture: Path | None, as_json: bool) -> None:
+def run_section(c0: float, v: str, picture: Path | None, as_json: bool,
+                db: Path | None = None) -> None:
     """Validate, compute and print one section (``vesfem phases --c0``)."""
     if not (math.isfinite(c0) and c0 > 0.0):
         raise ParameterError(f"c0 must be a finite number > 0 for a budding section, got {c0}")
@@ -39,10 +41,11 @@ def run_section(c0: float, v: str, picture: Path | None, as_json: bool) -> None:
         raise ParameterError("--v needs at least two volumes (START:STOP:N or V1,V2,...)")
     if picture is not None:
         check_output(picture, (".png",), "picture", "--picture")
+    results_db(db)
     from vesfem.phases.section import fixed_c0_sections
 
     with volume_ticks("section", len(volumes)) as tick:
-        out = fixed_c0_sections([c0], volumes, progress=tick)[c0]
+        out = fixed_c0_sections([c0], volumes, progress=tick, db=db)[c0]
     if picture is not None:
         from vesfem.viz.plots import plot_section
 

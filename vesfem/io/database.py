@@ -1,11 +1,13 @@
-"""The results database: one SQLite file for the points of sweeps and the candidate
-phases of fixed-volume sequences.
+"""The results database: one SQLite file for the points of sweeps, the candidate
+phases of fixed-volume sequences and the energy branches of the budding diagrams.
 
-Two tables:
+Three tables:
 
 * ``points``: one row per sweep point (:mod:`vesfem.sweeps.results`);
 * ``candidates``: one row per candidate phase of a fixed-volume sequence, keyed by the
-  volume, the sweep's settings and the phase label (:mod:`vesfem.phases.store`).
+  volume, the sweep's settings and the phase label (:mod:`vesfem.phases.store`);
+* ``branches``: one row per ΔA/SC energy branch at fixed v with its solved shapes, keyed
+  by the branch kind, v and how it was computed (:mod:`vesfem.phases.branch_store`).
 
 Every row records the vesfem version and :func:`code_hash` of the code that computed it;
 a row of other code counts as missing and is replaced by the next save.  The file is
@@ -31,7 +33,7 @@ from vesfem.core.errors import ParameterError
 __all__ = ["SCHEMA", "POINT_COLUMNS", "RESULT_COLUMNS", "open_db", "transaction",
            "code_hash", "current_code", "worker_name"]
 
-SCHEMA = 2                    # 1: points only; 2: points and candidates
+SCHEMA = 3                    # 1: points only; 2: and candidates; 3: and branches
 APPLICATION_ID = 0x76657366   # "vesf"
 # The subpackages whose sources decide what a row holds.
 SOLVER_CODE = ("core", "theory", "solver", "phases")
@@ -61,6 +63,13 @@ CREATE TABLE IF NOT EXISTS candidates (
     finished_at REAL NOT NULL, worker TEXT NOT NULL,
     vesfem_version TEXT NOT NULL, code_hash TEXT NOT NULL,
     PRIMARY KEY (volume, settings, label)
+)""", """
+CREATE TABLE IF NOT EXISTS branches (
+    kind TEXT NOT NULL, v REAL NOT NULL, settings TEXT NOT NULL,
+    shapes BLOB NOT NULL, count INTEGER NOT NULL,
+    finished_at REAL NOT NULL, worker TEXT NOT NULL,
+    vesfem_version TEXT NOT NULL, code_hash TEXT NOT NULL,
+    PRIMARY KEY (kind, v, settings)
 )""")
 
 

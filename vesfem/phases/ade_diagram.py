@@ -12,7 +12,7 @@ __all__ = ["budding_diagram", "budding_row"]
 
 
 def budding_diagram(volumes, alpha: float, c0: float = 0.0, progress=None, *,
-                    workers: int | None = None, **solve_kwargs) -> dict:
+                    workers: int | None = None, db=None, **solve_kwargs) -> dict:
     """The (v, m0) section at (α, c0), each line a list of [v, m0], from the branches
     computed at every v of ``volumes``:
 
@@ -34,11 +34,12 @@ def budding_diagram(volumes, alpha: float, c0: float = 0.0, progress=None, *,
     asymmetric shape ("fold", v ≳ 0.835).
     The volumes are independent and run in parallel on ``workers`` processes (default
     one per core; :func:`vesfem.sweeps.pool.run_tasks`); ``progress`` receives each row
-    as it is done.
+    as it is done.  The ΔA branches come from the results database ``db`` when it holds
+    them, and are saved to it when computed (:mod:`vesfem.phases.branch_store`).
     """
     from vesfem.sweeps.pool import run_tasks
 
-    tasks = [(float(v), alpha, c0, solve_kwargs) for v in volumes]
+    tasks = [(float(v), alpha, c0, solve_kwargs, db) for v in volumes]
     rows = run_tasks(budding_row, tasks, workers=workers, on_message=progress,
                      preload=("vesfem.phases.ade_diagram",))
 
@@ -61,13 +62,13 @@ def budding_diagram(volumes, alpha: float, c0: float = 0.0, progress=None, *,
             "nonaxisymmetric_onsets": lines_of(rows, "m0")}
 
 
-def budding_row(v: float, alpha: float, c0: float, solve_kwargs: dict) -> dict:
+def budding_row(v: float, alpha: float, c0: float, solve_kwargs: dict, db=None) -> dict:
     """The numbers of :func:`budding_diagram` at one ``v`` (a pool task: the row also
     goes to the parent's progress through :func:`vesfem.sweeps.pool.emit`)."""
     from vesfem.sweeps.pool import emit
 
-    pear = pear_energy_branch(v, **solve_kwargs)
-    point = budding_point(v, alpha, c0, pear=pear, **solve_kwargs)
+    pear = pear_energy_branch(v, db=db, **solve_kwargs)
+    point = budding_point(v, alpha, c0, pear=pear, db=db, **solve_kwargs)
     end = end_of(pear)
     c = bifurcation_or_end(v, pear, **solve_kwargs)
     row = {"v": v, "lower_end": end["kind"], "m_C": c["m_C"], "c0_bar_C": c["c0_bar_C"],

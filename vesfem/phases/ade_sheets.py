@@ -61,19 +61,20 @@ def sc_budding(prolate: EnergyBranch, pear: EnergyBranch, grid_points: int = 400
             "m_a_D": float(m_pear[k - 1] + t * (m_pear[k] - m_pear[k - 1]))}
 
 
-def budding_sheets(v: float, alphas, **solve_kwargs) -> dict:
+def budding_sheets(v: float, alphas, *, db=None, **solve_kwargs) -> dict:
     """The budding and vesiculation of the ADE model at ``v`` for every α of ``alphas``.
 
     ``rows`` (per α): ``kind`` ("C" continuous, "D" discontinuous), ``m0_budding`` and
     ``m0_limit`` at c0 = 0; at any other c0 both are shifted by −2c0/α (4.38), (4.41),
     which makes the sheets of Fig. 4.5.  Also ``alpha_T``, ``m_C``,
     ``c0_bar_C`` (the bifurcation), ``m_L`` = 4πΔa_L and ``c0_bar_L`` (4.26), ``sc``
-    (:func:`sc_budding`) and ``P`` = [0, c̄0_D, (m_s,D + m_a,D)/2].
+    (:func:`sc_budding`) and ``P`` = [0, c̄0_D, (m_s,D + m_a,D)/2].  The ΔA branches come
+    from, or go to, the results database ``db``.
     """
     alphas = sorted(float(a) for a in alphas)
     if not alphas or alphas[0] <= 0.0:
         raise ParameterError(f"every alpha must be > 0, got {alphas}")
-    pear = pear_energy_branch(v, **solve_kwargs)
+    pear = pear_energy_branch(v, db=db, **solve_kwargs)
     c = bifurcation_or_end(v, pear, **solve_kwargs)
     alpha_t = -c["g2_C"] if c["g2_C"] < 0 else 0.0
     discontinuous = [a for a in alphas if a < alpha_t]
@@ -82,7 +83,7 @@ def budding_sheets(v: float, alphas, **solve_kwargs) -> dict:
     # the SC limit needs the prolates over the pear branch's c̄0 too
     c0_range = (min(c0_range[0], float(pear.c0_bar.min()) - 0.5),
                 max(c0_range[1], float(pear.c0_bar.max()) + 0.5))
-    prolate = prolate_energy_branch(v, c0_range, **solve_kwargs)
+    prolate = prolate_energy_branch(v, c0_range, db=db, **solve_kwargs)
     da_limit = float(limit_area_difference(v))
     rows = []
     for a in alphas:

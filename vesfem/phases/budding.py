@@ -27,6 +27,7 @@ import numpy as np
 from vesfem.core.errors import ConvergenceError, ParameterError
 from vesfem.core.model import Model
 from vesfem.core.shape import Shape
+from vesfem.phases.branch_store import stored_branch
 from vesfem.solver.area_difference import pear_path
 from vesfem.solver.branches import solve_shape
 from vesfem.solver.continuation import follow
@@ -97,19 +98,24 @@ class EnergyBranch:
 
 
 def prolate_energy_branch(v: float, c0_range: tuple[float, float] = (0.0, 12.0),
-                          step: float = 0.5, start: Shape | None = None,
+                          step: float = 0.5, start: Shape | None = None, *, db=None,
                           **solve_kwargs) -> EnergyBranch:
-    """The symmetric branch: SC prolates from c0 = 0 (``start``, solved when not given)
-    out to both ends of ``c0_range`` in steps of about ``step``, in increasing c0."""
-    if start is None:
-        start = solve_shape(Model("sc", v=v, c0=0.0), "prolate", **solve_kwargs)
-    sides = []
-    for end in c0_range:
-        n = max(1, math.ceil(abs(end) / step))
-        values = list(np.linspace(0.0, end, n + 1)[1:]) if end != 0.0 else []
-        sides.append(list(follow(start, Model("sc", v=v, c0=0.0), "c0", values,
-                                 on_failure="raise", solve_kwargs=solve_kwargs)))
-    return EnergyBranch.of(v, "prolate", sides[0][::-1] + [start] + sides[1])
+    """The symmetric branch: SC prolates from c0 = 0 (``start``, solved when not given;
+    given, it must be that solve) out to both ends of ``c0_range`` in steps of about
+    ``step``, in increasing c0; computed once per results database ``db``
+    (:mod:`vesfem.phases.branch_store`)."""
+    def compute():
+        first = start or solve_shape(Model("sc", v=v, c0=0.0), "prolate", **solve_kwargs)
+        sides = []
+        for end in c0_range:
+            n = max(1, math.ceil(abs(end) / step))
+            values = list(np.linspace(0.0, end, n + 1)[1:]) if end != 0.0 else []
+            sides.append(list(follow(first, Model("sc", v=v, c0=0.0), "c0", values,
+                                     on_failure="raise", solve_kwargs=solve_kwargs)))
+        return sides[0][::-1] + [first] + sides[1]
+
+    settings = {"c0_range": [float(c) for c in c0_range], "step": float(step), **solve_kwargs}
+    return EnergyBranch.of(v, "prolate", stored_branch(db, "prolate", v, settings, compute))
 
 
 def lower_part(v: float, ds: float, solve_kwargs: dict) -> list:
@@ -122,14 +128,20 @@ def lower_part(v: float, ds: float, solve_kwargs: dict) -> list:
     return lower
 
 
-def pear_energy_branch(v: float, ds: float = 0.1, **solve_kwargs) -> EnergyBranch:
+def pear_energy_branch(v: float, ds: float = 0.1, *, db=None,
+                       **solve_kwargs) -> EnergyBranch:
     """The asymmetric branch from its lower end in m (the located fold) up to a narrow
-    neck (the path of :func:`vesfem.solver.area_difference.pear_path`, in increasing m)."""
-    lower = lower_part(v, ds, solve_kwargs)
-    start = lower[-1]
-    up = list(pear_path(v, 1, ds=ds, start=(start, Model("da", v=v, m=start.m)),
-                        solve_kwargs=solve_kwargs))
-    return EnergyBranch.of(v, "pear", lower + [p.shape for p in up[1:]])
+    neck (the path of :func:`vesfem.solver.area_difference.pear_path`, in increasing m);
+    computed once per results database ``db`` (:mod:`vesfem.phases.branch_store`)."""
+    def compute():
+        lower = lower_part(v, ds, solve_kwargs)
+        start = lower[-1]
+        up = list(pear_path(v, 1, ds=ds, start=(start, Model("da", v=v, m=start.m)),
+                            solve_kwargs=solve_kwargs))
+        return lower + [p.shape for p in up[1:]]
+
+    settings = {"ds": float(ds), **solve_kwargs}
+    return EnergyBranch.of(v, "pear", stored_branch(db, "pear", v, settings, compute))
 
 
 def end_of(branch: EnergyBranch) -> dict:
@@ -229,18 +241,19 @@ def _extrapolated_limit(pear: EnergyBranch, alpha: float, c0: float) -> float:
 
 
 def budding_point(v: float, alpha: float, c0: float = 0.0, *, prolate=None, pear=None,
-                  grid_points: int = 4001, **solve_kwargs) -> BuddingPoint:
+                  grid_points: int = 4001, db=None, **solve_kwargs) -> BuddingPoint:
     """D^pear, M^pear and L^pear at (v, α, c0) from the computed ΔA branches (which
-    may be given, e.g. to reuse them for several α and c0).  The symmetric branch is
+    may be given, e.g. to reuse them for several α and c0; else they come from the
+    results database ``db`` or are computed into it).  The symmetric branch is
     followed in c0, both ways from c0 = 0, far enough to cover the m0 range of the pear
     branch."""
     if not alpha > 0.0:
         raise ParameterError(f"alpha must be > 0, got {alpha}")
-    pear = pear or pear_energy_branch(v, **solve_kwargs)
+    pear = pear or pear_energy_branch(v, db=db, **solve_kwargs)
     if prolate is None:   # its c0 = 0 shape sets the c0 range the m0 range needs
         start = solve_shape(Model("sc", v=v, c0=0.0), "prolate", **solve_kwargs)
         prolate = prolate_energy_branch(v, symmetric_c0_needed(pear, alpha, c0, start.m),
-                                        start=start, **solve_kwargs)
+                                        start=start, db=db, **solve_kwargs)
     ms, ws = prolate.mapped(alpha, c0)
     ma, wa = pear.mapped(alpha, c0)
     if np.any(np.diff(ms) <= 0):

@@ -45,16 +45,16 @@ __all__ = ["section_point", "fixed_c0_sections"]
 EIGHT_PI = 8.0 * math.pi
 
 
-def section_point(v: float, c0_values, solve_kwargs: dict | None = None) -> dict:
+def section_point(v: float, c0_values, solve_kwargs: dict | None = None, db=None) -> dict:
     """The shapes at one v for every c0 of ``c0_values`` (a pool task of
     :func:`fixed_c0_sections`): ``c0_bar_C`` (the bifurcation), ``c0_bar_min`` and
     ``fold_energy`` (the branch's minimum of c̄0 and, per c0, the SC energy there), and
     per c0 the ``prolate`` energy and the ``roots`` ({kind, energy_over_8pi, m,
     neck_radius}, kind "pear" or "budded"), energies as E/8π.  A root whose solve
     leaves the branch (its m outside the bracketing shapes' m, widened by their gap) is
-    dropped."""
+    dropped.  The ΔA branch comes from, or goes to, the results database ``db``."""
     solve_kwargs = solve_kwargs or {}
-    pear = pear_energy_branch(v, **solve_kwargs)
+    pear = pear_energy_branch(v, db=db, **solve_kwargs)
     c = bifurcation_or_end(v, pear, **solve_kwargs)
     g2 = pear.second_derivative
     k_min = int(np.argmin(pear.c0_bar))
@@ -195,27 +195,28 @@ def _section(c0: float, points: list[dict]) -> dict:
 
 
 def fixed_c0_sections(c0_values, volumes, *, workers: int | None = None,
-                      progress=None, **solve_kwargs) -> dict[float, dict]:
+                      progress=None, db=None, **solve_kwargs) -> dict[float, dict]:
     """The SC section at every c0 of ``c0_values`` over ``volumes`` (the ΔA branch of
     each v is computed once for all of them; the volumes run in parallel on ``workers``
     processes, :func:`vesfem.sweeps.pool.run_tasks`).  Per c0: ``branches`` ({prolate,
     pear, budded}: lists of [v, E/8π], the lowest of each kind), ``transitions``
     (D^pear, L^pear: {name, v, from, to, order, energy_over_8pi}), ``branch_points``
     (M^pro, M^pear: {name, kind, branch, v, energy_over_8pi}), in decreasing v, and
-    ``rows``, the numbers per v."""
+    ``rows``, the numbers per v.  The ΔA branches come from the results database ``db``
+    when it holds them, and are saved to it when computed."""
     from vesfem.sweeps.pool import run_tasks
 
     c0_values = [float(c) for c in c0_values]
     volumes = sorted(float(v) for v in volumes)
-    points = run_tasks(_task, [(v, c0_values, solve_kwargs) for v in volumes],
+    points = run_tasks(_task, [(v, c0_values, solve_kwargs, db) for v in volumes],
                        workers=workers, on_message=progress,
                        preload=("vesfem.phases.section",))
     return {c0: _section(c0, points) for c0 in c0_values}
 
 
-def _task(v: float, c0_values, solve_kwargs: dict) -> dict:
+def _task(v: float, c0_values, solve_kwargs: dict, db) -> dict:
     from vesfem.sweeps.pool import emit
 
-    out = section_point(v, c0_values, solve_kwargs)
+    out = section_point(v, c0_values, solve_kwargs, db)
     emit(v)
     return out
