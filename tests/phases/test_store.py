@@ -160,7 +160,8 @@ def test_schema_1_is_upgraded_and_a_newer_schema_refused(tmp_path):
     open_db(path).close()
     _sql(path, "DROP TABLE candidates")                   # what schema 1 held: points only
     _sql(path, "PRAGMA user_version = 1")
-    with pytest.raises(ParameterError, match=f"has schema 1, this vesfem writes schema {database.SCHEMA}"):
+    newest = f"has schema 1, this vesfem writes schema {database.SCHEMA}"
+    with pytest.raises(ParameterError, match=newest):
         open_db(path, create=False)
     save_candidates(path, VOLUME, {"N": [_necked()]}, SETTINGS)     # upgrades it
     assert list(load_candidates(path, VOLUME, SETTINGS)) == ["N"]
