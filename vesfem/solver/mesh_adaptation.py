@@ -40,7 +40,7 @@ WARM_RESIDUAL = 10.0
 #: has not converged enough for its residual to guide a re-mesh.
 NEWTON_RESIDUAL = 0.1
 #: Rounds of :func:`collocate` on its own meshes, and the most one re-mesh refines.
-ROUNDS, MAX_REFINEMENT = 4, 4.0
+ROUNDS, MAX_REFINEMENT = 4, 16.0
 
 _LOBATTO = 0.5 * (3.0 / 7.0) ** 0.5   # the inner 5-point Lobatto nodes, x_mid ± this h
 
