@@ -89,6 +89,8 @@ class _BoundaryValueProblem:
             [VOLUME] if self.av or self.neck_v else []) + ([MEANCURV] if self.q_free else [])
         self.nrow = len(self.rows)
         self._at = {row: i for i, row in enumerate(self.rows)}
+        #: the running integrals that :meth:`full_state` integrates after the solve
+        self._integrated = tuple(row for row in eq.INTEGRALS if row not in self._at)
         self.length_scale = (length_scale_of(model, ensemble) if length_scale is None
                              else float(length_scale))
         sphere = {AREA: FOUR_PI * self.length_scale**2,
@@ -317,13 +319,12 @@ class _BoundaryValueProblem:
             full = out[k * NSTATE:(k + 1) * NSTATE]
             for row in (PSI, J, GAMMA, R, DIFF):
                 full[row] = seg[self._at[row]]
+            for row in self.rows[5:]:
+                full[row] = seg[self._at[row]] / self.scale_of(row)
             core = (PSI, J, R, DIFF)
-            ends = eq.integral_rates(*(seg[self._at[row]] for row in core))
-            mids = eq.integral_rates(*(segm[self._at[row]] for row in core))
-            for row, fe, fm in zip(eq.INTEGRALS, ends, mids, strict=True):
-                if row in self._at:
-                    full[row] = seg[self._at[row]] / self.scale_of(row)
-                    continue
+            ends = eq.integral_rates(*(seg[self._at[row]] for row in core), rows=self._integrated)
+            mids = eq.integral_rates(*(segm[self._at[row]] for row in core), rows=self._integrated)
+            for row, fe, fm in zip(self._integrated, ends, mids, strict=True):
                 step = lengths[k] * h / 6.0 * (fe[:-1] + 4.0 * fm + fe[1:])
                 full[row] = np.concatenate([[0.0], np.cumsum(step)])
         return out
