@@ -100,9 +100,9 @@ def _run_report(fn, shape, what: str) -> dict:
 
 
 def _picture(shape, path: Path) -> str:
-    """PNG of the revolved surface when OpenGL works, else the matplotlib r–z contour."""
+    """PNG of the revolved surface when OpenGL works, else the matplotlib r–z contour
+    (matplotlib is imported only then)."""
     from vesfem.viz.opengl import check_gl
-    from vesfem.viz.plots import plot_contour
     from vesfem.viz.scene import render_shape
 
     try:
@@ -111,6 +111,8 @@ def _picture(shape, path: Path) -> str:
         first = str(e).splitlines()[0]
         typer.echo(f"vesfem: no OpenGL rendering ({first}); drawing the contour with matplotlib",
                    err=True)
+        from vesfem.viz.plots import plot_contour
+
         plot_contour([shape], path)
         return "contour"
     try:
@@ -118,6 +120,8 @@ def _picture(shape, path: Path) -> str:
     except ValueError as e:   # a contour that cannot be revolved into one closed surface
         typer.echo(f"vesfem: cannot revolve the contour ({e}); drawing it with matplotlib",
                    err=True)
+        from vesfem.viz.plots import plot_contour
+
         plot_contour([shape], path)
         return "contour"
     return "surface"
