@@ -9,9 +9,10 @@ energy accurate to 1e-8.  Each line gives the best and median wall time and, in
 brackets, the best CPU time of the process (less sensitive to a shared machine).
 
 ``--compare REV`` checks REV out in a git worktree (/tmp/core_old) and measures the
-same cases with it and with this checkout in subprocesses, alternately, ``--rounds``
-times (default 3): the before/after ratios of one run, on one machine.  The energy
-errors of both are against tol = 1e-10 solves of this checkout.
+same cases with it and with this checkout in subprocesses (one BLAS thread each),
+alternately, ``--rounds`` times (default 3): the before/after ratios of one run, on one
+machine, of the best wall and the best CPU times.  The energy errors of both are
+against tol = 1e-10 solves of this checkout.
 """
 import json
 import os
@@ -31,6 +32,9 @@ from vesfem.solver.continuation import follow
 CLI = ["solve", "--model", "sc", "--v", "0.8", "--c0", "0", "--branch", "prolate", "--json"]
 OLD_TREE = Path("/tmp/core_old")
 ROOT = Path(__file__).resolve().parent.parent
+#: BLAS threads would count in the process's CPU time: one thread for both sides
+SINGLE_THREAD = {name: "1" for name in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS",
+                                         "MKL_NUM_THREADS")}
 
 
 def best_of(fn, repeat=5):
@@ -113,11 +117,11 @@ def compare(rev: str, rounds: int):
     runs = {"old": [], "new": []}
     for _ in range(rounds):
         for label, tree in (("old", OLD_TREE), ("new", ROOT)):
-            env = dict(os.environ, PYTHONPATH=str(tree))
+            env = dict(os.environ, PYTHONPATH=str(tree), **SINGLE_THREAD)
             out = subprocess.run([sys.executable, str(Path(__file__).resolve()), "--measure"],
                                  env=env, cwd="/tmp", check=True, capture_output=True, text=True)
             runs[label].append([json.loads(line) for line in out.stdout.splitlines()])
-    print("| case | old wall (cpu) | new wall (cpu) | cpu ratio | nodes old → new | "
+    print("| case | old wall (cpu) | new wall (cpu) | ratio wall, cpu | nodes old → new | "
           "|E − E_ref|/E old → new |")
     print("|---|---|---|---|---|---|")
     for i, ref in enumerate(refs):
@@ -126,7 +130,8 @@ def compare(rev: str, rounds: int):
         cpu = [min(r["cpu"] for r in rs) * 1e3 for rs in (old, new)]
         err = [abs(rs[0]["energy"] - ref) / abs(ref) for rs in (old, new)]
         print(f"| {old[0]['name']} | {wall[0]:.1f} ({cpu[0]:.1f}) ms | {wall[1]:.1f} "
-              f"({cpu[1]:.1f}) ms | {cpu[0] / cpu[1]:.2f} | {old[0]['nodes']} → "
+              f"({cpu[1]:.1f}) ms | {wall[0] / wall[1]:.2f}, {cpu[0] / cpu[1]:.2f} | "
+              f"{old[0]['nodes']} → "
               f"{new[0]['nodes']} | {err[0]:.1e} → {err[1]:.1e} |")
 
 
