@@ -19,7 +19,7 @@ takes the value m0; :func:`pears` finds every such m on the branch (the mapping 
 not monotonic where G'' < −α, Sec. 4.2.1) and solves the ADE equations there; an SC
 pear at (v, c0) is the ΔA pear where c̄0(m) = c0.  The branch comes from the atlas
 shipped with the package (:mod:`vesfem.solver.atlas`: the same path at a grid of v,
-seconds instead of about 20 s) wherever it answers; elsewhere it is followed as above.
+about 1 s instead of 10–20 s) wherever it answers; elsewhere it is followed as above.
 """
 from __future__ import annotations
 

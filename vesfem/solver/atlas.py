@@ -3,7 +3,7 @@
 :func:`vesfem.solver.area_difference.pears` finds every pear at a state as the roots of
 c̄0(m) = c0 (SC, (4.3)) or m0(m) = m0 (ADE, (4.13)) along the ΔA pear branch at fixed v,
 which it otherwise follows by pseudo-arclength from the SC pear at v = 0.85, c0 = 3 on
-every call (about 20 s).  The atlas holds, for each v of :data:`GRID`, the points of
+every call (10–20 s on 2 cores).  The atlas holds, for each v of :data:`GRID`, the points of
 that very path (:func:`~vesfem.solver.area_difference.pear_path` both ways from its
 start, ds = :data:`DS`): the scalars m, c̄0, G and the neck radius, and a compact warm
 start (the converged Guess re-meshed by curvature, :func:`adapted`, its five core rows
@@ -14,7 +14,7 @@ file but a starting point.
 
 The file records the settings it was made with (:func:`settings`); it is refused
 (:class:`AtlasMismatch`) when they are not this code's.  Rebuild it with
-``python -m vesfem.solver.atlas`` (about 10 minutes on 2 cores).
+``python -m vesfem.solver.atlas [PATH]`` (14 minutes on 2 busy cores).
 """
 from __future__ import annotations
 
