@@ -9,10 +9,22 @@ P2 FEM solve plus dense eigenproblem) measured in the same run, the largest rigi
 zero mode and the lowest eigenvalue with its m.  Then the mesh convergence of the
 lowest m = 2 eigenvalue of the v = 0.8 prolate (differences to the finest mesh).
 Goal: every m <= 6 of a 600-node shape in under 1 s.
+
+Scan a branch (issue 24):  python benchmarks/bench_azimuthal.py --compare REV [REPEAT]
+
+:func:`vesfem.fem.onsets.scan_branch` (m = 1 … 6, no refinement) of a symmetric SC
+branch in c0 (v = 0.85, c0 = 0 … 1.6, step 0.1, 17 shapes: a budding diagram's
+symmetric branch), the same pickled shapes scanned by this checkout and by REV (a git
+worktree), each in its own subprocess, alternately, best of REPEAT (default 3), wall
+and CPU time, and the largest difference of the eigenvalues relative to max(1, |λ|).
 """
+import json
 import os
+import pickle
 import platform
+import subprocess
 import sys
+import tempfile
 import time
 
 import numpy as np
@@ -70,5 +82,68 @@ def main():
         print(f"| {n} | {lams[i]:.12g} | {err[i]:.2e} | {order} |")
 
 
+SCAN = """
+import json, pickle, sys, time, warnings
+warnings.simplefilter("ignore")
+from vesfem.fem.onsets import scan_branch
+shapes = pickle.load(open(sys.argv[1], "rb"))
+t, c = time.perf_counter(), time.process_time()
+scan = scan_branch(shapes, "c0", refine=False)
+t, c = time.perf_counter() - t, time.process_time() - c
+print(json.dumps({"wall": t, "cpu": c, "lowest": [list(scan.lowest(m)) for m in range(1, 7)]}))
+"""
+
+
+def branch_shapes():
+    from vesfem.solver.continuation import follow
+
+    model = Model("sc", v=0.85, c0=0.0)
+    start = solve_shape(model, "prolate")
+    c0s = [round(0.1 * i, 3) for i in range(1, 17)]
+    return [start, *follow(start, model, "c0", c0s, on_failure="raise")]
+
+
+def scan_in(root: str, path: str) -> dict:
+    env = dict(os.environ, PYTHONPATH=root)
+    out = subprocess.run([sys.executable, "-c", SCAN, path], cwd=root, env=env, check=True,
+                         capture_output=True, text=True).stdout
+    return json.loads(out.strip().splitlines()[-1])
+
+
+def compare(rev: str, repeat: int):
+    here = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
+    with tempfile.TemporaryDirectory() as tmp:
+        old = os.path.join(tmp, "old")
+        subprocess.run(["git", "worktree", "add", "--detach", old, rev], cwd=here, check=True,
+                       capture_output=True)
+        try:
+            path = os.path.join(tmp, "branch.pkl")
+            with open(path, "wb") as fh:
+                pickle.dump(branch_shapes(), fh)
+            runs = {"old": [], "new": []}
+            for _ in range(repeat):
+                runs["old"].append(scan_in(old, path))
+                runs["new"].append(scan_in(here, path))
+        finally:
+            subprocess.run(["git", "worktree", "remove", "--force", old], cwd=here,
+                           check=False, capture_output=True)
+    a, b = (np.array(runs[k][0]["lowest"]) for k in ("old", "new"))
+    diff = float(np.max(np.abs(a - b) / np.maximum(1.0, np.abs(a))))
+    print(f"# scan_branch, 17 shapes x m = 1 … 6, best of {repeat}, {rev} vs this checkout")
+    print("| code | wall (s) | CPU (s) |\n|---|---|---|")
+    for k in ("old", "new"):
+        print(f"| {k} | {min(r['wall'] for r in runs[k]):.2f} | "
+              f"{min(r['cpu'] for r in runs[k]):.2f} |")
+    w = min(r["wall"] for r in runs["old"]) / min(r["wall"] for r in runs["new"])
+    c = min(r["cpu"] for r in runs["old"]) / min(r["cpu"] for r in runs["new"])
+    print(f"ratio old/new: wall {w:.2f}, CPU {c:.2f}; largest eigenvalue difference "
+          f"{diff:.1e} (relative to max(1, |λ|))")
+
+
 if __name__ == "__main__":
-    main()
+    if "--compare" in sys.argv:
+        i = sys.argv.index("--compare")
+        rest = sys.argv[i + 2:]
+        compare(sys.argv[i + 1], int(rest[0]) if rest else REPEAT)
+    else:
+        main()

@@ -18,7 +18,7 @@ from tests.fem.surface_energy import (
     polynomial_trial,
     rigid_trials,
 )
-from tests.shapes import necked_kissing_shape, sphere_shape
+from tests.shapes import neck_shape, necked_kissing_shape, sphere_shape
 from vesfem.core.errors import ParameterError
 from vesfem.core.model import SC_C0_UNITS, Model
 from vesfem.core.state import Ensemble
@@ -407,3 +407,92 @@ def test_bad_input_names_the_parameter(prolate08):
     failed = dataclasses.replace(prolate08, residual=float("nan"))
     with pytest.raises(ParameterError, match="shape"):
         azimuthal_modes(failed, 2)
+
+
+# ---------------------------------------------------------------------------
+# the solver: the m-split assembly and the hinted shift
+# ---------------------------------------------------------------------------
+@az.BilinearForm
+def _direct_form(u, v, w):
+    """B of (SV.3) by scikit-fem's assembly."""
+    return az._pair(az._blocks(u, w), az._blocks(v, w), w)
+
+
+@pytest.mark.parametrize("m", [0, 1, 2, 6])
+def test_stiffness_is_the_form_at_each_m(m, pear):
+    mesh = az.ModeMesh(pear, 256)
+    f = mesh.f
+    direct = _direct_form.assemble(mesh.basis, m=float(m), r=f["r"], cos=np.cos(f["psi"]),
+                                   **mesh.coef)
+    free = np.setdiff1d(np.arange(direct.shape[0]), mesh.fixed_dofs(m))
+    a, b = direct[free][:, free].toarray(), mesh.stiffness(m)[free][:, free].toarray()
+    assert np.max(np.abs(a - b)) <= 1e-12 * np.max(np.abs(a))
+
+
+def _eigen_inputs(shape, m, n=256):
+    mesh = az.ModeMesh(shape, n)
+    free = np.setdiff1d(np.arange(mesh.metric.shape[0]), mesh.fixed_dofs(m))
+    return mesh, mesh.stiffness(m)[free][:, free], mesh.metric[free][:, free]
+
+
+@pytest.mark.parametrize("hint_of", [lambda lam: lam, lambda lam: 1.1 * lam,
+                                     lambda lam: 50.0 * lam + 100.0, lambda lam: -lam - 100.0,
+                                     lambda lam: math.nan])
+def test_a_hinted_shift_gives_the_eigenvalues_of_bisection(hint_of, pear):
+    """Good, near, far-above, far-below and missing hints: the same eigenvalues."""
+    for m in (1, 3):
+        mesh = az.ModeMesh(pear, 512)
+        plain = azimuthal_modes(pear, m, 3, mesh=mesh)
+        hinted = azimuthal_modes(pear, m, 3, mesh=mesh,
+                                 hint=hint_of(min(plain.lowest, *plain.zero_modes, np.inf)))
+        scale = max(1.0, abs(plain.lowest))
+        assert np.allclose(hinted.eigenvalues, plain.eigenvalues, rtol=0, atol=1e-9 * scale)
+        assert np.allclose(hinted.zero_modes, plain.zero_modes, rtol=0, atol=1e-9 * scale)
+
+
+def test_the_shift_is_certified_below_the_spectrum(pear, monkeypatch):
+    """A good hint takes two factorisations; every hint gives τ below λ_min and the
+    Cholesky factor of H − τM, a wrong one by the fallback to bisection."""
+    from scipy.linalg import cho_solve_banded, eigh
+
+    from vesfem.fem import banded_eigen as be
+
+    _, H, M = _eigen_inputs(pear, 3, 64)
+    lam_min = eigh(H.toarray(), M.toarray(), eigvals_only=True)[0]
+    h, mm = be._banded_upper(H, 3), be._banded_upper(M, 3)
+    calls = []
+    factor = be._factor
+    monkeypatch.setattr(be, "_factor", lambda *args: calls.append(args[2]) or factor(*args))
+    b = np.random.default_rng(1).standard_normal(H.shape[0])
+    for hint in (lam_min, 3 * lam_min, -1e4, None):
+        calls.clear()
+        tau, upper = be._shift_below(h, mm, hint)
+        assert tau < lam_min
+        x = cho_solve_banded((upper, False), b)
+        assert np.allclose((H - tau * M) @ x, b, rtol=0, atol=1e-8 * np.abs(b).max())
+        if hint is lam_min:
+            assert len(calls) == 2 and lam_min - tau < 2 * (0.25 * abs(lam_min) + 0.5)
+        else:
+            assert len(calls) > 2
+
+
+def test_a_short_lanczos_try_that_fails_falls_back_and_an_unconverged_mode_raises(
+        pear, monkeypatch):
+    """The short first Lanczos try (SHORT_NCV vectors, SHORT_LANCZOS restarts) is only a
+    shortcut: when it fails the full iteration gives the same eigenvalues, and when that
+    fails too the solve raises ConvergenceError (lowest_of_m: nan)."""
+    from vesfem.core.errors import ConvergenceError
+    from vesfem.fem import banded_eigen as be
+    from vesfem.fem.onsets import lowest_of_m
+
+    mesh = az.ModeMesh(pear, 512)
+    plain = azimuthal_modes(pear, 2, 3, mesh=mesh)
+    monkeypatch.setattr(be, "SHORT_LANCZOS", 1)
+    monkeypatch.setattr(be, "SHORT_NCV", 1)
+    fallback = azimuthal_modes(pear, 2, 3, mesh=mesh)
+    assert np.allclose(fallback.eigenvalues, plain.eigenvalues, rtol=1e-10, atol=0)
+    monkeypatch.undo()
+    neck = neck_shape(a=1e-3)             # far narrower than the default mesh resolves
+    with pytest.raises(ConvergenceError, match="did not converge"):
+        azimuthal_modes(neck, 1, 1)
+    assert math.isnan(lowest_of_m(neck, 1))

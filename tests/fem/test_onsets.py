@@ -13,8 +13,10 @@ from vesfem.fem.onsets import (
     lowest_of_m,
     natural_solver,
     scan_branch,
+    shift_hint,
     sphere_verdict,
     verdict,
+    verdicts,
 )
 from vesfem.fem.second_variation import sphere_spectrum
 from vesfem.solver.area_difference import mapped_m0
@@ -157,3 +159,25 @@ def test_fixed_volume_sequence_carries_the_verdicts_of_its_phases():
     assert en["located"] == "solved" and en["stable_all_m"] is True
     assert en["stable_all_m_from"] is True and en["stable_all_m_to"] is True
     assert isinstance(res["nonaxisymmetric_onsets"], list)
+
+
+def test_hinted_verdicts_along_a_branch_are_those_of_each_shape_alone(oblates):
+    """verdicts() hints each shape's eigen-solves by its neighbour's λ_min(m); the
+    eigenvalues are those of the unhinted solves (the Rayleigh quotients of the found
+    modes), and a wrong hint falls back to bisection."""
+    _, shapes = oblates
+    hinted = verdicts(shapes)
+    for shape, v in zip(shapes, hinted, strict=True):
+        alone = verdict(shape)
+        for (m, a), (_, b) in zip(alone.lowest, v.lowest, strict=True):
+            assert abs(a - b) <= 1e-9 * max(1.0, abs(a)), (m, a, b)
+    wrong = verdict(shapes[1], near=dataclasses.replace(hinted[0], lowest=tuple(
+        (m, -1e3 if m % 2 else 1e4) for m, _ in hinted[0].lowest)))
+    for (m, a), (_, b) in zip(hinted[1].lowest, wrong.lowest, strict=True):
+        assert abs(a - b) <= 1e-9 * max(1.0, abs(a)), (m, a, b)
+
+
+def test_the_hint_of_m1_lies_at_or_below_its_rigid_zero_modes():
+    assert shift_hint(1, 12.0) == 0.0 and shift_hint(1, -3.0) == -3.0
+    assert shift_hint(1, None) == 0.0 and shift_hint(1, math.nan) == 0.0
+    assert shift_hint(2, 15.0) == 15.0 and shift_hint(3, None) is None

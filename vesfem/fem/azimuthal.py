@@ -28,6 +28,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.sparse as sp
 from scipy.interpolate import CubicHermiteSpline, CubicSpline
 from skfem import Basis, BilinearForm, ElementLineHermite, Functional, LinearForm, MeshLine
 
@@ -244,9 +245,20 @@ class ModeMesh:
         self.metric = _metric.assemble(self.basis, r=self.f["r"])
 
     def stiffness(self, m: int):
-        f, c = self.f, self.coef
-        return _stiffness.assemble(self.basis, m=float(m), r=f["r"], cos=np.cos(f["psi"]),
-                                   **c)
+        """The matrix of the bilinear form B of Q (B(u, u) = Q[u], (SV.3)) for m,
+        assembled element by element from the four Hermite basis functions at the
+        quadrature points (shared by every m; B is symmetric: ten local pairs)."""
+        w = dict(self.coef, m=float(m), r=self.f["r"], cos=np.cos(self.f["psi"]))
+        blocks = [_blocks(phi, w) for (phi,) in self.basis.basis]
+        local = np.empty((4, 4, self.basis.nelems))
+        for i in range(4):
+            for j in range(i, 4):
+                local[i, j] = local[j, i] = np.sum(_pair(blocks[i], blocks[j], w)
+                                                   * self.basis.dx, axis=1)
+        dofs = self.basis.element_dofs
+        rows, cols = np.broadcast_to(dofs[:, None], local.shape), np.broadcast_to(dofs, local.shape)
+        return sp.coo_matrix((local.ravel(), (rows.ravel(), cols.ravel())),
+                             shape=(self.basis.N,) * 2).tocsr()
 
     def rayleigh(self, coeffs: np.ndarray, m: int) -> np.ndarray:
         """Q[u] / ∫ r u² ds of each row of Hermite dofs, by quadrature of (SV.3).
@@ -295,10 +307,9 @@ def _blocks(u, w):
     return value, d, m * value / r, e, p, e + p + w["t2"] * value
 
 
-@BilinearForm
-def _stiffness(u, v, w):
-    """The symmetric bilinear form B of Q (B(u, u) = Q[u])."""
-    bu, bv = _blocks(u, w), _blocks(v, w)
+def _pair(bu, bv, w):
+    """The integrand of the symmetric bilinear form B of Q (B(u, u) = Q[u], (SV.3)) for
+    the blocks (:func:`_blocks`) of two fields."""
     return w["r"] * (0.5 * bu[5] * bv[5] + w["a_u"] * bu[0] * bv[0] + w["a_d"] * bu[1] * bv[1]
                      + w["a_w"] * bu[2] * bv[2]
                      + 0.5 * w["c_e"] * (bu[0] * bv[3] + bv[0] * bu[3])
@@ -407,12 +418,16 @@ def _split_rigid(prob: ModeMesh, free, Mf, U, rig) -> tuple[np.ndarray, np.ndarr
 
 
 def azimuthal_modes(shape: Shape, m: int, k: int = 4, n_elements: int | None = None, *,
-                    mesh: ModeMesh | None = None) -> AzimuthalModes:
+                    mesh: ModeMesh | None = None, hint: float | None = None
+                    ) -> AzimuthalModes:
     """The ``k`` lowest non-rigid eigenvalues λ of the second variation for azimuthal
     number ``m`` of a converged ``shape`` (SC, ΔA or ADE), with its rigid zero modes.
 
     ``n_elements`` Hermite elements on the shape's graded mesh
     (:func:`default_mode_elements`), or a prepared ``mesh`` shared by several m.
+    ``hint``: an estimate of the lowest eigenvalue, rigid motions included, for the
+    shift of the eigen-solve (``docs/second_variation.md`` §7; the result does not
+    depend on it beyond the solver's tolerance).
     Raises :class:`~vesfem.core.errors.ParameterError`
     for m < 0, m beyond what the mesh resolves (:func:`max_resolved_m`) or a shape that
     did not converge.
@@ -431,7 +446,9 @@ def azimuthal_modes(shape: Shape, m: int, k: int = 4, n_elements: int | None = N
     H = prob.stiffness(m)
     M = prob.metric
     nd = H.shape[0]
-    free = np.setdiff1d(np.arange(nd), prob.fixed_dofs(m))
+    free = np.ones(nd, bool)
+    free[prob.fixed_dofs(m)] = False
+    free = np.flatnonzero(free)
     Hf, Mf = H[free][:, free], M[free][:, free]
     names, rows = _constraint_rows(prob, m)
     C = _independent(rows, free)
@@ -441,7 +458,7 @@ def azimuthal_modes(shape: Shape, m: int, k: int = 4, n_elements: int | None = N
         g = prob.functional(prob.f["cm"] * prob.f["cp"])[free]
         ranks = (4 * np.pi**2 * model.alpha / shape.area, g)
     rig = rigid_modes(prob.fields, prob.s_nodes, m)
-    U = lowest_eigenpairs(Hf, Mf, C, ranks, k + len(rig))
+    U = lowest_eigenpairs(Hf, Mf, C, ranks, k + len(rig), hint)
     coeffs = np.zeros((U.shape[1], nd))
     coeffs[:, free] = U.T
     lam = prob.rayleigh(coeffs, m)

@@ -43,7 +43,7 @@ from vesfem.theory.perturbation import quadratic_coefficient
 
 __all__ = ["M_MAX", "Verdict", "Onset", "BranchScan", "verdict", "verdicts",
            "sphere_verdict", "combined", "verdict_fields", "scan_branch", "chord_solver",
-           "natural_solver", "lowest_of_m", "first_losses"]
+           "natural_solver", "lowest_of_m", "shift_hint", "first_losses"]
 
 #: Azimuthal numbers 1 … M_MAX are checked (as ``vesfem stability`` does by default).
 M_MAX = 6
@@ -110,28 +110,48 @@ def verdict_fields(v: Verdict | None) -> dict:
 
 
 def lowest_of_m(shape: Shape, m: int, mesh: ModeMesh | None = None,
-                n_elements: int | None = None) -> float:
+                n_elements: int | None = None, near: float | None = None) -> float:
     """λ_min of azimuthal number m (rigid motions excluded); nan when the eigenproblem
     does not converge (a neck far narrower than the mesh resolves,
-    ``docs/second_variation.md`` §9)."""
+    ``docs/second_variation.md`` §9).  ``near``: λ_min(m) of a neighbouring shape, the
+    hint of the eigen-solve's shift (:func:`shift_hint`)."""
     try:
-        return float(azimuthal_modes(shape, m, 1, n_elements, mesh=mesh).lowest)
+        return float(azimuthal_modes(shape, m, 1, n_elements, mesh=mesh,
+                                     hint=shift_hint(m, near)).lowest)
     except ConvergenceError:
         return math.nan
 
 
-def verdict(shape: Shape, m_max: int = M_MAX, n_elements: int | None = None) -> Verdict:
+def shift_hint(m: int, near: float | None) -> float | None:
+    """The lowest eigenvalue of the m pencil (rigid motions included) expected from
+    λ_min(m) ``near`` of a neighbouring shape: for m = 1 the rigid zero modes lie below
+    any positive λ_min, so min(near, 0).  Only a hint: the shift is certified by its
+    factorisations (:func:`~vesfem.fem.banded_eigen.lowest_eigenpairs`)."""
+    if near is None or not math.isfinite(near):
+        return 0.0 if m == 1 else None
+    return min(near, 0.0) if m == 1 else float(near)
+
+
+def verdict(shape: Shape, m_max: int = M_MAX, n_elements: int | None = None,
+            near: Verdict | None = None) -> Verdict:
     """The :class:`Verdict` of a converged shape: one Hermite mesh for all m ≤ ``m_max``
-    (:func:`~vesfem.fem.azimuthal.default_mode_elements` of m_max by default)."""
+    (:func:`~vesfem.fem.azimuthal.default_mode_elements` of m_max by default).
+    ``near``: the verdict of a neighbouring shape, whose λ_min(m) hint the shifts."""
     n = default_mode_elements(shape, m_max) if n_elements is None else int(n_elements)
     mesh = ModeMesh(shape, n)
-    return Verdict(tuple((m, lowest_of_m(shape, m, mesh)) for m in range(1, m_max + 1)))
+    known = dict(near.lowest) if near is not None else {}
+    return Verdict(tuple((m, lowest_of_m(shape, m, mesh, near=known.get(m)))
+                         for m in range(1, m_max + 1)))
 
 
 def verdicts(shapes: Sequence[Shape], m_max: int = M_MAX,
              n_elements: int | None = None) -> list[Verdict]:
-    """:func:`verdict` of every shape (one mesh per shape)."""
-    return [verdict(s, m_max, n_elements) for s in shapes]
+    """:func:`verdict` of every shape (one mesh per shape), each hinted by the one
+    before it (shapes in branch order)."""
+    out: list[Verdict] = []
+    for s in shapes:
+        out.append(verdict(s, m_max, n_elements, out[-1] if out else None))
+    return out
 
 
 def sphere_verdict(sigma: float, p: float, radius: float, m_max: int = M_MAX,
@@ -358,13 +378,14 @@ def _refine(shapes, values, lam, k, m, parameter, name, refine, xtol, solve_at, 
     def f(t: float) -> float:
         if t not in cache:
             shape = solve(t)
-            cache[t] = (lowest_of_m(shape, m, n_elements=n), shape)
+            near = cache[min(cache, key=lambda x: abs(x - t))][0]
+            cache[t] = (lowest_of_m(shape, m, n_elements=n, near=near), shape)
         return cache[t][0]
 
     try:
         # the end values on the common mesh of the bracket (the scan's may differ slightly)
-        cache[0.0] = (lowest_of_m(sa, m, n_elements=n), sa)
-        cache[1.0] = (lowest_of_m(sb, m, n_elements=n), sb)
+        cache[0.0] = (lowest_of_m(sa, m, n_elements=n, near=fa), sa)
+        cache[1.0] = (lowest_of_m(sb, m, n_elements=n, near=fb), sb)
         if f(0.0) * f(1.0) > 0.0:     # the sign change was mesh noise at a near-zero λ
             return interpolated
         t = brentq(f, 0.0, 1.0, xtol=xtol, rtol=4 * np.finfo(float).eps)
