@@ -212,7 +212,7 @@ def test_residual_mesh_needs_fewer_nodes_for_the_same_error(prolate08):
     ref = solve_shape(model, "prolate", tol=1e-10)
     guess = initial_guess("prolate", 0.8, 0.0)
     inserted = solve(model, guess, branch="prolate", remesh=False)
-    equidistributed = solve(model, guess, branch="prolate")
+    equidistributed = solve(model, guess, branch="prolate", remesh=True)
     assert equidistributed.residual < 1e-7
     assert equidistributed.nodes < 0.97 * inserted.nodes
     errors = [abs(s.energy - ref.energy) / ref.energy for s in (inserted, equidistributed)]
@@ -234,7 +234,7 @@ def test_energy_converges_with_the_residual_tolerance():
     model = Model("sc", v=0.8)
     ref = solve_shape(model, "prolate", tol=1e-11)
     coarse = solve_shape(model, "prolate", tol=1e-4).state.warm
-    shapes = [solve(model, coarse, tol=tol) for tol in (1e-6, 1e-7, 1e-8)]
+    shapes = [solve(model, coarse, tol=tol, remesh=True) for tol in (1e-6, 1e-7, 1e-8)]
     nodes = np.array([s.nodes for s in shapes], float)
     errors = np.array([abs(s.energy - ref.energy) / ref.energy for s in shapes])
     assert np.all((nodes[1:] / nodes[:-1] > 1.8) & (nodes[1:] / nodes[:-1] < 2.6)), nodes

@@ -150,4 +150,4 @@ def _sphere_shape(model: Model) -> Shape:
         q = -2.0 * model.c0 + model.alpha * (FOUR_PI - model.m0)
     g = sphere_guess(model.c0, q=q)
     return solve(model, g, branch="sphere",
-                 ensemble=Ensemble("sigma_p", sigma_hat=g.sigma_hat, p=g.p), remesh=False)
+                 ensemble=Ensemble("sigma_p", sigma_hat=g.sigma_hat, p=g.p))

@@ -348,7 +348,7 @@ def length_scale_of(model: Model, ensemble: Ensemble) -> float:
 def solve(model: Model, guess: Guess, *, branch: str = "", ensemble: Ensemble = AREA_AND_VOLUME,
           junction: float | str = 0.5, tol: float = DEFAULT_TOL,
           max_nodes: int = DEFAULT_MAX_NODES,
-          hamiltonian_tol: float | None = None, remesh: bool = True) -> Shape:
+          hamiltonian_tol: float | None = None, remesh: bool = False) -> Shape:
     """Solve the shape equations from ``guess``; raise ConvergenceError on failure.
 
     The solve runs in the model's units (``model.units``): the guess, the ensemble's
@@ -356,10 +356,13 @@ def solve(model: Model, guess: Guess, *, branch: str = "", ensemble: Ensemble = 
     units with ``shape.state`` recording the solve.  ``junction`` is where the two
     segments meet on a full contour: a fraction of the total arclength, or ``"neck"``
     for the point where ψ = π/2 that the guess places there (an equator or a neck).
-    The meshes are residual-equidistributed
-    (:func:`~vesfem.solver.mesh_adaptation.collocate`); ``remesh=False`` keeps
-    the guess's mesh, with solve_bvp's node insertion where the residual exceeds tol
-    (fixed-mesh convergence studies).
+    By default solve_bvp starts on the guess's mesh and inserts nodes where its residual
+    exceeds tol.  With ``remesh`` the meshes are residual-equidistributed
+    (:func:`~vesfem.solver.mesh_adaptation.collocate`): fewer nodes and one Newton
+    round for a warm start that is already nearly a solution, which is what natural
+    continuation steps use.  From a rougher start (a neck family, a closed body at
+    fixed (σ, p)) its coarse trial rounds can land on another solution of the
+    equations, so it is not the default.
     """
     prob = _BoundaryValueProblem(model, ensemble, guess.symmetric, junction)
     start = (prob, guess.x, prob.active(guess.y), prob.pack(guess), tol, max_nodes)

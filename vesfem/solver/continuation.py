@@ -36,9 +36,10 @@ def follow(start: Shape, model: Model, parameter: str, values: Iterable[float], 
     (``"raise"``): the end of a branch (a fold) is found quickly.  Shapes already yielded are kept
     by the caller, so an interrupted sweep loses nothing computed.
     """
-    # A failing step should fail fast: cap the mesh at a few times the start's.
+    # A failing step should fail fast: cap the mesh at a few times the start's.  A step
+    # starts from a solved neighbour: residual meshes (collocation.solve's ``remesh``).
     kw = dict(branch=start.branch, junction=start.state.junction,
-              max_nodes=max(5000, 4 * start.nodes))
+              max_nodes=max(5000, 4 * start.nodes), remesh=True)
     kw.update(solve_kwargs or {})
     return follow_path(start, lambda value, guess: solve(replace(model, **{parameter: value}),
                                                          guess, **kw),
