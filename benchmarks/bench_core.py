@@ -5,7 +5,8 @@ Run:  python benchmarks/bench_core.py [--no-cli]
 Goals on a 2-core machine (issue "Sweeps at scale and speed"): cold solve < 0.3 s,
 warm step < 15 ms, prolate branch v = 0.99 → 0.6 in steps of 0.01 < 1 s,
 `vesfem solve --model sc --v 0.8 --c0 0 --branch prolate --json` < 1 s wall,
-energy accurate to 1e-8.  Each line gives the best and median wall time and, in
+energy accurate to 1e-8.  The warm and pear steps are one natural continuation step
+(``follow``, what a branch does).  Each line gives the best and median wall time and, in
 brackets, the best CPU time of the process (less sensitive to a shared machine).
 
 ``--compare REV`` checks REV out in a git worktree (/tmp/core_old) and measures the
@@ -80,12 +81,12 @@ def cases():
         ("cold solve v=0.8 prolate", lambda: solve_shape(Model("sc", v=0.8), "prolate"), 5,
          lambda out: out),
         ("warm step 0.80 -> 0.79",
-         lambda: solve(Model("sc", v=0.79), cold.state.warm, branch="prolate"), 10,
+         lambda: list(follow(cold, Model("sc", v=0.8), "v", [0.79]))[-1], 10,
          lambda out: out),
         ("prolate branch v=0.99 -> 0.60 (40 shapes)", whole_branch, 3, lambda out: out[-1]),
         ("pear step v=0.85 -> 0.84, c0=3",
-         lambda: solve(Model("sc", v=0.84, c0=3.0), pear.state.warm, branch="pear",
-                       junction="neck"), 5, lambda out: out),
+         lambda: list(follow(pear, Model("sc", v=0.85, c0=3.0), "v", [0.84]))[-1], 5,
+         lambda out: out),
     ]
 
 
