@@ -32,7 +32,7 @@ def test_every_stored_warm_start_solves_to_its_stored_scalars(book):
             if p.guess is None:
                 continue
             shape = solve(Model("da", v=v, m=p.m), p.guess, branch="pear", junction="neck",
-                          tol=DEFAULT_TOL)
+                          tol=DEFAULT_TOL, remesh=True)   # as pears() solves from it
             assert shape.m == pytest.approx(p.m, rel=10 * DEFAULT_TOL)
             assert shape.c0_bar == pytest.approx(p.c0_bar, rel=10 * DEFAULT_TOL)
             assert shape.bending_energy == pytest.approx(p.energy, rel=10 * DEFAULT_TOL)

@@ -154,9 +154,10 @@ def _by_atlas(route, model: Model, solve_kwargs: dict):
 
 
 def _from_atlas(model: Model, guess, solve_kwargs: dict) -> Shape:
-    """The pear at ``model`` solved with its own equations from an atlas warm start."""
+    """The pear at ``model`` solved with its own equations from an atlas warm start (a
+    solved shape, re-meshed: residual meshes, as for a continuation step)."""
     try:
-        return solve(model, guess, branch="pear", junction="neck", **solve_kwargs)
+        return solve(model, guess, branch="pear", junction="neck", remesh=True, **solve_kwargs)
     except BudgetExceeded:
         raise
     except ConvergenceError as e:
