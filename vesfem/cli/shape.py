@@ -200,6 +200,9 @@ def solve(
     """Solve one shape and print its energy, multipliers and diagnostics."""
     if picture is not None:
         check_output(picture, (".png",), "picture", "--picture")
+        from vesfem.viz.opengl import start_gl_probe
+
+        start_gl_probe()   # the OpenGL probe render runs while the shape is solved
     fem_check = _fem_function("fem_report", "--check-fem") if check_fem else None
     fem_stab = _fem_function("stability_report", "--stability") if stability else None
     all_m = _fem_function("stability_all_m", "--stability") if stability else None

@@ -12,7 +12,7 @@ import os
 import subprocess
 import sys
 
-__all__ = ["check_gl", "has_display", "GL_PACKAGES"]
+__all__ = ["check_gl", "start_gl_probe", "has_display", "GL_PACKAGES"]
 
 GL_PACKAGES = "libgl1 libegl1"
 _INSTALL_HINT = (f"install an OpenGL stack, on Debian/Ubuntu: "
@@ -20,6 +20,7 @@ _INSTALL_HINT = (f"install an OpenGL stack, on Debian/Ubuntu: "
                  f"(or libosmesa6 with VTK_DEFAULT_OPENGL_WINDOW=vtkOSOpenGLRenderWindow)")
 
 _GL_STATE: dict | None = None
+_RUNNING_PROBE: subprocess.Popen | None = None   # started by start_gl_probe, not yet read
 
 _PROBE = r"""
 import numpy as np, pyvista as pv
@@ -48,33 +49,58 @@ def _choose_window(libs: dict) -> None:
         os.environ["VTK_DEFAULT_OPENGL_WINDOW"] = "vtkOSOpenGLRenderWindow"
 
 
+def _libraries() -> dict:
+    return {name: ctypes.util.find_library(name) for name in ("EGL", "GL", "OSMesa")}
+
+
+def _probe() -> subprocess.Popen:
+    return subprocess.Popen([sys.executable, "-c", _PROBE], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+
+
+def start_gl_probe() -> None:
+    """Start :func:`check_gl`'s probe render in the background, so that a command that
+    will render overlaps it with its solve; the next :func:`check_gl` reads its result.
+    Does nothing once the check has run or without any OpenGL library (check_gl says so)."""
+    global _RUNNING_PROBE
+    if _GL_STATE is not None or _RUNNING_PROBE is not None:
+        return
+    libs = _libraries()
+    if any(libs.values()):
+        _choose_window(libs)
+        _RUNNING_PROBE = _probe()
+
+
 def check_gl(timeout: float = 120.0) -> dict:
     """Make sure off-screen OpenGL rendering works; raise RuntimeError (with a fix) if not.
 
     Looks for libEGL / libGL / libOSMesa and renders a 1-pixel scene with pyvista in a
-    subprocess, so that a vtk crash cannot take this process down.  A success is cached
-    for the process.  Returns ``{"libraries": …, "probe": …}`` (the probe's output line).
+    subprocess (the one :func:`start_gl_probe` started, if any), so that a vtk crash
+    cannot take this process down.  A success is cached for the process.  Returns
+    ``{"libraries": …, "probe": …}`` (the probe's output line).
     """
-    global _GL_STATE
+    global _GL_STATE, _RUNNING_PROBE
     if _GL_STATE is not None:
         return dict(_GL_STATE)
-    libs = {name: ctypes.util.find_library(name) for name in ("EGL", "GL", "OSMesa")}
+    libs = _libraries()
     if not any(libs.values()):
         raise RuntimeError(
             "no OpenGL library found (looked for libEGL, libGL, libOSMesa); vtk would "
             "crash with a segmentation fault when rendering. To fix: " + _INSTALL_HINT)
     _choose_window(libs)
+    proc, _RUNNING_PROBE = _RUNNING_PROBE or _probe(), None
     try:
-        proc = subprocess.run([sys.executable, "-c", _PROBE], capture_output=True, text=True,
-                              timeout=timeout)
+        stdout, stderr = proc.communicate(timeout=timeout)
     except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.communicate()
         raise RuntimeError(f"the OpenGL probe render did not finish in {timeout:.0f} s; "
                            + _INSTALL_HINT) from None
-    line = [ln for ln in proc.stdout.splitlines() if ln.startswith("GLPROBE")]
+    line = [ln for ln in stdout.splitlines() if ln.startswith("GLPROBE")]
     if proc.returncode != 0 or not line:
         why = ("crashed with a segmentation fault" if proc.returncode in (-11, 139)
                else f"failed (exit status {proc.returncode})")
-        tail = (proc.stderr or "").strip().splitlines()[-5:]
+        tail = (stderr or "").strip().splitlines()[-5:]
         raise RuntimeError(
             f"off-screen OpenGL rendering {why} (libraries found: "
             f"{ {k: v for k, v in libs.items() if v} }). To fix: {_INSTALL_HINT}"
