@@ -209,7 +209,7 @@ def _follow_delta(shape: Shape, phase: str, volume: float, first: float, deltas,
     def solve_at(d: float, guess: Guess) -> Shape:
         return solve(model, guess, branch=shape.branch, junction=shape.state.junction,
                      ensemble=_av(volume, d, **ensemble_kw), tol=tol,
-                     max_nodes=max(5000, 4 * shape.nodes))
+                     max_nodes=max(5000, 4 * shape.nodes), remesh=True)
 
     if deltas and abs(deltas[0] - first) < 1e-15:
         yield from_shape(phase, volume, shape)

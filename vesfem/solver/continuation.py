@@ -50,7 +50,8 @@ def follow(start: Shape, model: Model, parameter: str, values: Iterable[float], 
 def follow_path(start: Shape, solve_at: Callable[[float, Guess], Shape], start_value: float,
                 values: Iterable[float], *, min_step: float = 1e-4, max_halvings: int = 6,
                 on_failure: str = "stop", name: str = "the parameter") -> Iterator[Shape]:
-    """:func:`follow` for any one-parameter family: ``solve_at(value, guess)`` solves it.
+    """:func:`follow` for any one-parameter family: ``solve_at(value, guess)`` solves it
+    (with ``remesh=True``: nothing here re-meshes the predictors, :func:`remeshed`).
 
     This is how branches are followed in quantities that are not model
     parameters, such as the excess area Δ at fixed volume in C0 = 1 units.
@@ -90,8 +91,9 @@ def remeshed(guess: Guess, start_nodes: int) -> Guess:
     """``guess`` re-meshed by curvature once it has twice ``start_nodes`` mesh nodes.
 
     solve_bvp only ever adds nodes, so warm starts would pile them up along a branch.
-    :func:`~vesfem.solver.collocation.solve` re-meshes every solution-like guess by its
-    residual, so natural continuation needs nothing more; the bordered solves of
+    Every natural continuation (:func:`follow`, and the ``solve_at`` of every caller of
+    :func:`follow_path`) solves with ``remesh=True``, which re-meshes a solution-like
+    guess by its residual, so it needs nothing more; the bordered solves of
     pseudo-arclength continuation re-mesh their predictors through here.
     """
     if guess.x.size > 2 * start_nodes:

@@ -206,7 +206,7 @@ def _follow(start, model: str, point: dict, parameter: str, values: list, settin
         return follow(start, _grid.model_of(model, point), parameter, values,
                       on_failure="raise", solve_kwargs=settings)
     kw = dict(branch=start.branch, junction=start.state.junction,
-              max_nodes=max(5000, 4 * start.nodes), **settings)
+              max_nodes=max(5000, 4 * start.nodes), remesh=True, **settings)
 
     def solve_at(value, guess):
         return solve(_grid.model_of(model, {**point, parameter: value}), guess, **kw)
