@@ -51,8 +51,9 @@ from baselines.shooting import (  # noqa: E402
 
 from vesfem.core.model import SC_C0_UNITS, Model  # noqa: E402
 from vesfem.core.state import Ensemble  # noqa: E402
-from vesfem.solver.branches import initial_guess, solve_shape  # noqa: E402
+from vesfem.solver.branches import solve_shape
 from vesfem.solver.collocation import solve  # noqa: E402
+from vesfem.solver.sc_shapes import initial_guess  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
 V, C0 = 0.8, 0.0

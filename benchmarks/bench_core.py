@@ -26,9 +26,10 @@ from pathlib import Path
 import numpy as np
 
 from vesfem.core.model import Model
-from vesfem.solver.branches import initial_guess, solve_shape
+from vesfem.solver.branches import solve_shape
 from vesfem.solver.collocation import solve
 from vesfem.solver.continuation import follow
+from vesfem.solver.sc_shapes import initial_guess
 
 CLI = ["solve", "--model", "sc", "--v", "0.8", "--c0", "0", "--branch", "prolate", "--json"]
 OLD_TREE = Path("/tmp/core_old")

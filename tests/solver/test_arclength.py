@@ -38,7 +38,7 @@ def slope_sc(shape):
 @pytest.fixture(scope="module")
 def pear_path():
     model = Model("sc", v=V, c0=3.0)
-    start = solve_shape(model, "pear")   # on a curvature-adapted mesh (branches.lean)
+    start = solve_shape(model, "pear")   # on a curvature-adapted mesh (sc_shapes.lean)
     main = trace_branch(start, model, "c0", ds=0.1, direction=-1, max_points=16, target=0.1)
     fold = main.folds[0]
     # a dense pass across the fold, from the last point at least 0.1 before it (in s),

@@ -11,9 +11,10 @@ from vesfem.core.defaults import DEFAULT_TOL
 from vesfem.core.errors import ConvergenceError
 from vesfem.core.model import Model
 from vesfem.core.units import FOUR_PI
-from vesfem.solver.area_difference import _start, da_pear, mapped_m0, pear_path, pears
+from vesfem.solver.area_difference import da_pear, mapped_m0, pears
 from vesfem.solver.checks import checked
 from vesfem.solver.continuation import follow
+from vesfem.solver.pear_path import pear_path, pear_start
 from vesfem.theory.vesiculation import limit_area_difference, limit_m0, limit_multiplier
 
 V = 0.85
@@ -21,7 +22,7 @@ V = 0.85
 
 @pytest.fixture(scope="module")
 def start():
-    return _start(V, {})
+    return pear_start(V, {})
 
 
 def _at_m(start, m):
@@ -94,7 +95,7 @@ def test_pear_branch_ends_at_the_vesiculation_limit(start):
 
 
 def test_start_is_a_da_pear_at_other_v():
-    shape, model = _start(0.9, {})
+    shape, model = pear_start(0.9, {})
     assert model == replace(model, v=0.9) and shape.v == pytest.approx(0.9, abs=1e-9)
     assert 1.0 < shape.reduced_area_difference < limit_area_difference(0.9)
 

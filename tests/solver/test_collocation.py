@@ -9,10 +9,11 @@ from vesfem.core.errors import ConvergenceError, ParameterError
 from vesfem.core.model import SC_C0_UNITS, Model
 from vesfem.core.state import Ensemble, Guess
 from vesfem.core.units import Units
-from vesfem.solver.branches import initial_guess, solve_shape
+from vesfem.solver.branches import solve_shape
 from vesfem.solver.collocation import AREA_AND_VOLUME, _BoundaryValueProblem, solve
 from vesfem.solver.guesses import guess_from_contour, spheroid_with_volume
 from vesfem.solver.mesh_adaptation import collocate, residual_mesh, rms_residuals, state_on
+from vesfem.solver.sc_shapes import initial_guess
 
 
 def on_uniform_mesh(g: Guess, n: int) -> Guess:

@@ -260,9 +260,9 @@ def _solve_from_seed(model: Model, branch: str, seed, tol: float):
     import numpy as np
 
     from vesfem.core.contour import unit_area
-    from vesfem.solver.branches import SYMMETRIC
     from vesfem.solver.collocation import solve
     from vesfem.solver.guesses import guess_from_contour
+    from vesfem.solver.sc_shapes import SYMMETRIC
 
     if branch == "sphere":
         raise ParameterError("seed: the sphere branch needs no seed (it is solved exactly)")

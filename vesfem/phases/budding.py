@@ -28,9 +28,9 @@ from vesfem.core.errors import ConvergenceError, ParameterError
 from vesfem.core.model import Model
 from vesfem.core.shape import Shape
 from vesfem.phases.branch_store import stored_branch
-from vesfem.solver.area_difference import pear_path
 from vesfem.solver.branches import solve_shape
 from vesfem.solver.continuation import follow
+from vesfem.solver.pear_path import pear_path
 
 #: The segment-length asymmetry below which a branch end counts as the bifurcation C.
 SYMMETRIC_END = 0.02
@@ -131,7 +131,7 @@ def lower_part(v: float, ds: float, solve_kwargs: dict) -> list:
 def pear_energy_branch(v: float, ds: float = 0.1, *, db=None,
                        **solve_kwargs) -> EnergyBranch:
     """The asymmetric branch from its lower end in m (the located fold) up to a narrow
-    neck (the path of :func:`vesfem.solver.area_difference.pear_path`, in increasing m);
+    neck (the path of :func:`vesfem.solver.pear_path.pear_path`, in increasing m);
     computed once per results database ``db`` (:mod:`vesfem.phases.branch_store`)."""
     def compute():
         lower = lower_part(v, ds, solve_kwargs)

@@ -1,15 +1,10 @@
 """ΔA and ADE pears: the asymmetric branch at fixed v, followed in m (chapter 4).
 
 A ΔA shape at (v, m) is a stationary SC shape at c0 = c̄0 = −q/2, the multiplier of
-M (4.3)–(4.4), and G'(m) = ∂G/∂m at fixed v is 2c̄0.  The pear branch is reached from
-the SC pear at v = 0.85, c0 = 3 (where the budded guess converges), which is an exact
-ΔA shape at its own m, carried to the requested v, and then followed in m at fixed M
-(the ΔA condition M = m) by pseudo-arclength
-(:func:`vesfem.solver.arclength.arclength_path`), through folds.
-Continuing in c0 does not get there: c̄0 is not monotonic along the branch.
-
-Towards larger m the neck closes and the branch ends at the vesiculation limit L, two
-spheres of total area 4π (4.26); towards smaller m it turns at a fold.
+M (4.3)–(4.4), and G'(m) = ∂G/∂m at fixed v is 2c̄0.  The pear branch at fixed v is
+followed in m by pseudo-arclength (:mod:`vesfem.solver.pear_path`), from the SC pear at
+v = 0.85, c0 = 3 to its fold and to the vesiculation limit L; continuing in c0 does not
+get there: c̄0 is not monotonic along the branch.
 
 An ADE shape at (v, c0, m0, α) is the ΔA shape at the m where the mapping (4.13)
 
@@ -25,77 +20,29 @@ from __future__ import annotations
 
 import math
 import warnings
-from collections.abc import Iterable, Iterator
+from collections.abc import Iterable
 from dataclasses import replace
 
 import numpy as np
 
 from vesfem.core.budget import BudgetExceeded
 from vesfem.core.defaults import DEFAULT_TOL
-from vesfem.core.errors import ConvergenceError, ParameterError
+from vesfem.core.errors import ConvergenceError
 from vesfem.core.model import Model
 from vesfem.core.shape import Shape
 from vesfem.core.units import FOUR_PI
 from vesfem.solver import atlas as pear_atlas
-from vesfem.solver.arclength import ArclengthPoint, arclength_path
-from vesfem.solver.branches import lean, sc_shape
+from vesfem.solver.arclength import ArclengthPoint
 from vesfem.solver.collocation import solve
 from vesfem.solver.continuation import follow
+from vesfem.solver.pear_path import PEAR_SC_C0, START_V, pear_path, pear_start
 from vesfem.theory.vesiculation import limit_area_difference, limit_m0, limit_multiplier
 
-__all__ = ["mapped_m0", "pear_path", "da_pear", "pears", "START_V", "PEAR_SC_C0",
-           "START_FRACTION", "MIN_NECK"]
-
-#: The SC pear (v, c0) that starts every branch, and where in m the start sits at other v.
-START_V, PEAR_SC_C0, START_FRACTION = 0.85, 3.0, 0.6
-#: The path towards the vesiculation limit stops at this neck radius (R_A units).
-MIN_NECK = 5e-3
-
+__all__ = ["mapped_m0", "da_pear", "pears"]
 
 def mapped_m0(shape: Shape, alpha: float, c0: float = 0.0) -> float:
     """m0 = m + (2c̄0 − 2c0)/α, the ADE state of a ΔA shape (4.13)."""
     return shape.m + (2.0 * shape.c0_bar - 2.0 * c0) / alpha
-
-
-def _start(v: float, solve_kwargs: dict) -> tuple[Shape, Model]:
-    """A ΔA pear at ``v``: the SC pear at (:data:`START_V`, :data:`PEAR_SC_C0`), an exact
-    ΔA shape at its own m, then followed in steps of 0.01 in v, each with m moved to
-    :data:`START_FRACTION` of the way from the sphere's 4π to the vesiculation limit."""
-    sc = sc_shape(Model("sc", v=START_V, c0=PEAR_SC_C0), "pear", solve_kwargs)
-    model = Model("da", v=START_V, m=sc.m)
-    shape = solve(model, sc.state.warm, branch="pear", junction=sc.state.junction,
-                  **solve_kwargs)
-    steps = math.ceil(abs(v - START_V) / 0.01 - 1e-9)
-    for v_k in np.linspace(START_V, v, steps + 1)[1:]:
-        m_k = FOUR_PI * (1.0 + START_FRACTION * (limit_area_difference(v_k) - 1.0))
-        for name, value in (("v", float(v_k)), ("m", m_k)):
-            shape = list(follow(shape, model, name, [value], on_failure="raise",
-                                solve_kwargs=solve_kwargs))[-1]
-            model = replace(model, **{name: value})
-        shape = lean(shape, model, solve_kwargs)   # solve_bvp's refinements pile up
-    return shape, model
-
-
-def pear_path(v: float, direction: int, *, ds: float = 0.05, max_points: int = 60,
-              min_neck: float = MIN_NECK, through_folds: bool = True,
-              start: tuple[Shape, Model] | None = None,
-              solve_kwargs: dict | None = None) -> Iterator[ArclengthPoint]:
-    """The ΔA pear branch at fixed ``v`` from the SC pear at c0 = 3, in the sense of
-    ``direction`` in m (+1: towards the vesiculation limit, −1: towards the fold and
-    past it), as pseudo-arclength points (λ = m).  Ends after ``max_points``, when the
-    neck radius falls below ``min_neck``, at the first fold unless ``through_folds``,
-    or where a step fails."""
-    if direction not in (1, -1):
-        raise ParameterError(f"direction must be +1 or -1, got {direction!r}")
-    solve_kwargs = dict(solve_kwargs or {})
-    shape, model = start or _start(v, solve_kwargs)
-    for point in arclength_path(shape, model, "m", ds=ds, max_points=max_points,
-                                direction=direction, on_failure="stop",
-                                solve_kwargs=solve_kwargs):
-        yield point
-        neck = point.shape.neck_radius
-        if (neck is not None and neck < min_neck) or (point.fold and not through_folds):
-            return
 
 
 def _at(point: ArclengthPoint, model: Model, solve_kwargs: dict) -> Shape:
@@ -224,7 +171,7 @@ def da_pear(model: Model, *, use_atlas: bool = True, **solve_kwargs) -> Shape:
     found = _by_atlas(_atlas_da_pear, model, solve_kwargs) if use_atlas else None
     if found is not None:
         return found
-    shape, start_model = _start(model.v, solve_kwargs)
+    shape, start_model = pear_start(model.v, solve_kwargs)
     if shape.m == model.m:
         return shape
     direction = 1 if model.m > shape.m else -1
@@ -345,7 +292,7 @@ def pears(model: Model, *, use_atlas: bool = True, **solve_kwargs) -> list[Shape
     found = _by_atlas(_atlas_pears, model, solve_kwargs) if use_atlas else None
     if found is not None:
         return found
-    shape, start_model = _start(model.v, solve_kwargs)
+    shape, start_model = pear_start(model.v, solve_kwargs)
 
     def excess(p):
         return quantity(p.shape.m, p.shape.c0_bar) - target

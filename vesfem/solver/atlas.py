@@ -4,7 +4,7 @@
 c̄0(m) = c0 (SC, (4.3)) or m0(m) = m0 (ADE, (4.13)) along the ΔA pear branch at fixed v,
 which it otherwise follows by pseudo-arclength from the SC pear at v = 0.85, c0 = 3 on
 every call (10–20 s on 2 cores).  The atlas holds, for each v of :data:`GRID`, the points of
-that very path (:func:`~vesfem.solver.area_difference.pear_path` both ways from its
+that very path (:func:`~vesfem.solver.pear_path.pear_path` both ways from its
 start, ds = :data:`DS`): the scalars m, c̄0, G and the neck radius, and a compact warm
 start (the converged Guess re-meshed by curvature, :func:`adapted`, its five core rows
 ψ, J, γ, r, D per segment in float32; z, A, V, M, G are integrated back from them).
@@ -30,6 +30,7 @@ import vesfem
 from vesfem.core.defaults import DEFAULT_TOL
 from vesfem.core.errors import ConvergenceError
 from vesfem.core.state import BENDING, DIFF, GAMMA, NSTATE, PSI, Guess, J, R, Z
+from vesfem.solver import pear_path as path_of
 from vesfem.solver.equations import integral_rates
 
 __all__ = ["GRID", "DS", "PATH", "Atlas", "AtlasPoint", "AtlasMismatch", "AtlasFallback",
@@ -59,11 +60,10 @@ class AtlasFallback(UserWarning):
 
 def settings(tol: float = DEFAULT_TOL) -> dict:
     """What a path of the atlas depends on: the collocation tolerance, the route's
-    constants (:mod:`vesfem.solver.area_difference`), the grid and the file format."""
-    from vesfem.solver import area_difference as ad
-
+    constants (:mod:`vesfem.solver.pear_path`), the grid and the file format."""
+    start = [path_of.START_V, path_of.PEAR_SC_C0, path_of.START_FRACTION]
     return {"format": FORMAT, "vesfem": vesfem.__version__, "tol": tol, "ds": DS,
-            "min_neck": ad.MIN_NECK, "start": [ad.START_V, ad.PEAR_SC_C0, ad.START_FRACTION],
+            "min_neck": path_of.MIN_NECK, "start": start,
             "grid": list(GRID), "nodes_per_radian": NODES_PER_RADIAN, "warm_every": WARM_EVERY}
 
 
@@ -172,12 +172,10 @@ def load(tol: float = DEFAULT_TOL, path: Path | None = None) -> Atlas:
 
 def _branch(v: float, tol: float) -> list[tuple]:
     """(m, c̄0, G, neck, start, compact Guess) of the path of ``pears`` at ``v``."""
-    from vesfem.solver.area_difference import _start, pear_path
-
-    kw = dict(ds=DS, through_folds=False, start=_start(v, {"tol": tol}),
+    kw = dict(ds=DS, through_folds=False, start=path_of.pear_start(v, {"tol": tol}),
               solve_kwargs={"tol": tol})
-    points = list(pear_path(v, -1, **kw))[::-1]
-    points += [p for p in pear_path(v, 1, **kw) if p.s != 0.0]
+    points = list(path_of.pear_path(v, -1, **kw))[::-1]
+    points += [p for p in path_of.pear_path(v, 1, **kw) if p.s != 0.0]
     if any(p.shape.state.junction != "neck" for p in points):
         raise ValueError(f"a pear at v = {v:g} has its junction off the neck")
     last = len(points) - 1

@@ -1,63 +1,26 @@
-"""Named branches: initial guesses and the route to a requested state point.
+"""Any named branch at a requested state point, in any model (the public entry point).
 
-Guesses (all scaled to R_A = 1):
-
-* ``sphere``: exact (v = 1 only).
-* ``prolate`` / ``oblate``: spheroids of the requested reduced volume; near
-  v = 1 the l = 2 ellipse of (3.39) is a spheroid to first order in Δ^½.
-* ``pear``: two spheres joined by a fat neck (up/down asymmetric), solved
-  on the full contour with the junction at the neck; it converges directly
-  at (v, c0) = (0.85, 3) and other states are reached by continuation in c0,
-  then v.
-* ``stomatocyte``: an outer sphere with an inner sphere joined by a narrow
-  neck, built from its curvature profile, on the full contour.
-
-Where the guess is too far from the shape (low v, large c0) the branch is
-reached by continuation from a state where the guess converges.
+SC shapes come from the branch's guess (:mod:`vesfem.solver.sc_shapes`); ΔA and ADE
+shapes from the SC shape at the same v, continued in m or m0; pears of ΔA and ADE from
+the ΔA pear branch (:mod:`vesfem.solver.area_difference`); the sphere is solved where it
+is an isolated solution.
 """
 from __future__ import annotations
 
 from dataclasses import replace
 
 from vesfem.core.defaults import BRANCHES
-from vesfem.core.errors import ConvergenceError, ParameterError
+from vesfem.core.errors import ParameterError
 from vesfem.core.model import Model
 from vesfem.core.shape import Shape
-from vesfem.core.state import Ensemble, Guess
+from vesfem.core.state import Ensemble
 from vesfem.core.units import FOUR_PI
+from vesfem.solver.area_difference import pears
 from vesfem.solver.collocation import solve
-from vesfem.solver.continuation import follow
-from vesfem.solver.guesses import (
-    budded_contour,
-    guess_from_contour,
-    sphere_guess,
-    spheroid_with_volume,
-    stomatocyte_contour,
-)
-from vesfem.solver.mesh_adaptation import FINE_NODES_PER_RADIAN, adapted
+from vesfem.solver.guesses import sphere_guess
+from vesfem.solver.sc_shapes import continued, sc_shape
 
-# up/down-symmetric branches (solved on half the contour)
-SYMMETRIC = {b: b in ("prolate", "oblate", "sphere") for b in BRANCHES}
-# Reduced volume from which each guess is known to converge for moderate c0;
-# lower v are reached by continuation in v.
-DIRECT_V = {"prolate": 0.7, "oblate": 0.7, "stomatocyte": 0.5, "sphere": 1.0}
-PEAR_START = (0.85, 3.0)   # (v, c0) where the budded guess converges to a pear
-
-
-def initial_guess(branch: str, v: float, c0: float) -> Guess:
-    q = -2.0 * c0
-    if branch == "sphere":
-        return sphere_guess(c0)
-    if branch in ("prolate", "oblate"):
-        c = spheroid_with_volume(v, prolate=branch == "prolate")
-        return guess_from_contour(c, symmetric=True, q=q, n=40)
-    if branch == "pear":
-        c, waist = budded_contour(v)
-        g = guess_from_contour(c, symmetric=False, q=q, junction_s=waist, n=2000)
-        return adapted(g, FINE_NODES_PER_RADIAN)
-    if branch == "stomatocyte":
-        return guess_from_contour(stomatocyte_contour(v), symmetric=False, q=q, n=120)
-    raise ParameterError(f"branch must be one of {', '.join(BRANCHES)}, got {branch!r}")
+__all__ = ["solve_shape"]
 
 
 def solve_shape(model: Model, branch: str, **solve_kwargs) -> Shape:
@@ -80,8 +43,6 @@ def solve_shape(model: Model, branch: str, **solve_kwargs) -> Shape:
     if model.v == 1.0:
         raise ParameterError(f"v = 1 is the sphere; the {branch} branch needs v < 1")
     if branch == "pear" and model.name != "sc":
-        from vesfem.solver.area_difference import pears
-
         return pears(model, **solve_kwargs)[0]
     sc = Model("sc", v=model.v, c0=model.c0)
     shape = sc_shape(sc, branch, solve_kwargs)
@@ -91,44 +52,7 @@ def solve_shape(model: Model, branch: str, **solve_kwargs) -> Shape:
     start = replace(model, **{parameter: shape.m})
     warm = shape.state.warm
     shape = solve(start, warm, branch=branch, junction=shape.state.junction, **solve_kwargs)
-    return _continue(shape, start, parameter, getattr(model, parameter), solve_kwargs)
-
-
-def sc_shape(model: Model, branch: str, solve_kwargs: dict) -> Shape:
-    """The SC shape of ``branch`` at (v, c0) from the branch's guess, by continuation."""
-    if branch == "pear":
-        start = Model("sc", v=PEAR_START[0], c0=PEAR_START[1])
-        shape = solve(start, initial_guess("pear", *PEAR_START), branch="pear", junction="neck",
-                      **solve_kwargs)
-        shape = _continue(shape, start, "c0", model.c0, solve_kwargs)
-        shape = _continue(shape, replace(start, c0=model.c0), "v", model.v, solve_kwargs)
-        return lean(shape, model, solve_kwargs)
-    direct = DIRECT_V[branch]
-    v0 = min(model.v, direct) if branch == "stomatocyte" else max(model.v, direct)
-    start = replace(model, v=v0)
-    shape = solve(start, initial_guess(branch, v0, model.c0), branch=branch, **solve_kwargs)
-    return _continue(shape, start, "v", model.v, solve_kwargs)
-
-
-def lean(shape: Shape, model: Model, solve_kwargs) -> Shape:
-    """The shape re-solved on a curvature-adapted mesh when solve_bvp's refinements have
-    left it with more than twice the nodes that mesh needs (later continuation from it
-    is then several times faster); the shape itself where that re-solve fails."""
-    lean = adapted(shape.state.warm, 12.0)
-    if 2 * lean.x.size >= shape.state.warm.x.size:
-        return shape
-    try:
-        return solve(model, lean, branch=shape.branch, junction=shape.state.junction,
-                     **solve_kwargs)
-    except ConvergenceError:
-        return shape
-
-
-def _continue(shape: Shape, model: Model, parameter: str, target: float, solve_kwargs) -> Shape:
-    if getattr(model, parameter) == target:
-        return shape
-    return list(follow(shape, model, parameter, [target], on_failure="raise",
-                       solve_kwargs=solve_kwargs))[-1]
+    return continued(shape, start, parameter, getattr(model, parameter), solve_kwargs)
 
 
 def _sphere_shape(model: Model) -> Shape:
