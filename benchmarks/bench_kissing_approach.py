@@ -1,6 +1,7 @@
 """Necked shapes at fixed (A, V) approaching the S+s kissing point (issue "Necks all the
 way to the kissing point", item 2): for V = 272 and 2723, each Δ_L − Δ solved on its
-own from the matched asymptotics of Appendix C (:func:`vesfem.phases.necked.necked_near_kissing`).
+own from the matched asymptotics of Appendix C
+(:func:`vesfem.phases.fixed_volume.necked.necked_near_kissing`).
 
 Prints per state: the neck radius, σ − ½, the (C.16) law ratio, K = (1 − ratio) ln(1/a),
 E_N − E_S+s at the same (A, V), the collocation nodes, the number of solves (the first
@@ -15,8 +16,8 @@ import time
 
 import numpy as np
 
-import vesfem.phases.necked as necked
-from vesfem.phases.candidates import kissing_point
+import vesfem.phases.fixed_volume.necked as necked
+from vesfem.phases.fixed_volume.candidates import kissing_point
 from vesfem.theory.kissing import kissing_law_ratio
 from vesfem.theory.multiplets import multiplet_energies
 

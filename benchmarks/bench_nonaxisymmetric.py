@@ -17,7 +17,9 @@ import time
 import warnings
 from contextlib import contextmanager
 
-from vesfem.phases import ade_diagram, section, sequence, verdicts
+from vesfem.phases.budding import ade_diagram, section
+from vesfem.phases.budding import verdicts as budding_verdicts
+from vesfem.phases.fixed_volume import sequence, verdicts
 
 
 @contextmanager
@@ -26,9 +28,9 @@ def scan_off():
     from vesfem.fem import onsets
 
     saved = (verdicts.with_verdict, verdicts.sequence_onsets, verdicts.phase_at,
-             ade_diagram.budding_verdicts, section.section_verdicts, verdicts.oblate_verdicts,
-             onsets.verdict_fields, onsets.verdict)
-    verdicts.oblate_verdicts = lambda onset: {}
+             ade_diagram.budding_verdicts, section.section_verdicts,
+             budding_verdicts.oblate_verdicts, onsets.verdict_fields, onsets.verdict)
+    budding_verdicts.oblate_verdicts = lambda onset: {}
     onsets.verdict_fields = lambda v: {}          # the verdict at C of tricritical.bifurcation
     onsets.verdict = lambda shape, *a, **kw: None
     verdicts.with_verdict = lambda q: q
@@ -40,8 +42,8 @@ def scan_off():
         yield
     finally:
         (verdicts.with_verdict, verdicts.sequence_onsets, verdicts.phase_at,
-         ade_diagram.budding_verdicts, section.section_verdicts, verdicts.oblate_verdicts,
-         onsets.verdict_fields, onsets.verdict) = saved
+         ade_diagram.budding_verdicts, section.section_verdicts,
+         budding_verdicts.oblate_verdicts, onsets.verdict_fields, onsets.verdict) = saved
 
 
 def run(name: str, dmax: float):
@@ -50,7 +52,7 @@ def run(name: str, dmax: float):
     if name == "budding":
         return ade_diagram.budding_row(0.85, 4.0, 0.0, {})
     if name == "da":
-        from vesfem.phases.da_diagram import da_diagram
+        from vesfem.phases.budding.da_diagram import da_diagram
 
         return da_diagram([0.8], [0.8], workers=1)
     return section.section_point(0.85, [3.0])

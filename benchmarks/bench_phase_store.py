@@ -13,8 +13,8 @@ import time
 
 import numpy as np
 
-from vesfem.phases.sequence import fixed_volume_sequence
-from vesfem.phases.store import load_candidates, load_phase_points
+from vesfem.phases.fixed_volume.sequence import fixed_volume_sequence
+from vesfem.phases.fixed_volume.store import load_candidates, load_phase_points
 
 if __name__ == "__main__":   # the workers import this file
     db = sys.argv[1] if len(sys.argv) > 1 else "/tmp/bench_phases.sqlite"

@@ -1,6 +1,6 @@
 """Phase-sequence benchmark (issue 4): the whole V = 272 sequence up to Δ = 0.35.
 
-Times each candidate phase of :func:`vesfem.phases.sequence.fixed_volume_sequence` (no
+Times each candidate phase of :func:`vesfem.phases.fixed_volume.sequence.fixed_volume_sequence` (no
 results database, computed from scratch) at the default and at the small (CI)
 resolution, and prints the transitions of both, so the effect of the
 resolution on the transition points is seen in the same run.
@@ -12,7 +12,7 @@ import warnings
 
 import numpy as np
 
-from vesfem.phases.sequence import fixed_volume_sequence
+from vesfem.phases.fixed_volume.sequence import fixed_volume_sequence
 
 VOLUME, DELTA_MAX = 272.0, 0.35
 RESOLUTIONS = {"default": {}, "small (CI)": {"step": 0.01, "necks": np.geomspace(0.3, 1e-3, 8)}}

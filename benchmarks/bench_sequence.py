@@ -7,7 +7,7 @@ Run:  python benchmarks/bench_sequence.py V WORKERS      (e.g. 2723 2)
 import sys
 import time
 
-from vesfem.phases.sequence import fixed_volume_sequence
+from vesfem.phases.fixed_volume.sequence import fixed_volume_sequence
 
 if __name__ == "__main__":   # the workers import this file
     volume, workers = float(sys.argv[1]), int(sys.argv[2])

@@ -3,7 +3,7 @@
 Run:  python benchmarks/profile_hotspots.py [--top N] [CASE ...]
 Cases: ``warm`` (20 warm continuation steps of the SC prolate, v = 0.80 → 0.79),
 ``cold`` (10 cold prolate solves at v = 0.8), ``pear`` (the ΔA pear energy branch at
-v = 0.85, ds = 0.1), ``tests`` (tests/phases/test_budding.py in this process).  Each case
+v = 0.85, ds = 0.1), ``tests`` (tests/phases/budding/test_point.py in this process).  Each case
 prints its wall time and the top functions by own time (tottime) with their cumulative
 time, which is what BENCHMARKS.md ("Where the time goes") quotes.
 """
@@ -36,7 +36,7 @@ def cold():
 
 def pear():
     import vesfem.fem.stability  # noqa: F401  (imports outside the profile)
-    from vesfem.phases.budding import pear_energy_branch
+    from vesfem.phases.budding.point import pear_energy_branch
 
     return lambda: pear_energy_branch(0.85)
 
@@ -45,7 +45,7 @@ def tests():
     import pytest
 
     return lambda: pytest.main(["-q", "-p", "no:xdist", "-p", "no:cacheprovider",
-                                "tests/phases/test_budding.py"])
+                                "tests/phases/budding/test_point.py"])
 
 
 CASES = {"warm": warm, "cold": cold, "pear": pear, "tests": tests}

@@ -2,7 +2,7 @@
 
 SC model, C0 = 1 units; Δ (A = 4πR_V²(1+Δ)) on the x axis, R_V (V = 4πR_V³/3)
 on the y axis, from V = 2V_H (R_V = 2^(4/3)) to R_V = 10, Δ up to 0.7, as in the
-thesis.  Everything comes from ``vesfem.phases.diagram.phase_diagram``:
+thesis.  Everything comes from ``vesfem.phases.fixed_volume.diagram.phase_diagram``:
 
 * lines: the quasi-analytic boundaries of Sec. 3.5 through the fourth
   vesiculation -- dashed first order ((E)→(N); (S+ns)→(E+ns) at
@@ -14,9 +14,10 @@ thesis.  Everything comes from ``vesfem.phases.diagram.phase_diagram``:
 * points: H_n (exact, filled), E_n, N_n, D_n^(u)/(l) computed here (open),
   with the thesis's Table 3.1 values as small crosses;
 * coloured dots: transitions of the numerical fixed-volume sweeps
-  (``vesfem.phases.sequence.fixed_volume_sequence``), open = first order, filled = second
+  (``vesfem.phases.fixed_volume.sequence.fixed_volume_sequence``), open = first order, filled =
+  second
   order, at V = 272 (R_V = 4.02), R_V = 3.0, 3.5, 5.0, 6.0 and V = 2723 (R_V = 8.66);
-  first-order transitions are solved crossings (``vesfem.phases.crossings``).  A volume
+  first-order transitions are solved crossings (``vesfem.phases.fixed_volume.crossings``).  A volume
   whose sweep fails is listed in the printed report and left out; the legend names the
   candidate phases that did not converge at a volume ("no ...") and the necked
   families that do not close onto their multiplet ("suspect").
@@ -37,7 +38,7 @@ import numpy as np
 from _common import parse_args, save_figure
 from matplotlib.figure import Figure
 
-from vesfem.phases.diagram import R_V_MIN, phase_diagram
+from vesfem.phases.fixed_volume.diagram import R_V_MIN, phase_diagram
 
 
 def _v(r):

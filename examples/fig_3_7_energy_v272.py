@@ -1,7 +1,8 @@
 """Thesis Fig. 3.7: energy E(Δ) of the phase sequence at V = 272 (R_V = 4.02).
 
 SC model, C0 = 1 units, E in units of κ, Δ the excess area (A = 4πR_V²(1 + Δ)).
-Everything drawn comes from one computed sweep, ``vesfem.phases.sequence.fixed_volume_sequence``
+Everything drawn comes from one computed sweep,
+``vesfem.phases.fixed_volume.sequence.fixed_volume_sequence``
 (V = 272, 0 ≤ Δ ≤ 0.35): the candidate phases S, E, N, S+s, E+s, S+d2, S+2s (Euler
 shapes by collocation, multiplets analytic), the lowest-energy curve among them and
 its transitions.
@@ -35,7 +36,7 @@ from matplotlib.figure import Figure
 from scipy.interpolate import PchipInterpolator
 from scipy.optimize import brentq
 
-from vesfem.phases import sequence as phase
+from vesfem.phases.fixed_volume import sequence as phase
 from vesfem.theory.multiplets import max_multiplet_excess_area, multiplet
 
 VOLUME = 272.0
@@ -109,8 +110,8 @@ class Branch:
 
     Multiplets are evaluated exactly (vesfem.theory.multiplets); an Euler branch is
     interpolated (PCHIP) through its samples, its energy as the difference to
-    the multiplet it closes onto (vesfem.phases.sequence.energy_references), as
-    vesfem.phases.sequence.lowest_sequence does, so small differences keep their sign.
+    the multiplet it closes onto (vesfem.phases.fixed_volume.sequence.energy_references), as
+    vesfem.phases.fixed_volume.sequence.lowest_sequence does, so small differences keep their sign.
     """
 
     def __init__(self, label: str, points, reference=None):

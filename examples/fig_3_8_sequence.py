@@ -1,7 +1,8 @@
 """Thesis Fig. 3.8: the shape in each phase of the sequence at V = 272 (R_V = 4.02).
 
 SC model, C0 = 1 units.  From the computed sweep of fig_3_7_energy_v272.py
-(``vesfem.phases.sequence.fixed_volume_sequence``, shared through MESHES/phases.sqlite):
+(``vesfem.phases.fixed_volume.sequence.fixed_volume_sequence``, shared through
+MESHES/phases.sqlite):
 for each phase of the lowest-energy sequence, S, E, N, S+s, E+s, S+d2, S+2s, the
 state in the middle of the phase's Δ-interval is drawn as a meridian cross-section,
 all to one scale (lengths in units of 1/C0; the bar is the Helfrich radius 2/C0):

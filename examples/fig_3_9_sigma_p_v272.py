@@ -1,7 +1,8 @@
 """Thesis Fig. 3.9: (σ, p) trajectory of the phase sequence at V = 272 (R_V = 4.02).
 
 SC model, C0 = 1 units: σ = Σ/(κC0²), p = P/(κC0³).  From the computed sweep of
-fig_3_7_energy_v272.py (``vesfem.phases.sequence.fixed_volume_sequence``, shared through
+fig_3_7_energy_v272.py (``vesfem.phases.fixed_volume.sequence.fixed_volume_sequence``, shared
+through
 MESHES/phases.sqlite), the multipliers (σ, p) of the lowest-energy phase as Δ goes
 from 0 to 0.35 (thick, coloured by phase; dots: computed samples, the multiplets
 S+s, S+2s analytic), with the thin lines of the (σ, p) plane (Sec. 3.3):

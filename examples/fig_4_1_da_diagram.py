@@ -4,7 +4,7 @@ The lines of continuous up/down-symmetry breaking come from solved shapes: C^pea
 the bifurcation C of the pear branch from the prolates (dumbbells), Δa_C = m_C/4π, and
 C^sto where the oblates lose stability to stomatocytes, both where the FEM second
 variation of the SC symmetric branch at c0 = c̄0 first has a negative antisymmetric
-mode (vesfem.phases.da_diagram).  The vesiculation lines are closed forms: L^pear (4.26),
+mode (vesfem.phases.budding.da_diagram).  The vesiculation lines are closed forms: L^pear (4.26),
 two spheres joined by a vanishing neck (external bud), and L^sto, a sphere holding an
 inverted one (internal bud), both v = (3Δa − Δa³)/2.  The sphere is the point
 (v, Δa) = (1, 1).  The script prints the computed points.
@@ -18,7 +18,7 @@ import numpy as np
 from _common import parse_args, save_figure
 from matplotlib.figure import Figure
 
-from vesfem.phases.da_diagram import da_diagram
+from vesfem.phases.budding.da_diagram import da_diagram
 
 
 def compute(quick: bool) -> dict:

@@ -3,7 +3,7 @@
 Every line comes from solved shapes (R_A = 1 units): at each v the ΔA pear branch is
 followed in m by pseudo-arclength from its lower end to a narrow neck, the symmetric
 branch in c0, and both are mapped onto m0 by (4.13)-(4.14)
-(vesfem.phases.ade_diagram.budding_diagram), and C by branch switching at the FEM loss
+(vesfem.phases.budding.ade_diagram.budding_diagram), and C by branch switching at the FEM loss
 of stability of the symmetric branch.  C^pear (continuous, (4.22)) turns into the
 prolate spinodal M^pro beyond the tricritical point T where G_a''(m_C) = −α (4.25);
 D^pear is the equal-W line (4.39)-(4.40), M^pear the pear spinodal (4.23)-(4.24), and
@@ -20,8 +20,8 @@ from __future__ import annotations
 import numpy as np
 from _common import parse_args, wrote
 
-from vesfem.phases.ade_diagram import budding_diagram
-from vesfem.phases.tricritical import special_trajectories
+from vesfem.phases.budding.ade_diagram import budding_diagram
+from vesfem.phases.budding.tricritical import special_trajectories
 from vesfem.viz.plots import plot_budding_diagram
 
 ALPHA = 4.0

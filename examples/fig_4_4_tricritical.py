@@ -2,7 +2,7 @@
 
 At each v the bifurcation C of the pear branch from the up/down-symmetric branch is
 found by branch switching (the FEM loss of stability of the symmetric branch, then a
-pear seeded just past it followed in m down to C: vesfem.phases.tricritical), and v is
+pear seeded just past it followed in m down to C: vesfem.phases.budding.tricritical), and v is
 the tricritical point of the α with α_T(v) = −G_a''(v, m_C) (4.25), at
 m0_T = m_C + 2c̄0_C/α_T ((4.42), c0 = 0).
 Left: α_T(v); right: the tricritical points (v_T, m0_T) in the (v, m0) plane, with the
@@ -22,7 +22,7 @@ import numpy as np
 from _common import parse_args, save_figure
 from matplotlib.figure import Figure
 
-from vesfem.phases.tricritical import alpha_2, tricritical_line, tricritical_point
+from vesfem.phases.budding.tricritical import alpha_2, tricritical_line, tricritical_point
 
 ALPHAS = (1.0, 2.0, 4.0, 10.0, 50.0)
 

@@ -1,7 +1,7 @@
 """Thesis Fig. 4.5: the (α, c0, m0) budding and vesiculation sheets of the ADE model at
 v = 0.8, and the SC (α → 0) and ΔA (α → ∞) limits of Secs. 4.2.2 and 4.3.
 
-The ΔA branches at v = 0.8 are computed once (vesfem.phases.ade_sheets.budding_sheets)
+The ΔA branches at v = 0.8 are computed once (vesfem.phases.budding.ade_sheets.budding_sheets)
 and mapped onto m0 for every α: the budding is continuous (C^pear, (4.22)) for
 α > α_T(0.8) and discontinuous (D^pear, equal W (4.39)–(4.40)) below; vesiculation is
 L^pear (4.26).  A c0 ≠ 0 shifts both by −2c0/α (4.38), (4.41), which makes the sheets.
@@ -20,7 +20,7 @@ import numpy as np
 from _common import parse_args, save_figure
 from matplotlib.figure import Figure
 
-from vesfem.phases.ade_sheets import budding_sheets
+from vesfem.phases.budding.ade_sheets import budding_sheets
 
 V = 0.8
 WINDOW = (10.0, 30.0)   # the m0 range drawn in the left panel

@@ -4,7 +4,8 @@ The c0 = 0 section of the SC phase diagram of Seifert, Berndl and Lipowsky (the
 thesis's Ref. [27], summarised in its Sections 1 and 5): E/8π against the reduced
 volume v in R_A = 1 units, each branch followed by continuation in v
 (vesfem.solver.continuation.follow), the crossings located by Brent's method on the
-energy difference (vesfem.phases.sequence.energy_crossing).  The prolate → oblate transition
+energy difference (vesfem.phases.fixed_volume.sequence.energy_crossing).  The prolate → oblate
+transition
 is discontinuous (first order): the branches cross with different slopes
 dE/dv = (4π/3) p (3.22).  Near v = 1 both leave the sphere (E = 8π) as
 E ≈ 8π + 24πΔ, Δ = v^(−2/3) − 1 (the C0 → 0 limit of (3.40), dashed).
@@ -29,7 +30,7 @@ from matplotlib.figure import Figure
 from vesfem.core.model import Model
 from vesfem.io.files import write_contour
 from vesfem.io.surface import resample_contour
-from vesfem.phases.sequence import energy_crossing
+from vesfem.phases.fixed_volume.sequence import energy_crossing
 from vesfem.solver.branches import solve_shape
 from vesfem.solver.collocation import solve
 from vesfem.solver.continuation import follow

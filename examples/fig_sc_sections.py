@@ -3,7 +3,7 @@ the prolate, pear and budded branches, as in the classic SC budding diagrams (th
 thesis's Ref. [27]; chapter 4's α → 0 limit).
 
 At every v the ΔA pear branch of the vesiculation limit is computed once and its roots
-c̄0(m) = c0 are solved with the SC equations (vesfem.phases.section): "budded" where
+c̄0(m) = c0 are solved with the SC equations (vesfem.phases.budding.section): "budded" where
 c̄0 rises with m, "pear" (the saddle) where it falls.  Marked: D^pear (budded and
 prolate energies cross, first order), L^pear (the budded neck closes, c̄0_L(v) = c0,
 (4.26)), M^pro (the pear branch leaves the prolates, FEM loss of stability) and M^pear
@@ -18,7 +18,7 @@ import numpy as np
 from _common import parse_args, save_figure
 from matplotlib.figure import Figure
 
-from vesfem.phases.section import fixed_c0_sections
+from vesfem.phases.budding.section import fixed_c0_sections
 from vesfem.viz.plots import draw_section
 
 C0 = (2.4, 3.0)

@@ -157,8 +157,8 @@ def _da_mapping(onset) -> dict:
 
 def da_pear_branch(v: float, ds: float = 0.1) -> ScanRecord:
     """The ΔA pear branch at ``v`` in m, from its lower end to a neck of 0.005
-    (:func:`vesfem.phases.budding.pear_energy_branch`)."""
-    from vesfem.phases.budding import pear_energy_branch
+    (:func:`vesfem.phases.budding.point.pear_energy_branch`)."""
+    from vesfem.phases.budding.point import pear_energy_branch
 
     pear = pear_energy_branch(v, ds=ds)
     scan = scan_branch(pear.shapes, "m", values=list(pear.m))

@@ -28,9 +28,9 @@ def fuzz_examples(request) -> int:
 @pytest.fixture(scope="session")
 def branch_db(tmp_path_factory, worker_id) -> Path:
     """One results database for the ΔA/SC energy branches of the whole run, shared by
-    the xdist workers (vesfem.phases.branch_store): a branch that several test files
+    the xdist workers (vesfem.phases.budding.branch_store): a branch that several test files
     need is computed once, by whichever test comes first, and read by the others.
-    tests/phases/test_branch_store.py checks that what it gives back is what computing
+    tests/phases/budding/test_branch_store.py checks that what it gives back is what computing
     gives."""
     root = tmp_path_factory.getbasetemp()
     return (root if worker_id == "master" else root.parent) / "branches.sqlite"
@@ -51,7 +51,7 @@ def sweep272(tmp_path_factory):
     """The V = 272 phase sequence up to Δ = 0.35 at small resolution, with its results database."""
     import numpy as np
 
-    from vesfem.phases.sequence import fixed_volume_sequence
+    from vesfem.phases.fixed_volume.sequence import fixed_volume_sequence
 
     path = tmp_path_factory.mktemp("sweep") / "phases.sqlite"
     result = fixed_volume_sequence(272.0, 0.35, step=0.01, necks=np.geomspace(0.3, 1e-3, 8),

@@ -46,11 +46,11 @@ _API = {
     "azimuthal_modes": "vesfem.fem.azimuthal",
     "thermal_fluctuations": "vesfem.fem.fluctuations",
     # phases: the fixed-volume sequence of chapter 3 and the SC phase diagram
-    "necked_shape": "vesfem.phases.necked",
-    "necked_near_kissing": "vesfem.phases.necked",
-    "fixed_volume_sequence": "vesfem.phases.sequence",
-    "load_phase_points": "vesfem.phases.store",
-    "phase_diagram": "vesfem.phases.diagram",
+    "necked_shape": "vesfem.phases.fixed_volume.necked",
+    "necked_near_kissing": "vesfem.phases.fixed_volume.necked",
+    "fixed_volume_sequence": "vesfem.phases.fixed_volume.sequence",
+    "load_phase_points": "vesfem.phases.fixed_volume.store",
+    "phase_diagram": "vesfem.phases.fixed_volume.diagram",
     # sweeps: many points into a results database
     "sweep": "vesfem.sweeps.runner",
     "load_results": "vesfem.sweeps.results",

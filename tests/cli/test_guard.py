@@ -33,7 +33,7 @@ DEFAULT_BUDGET = {"solve": 60, "render": 60, "export": 60, "gallery": 60, "branc
 
 def _inject(monkeypatch, error: BaseException):
     """Make the shape equations (every collocation solve) and the phase diagram raise."""
-    from vesfem.phases import diagram
+    from vesfem.phases.fixed_volume import diagram
     from vesfem.solver import equations
 
     def broken(*args, **kwargs):

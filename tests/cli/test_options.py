@@ -83,7 +83,7 @@ def test_bad_input_exits_2_with_one_line(args, name):
 
 def test_necked_branch_gets_the_users_volume_and_excess_area(monkeypatch):
     """(V, Δ) from the command line reach necked_shape unchanged (no round trip via v, c0)."""
-    from vesfem.phases import necked
+    from vesfem.phases.fixed_volume import necked
 
     calls = []
     monkeypatch.setattr(necked, "necked_shape",

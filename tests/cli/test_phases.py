@@ -57,7 +57,7 @@ def test_phases_bad_input(args, word):
 def test_fixed_c0_section_prints_the_computed_section(monkeypatch, tmp_path):
     """--c0/--v run fixed_c0_sections at (c0, the parsed volumes) and print what it
     returns, with the picture of its branches."""
-    from vesfem.phases import section
+    from vesfem.phases.budding import section
 
     section_out = {"model": "sc", "c0": 3.0,
                    "branches": {"prolate": [[0.8, 0.3], [0.9, 0.2]], "pear": [],

@@ -139,7 +139,7 @@ def test_fixed_volume_sequence_carries_the_verdicts_of_its_phases():
     eigenvalue; the sphere S is the closed form (3.37) and sits on the l = 2 line
     (S → E is second order: C_2 = 0 for every m ≤ 2), and along E the m = 2 eigenvalue
     grows out of that zero; E and N at their solved crossing are minima for every m."""
-    from vesfem.phases.sequence import fixed_volume_sequence
+    from vesfem.phases.fixed_volume.sequence import fixed_volume_sequence
 
     res = fixed_volume_sequence(272.0, 0.1, step=0.01, workers=1)
     for q in res["points"]:

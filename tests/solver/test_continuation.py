@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from vesfem.core.model import Model
-from vesfem.phases.sequence import energy_crossing
+from vesfem.phases.fixed_volume.sequence import energy_crossing
 from vesfem.solver.branches import solve_shape
 from vesfem.solver.continuation import branch, follow
 

@@ -1,10 +1,11 @@
-"""vesfem.phases.numeric through the pool: volumes in parallel, the serial results (C0 = 1)."""
+"""vesfem.phases.fixed_volume.numeric through the pool: volumes in parallel, the serial results
+(C0 = 1)."""
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from vesfem.phases.numeric import numeric_volumes
+from vesfem.phases.fixed_volume.numeric import numeric_volumes
 
 
 @pytest.mark.slow
@@ -53,7 +54,7 @@ def test_each_result_reaches_the_parent_as_its_task_ends(workers):
 def test_candidates_in_parallel_give_the_serial_ones():
     """The Euler candidates of one volume on two processes: the same samples as one
     after the other, and a failing candidate recorded the same way."""
-    from vesfem.phases.sequence import fixed_volume_candidates
+    from vesfem.phases.fixed_volume.sequence import fixed_volume_candidates
 
     kw = {"step": 0.01, "necks": np.geomspace(0.3, 1e-3, 6)}
     serial_failures, parallel_failures = {}, {}

@@ -3,7 +3,7 @@
 C0 = 1 units (docs/CONVENTIONS.md).  Literal numbers are analytic results or
 chosen inputs; the source is named where used.  The numerical necked families
 that test these limits are in tests/solver/test_necks.py (two spheres) and
-tests/phases/test_kissing.py (an ellipse and a sphere).
+tests/phases/fixed_volume/test_kissing.py (an ellipse and a sphere).
 """
 import numpy as np
 import pytest

@@ -71,7 +71,7 @@ def run_budding(alpha: float, c0: float, v: str, picture: Path | None, as_json: 
     if picture is not None:
         check_output(picture, (".png",), "picture", "--picture")
     results_db(db)
-    from vesfem.phases.ade_diagram import budding_diagram
+    from vesfem.phases.budding.ade_diagram import budding_diagram
 
     with volume_ticks("budding", len(volumes)) as tick:
         out = budding_diagram(volumes, alpha, c0, progress=lambda row: tick(row["v"]), db=db)

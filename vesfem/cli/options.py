@@ -24,11 +24,12 @@ from vesfem.core.units import from_chapter3, to_chapter3
 __all__ = ["SOLVE_OPTIONS", "SOLVE_NAMES", "SOLVE_BRANCHES", "SolveRequest", "solve_options",
            "BranchName", "ShapeBranchName", "check_c0"]
 
-# "necked" is solved at fixed volume in C0 = 1 units (vesfem.phases.necked.necked_shape)
+# "necked" is solved at fixed volume in C0 = 1 units
+# (vesfem.phases.fixed_volume.necked.necked_shape)
 SOLVE_BRANCHES = BRANCHES + ("necked",)
 BranchName = Enum("BranchName", {b: b for b in SOLVE_BRANCHES}, type=str)
 ShapeBranchName = Enum("ShapeBranchName", {b: b for b in BRANCHES}, type=str)
-# the necked solves of vesfem.phases.candidates run at this collocation tolerance
+# the necked solves of vesfem.phases.fixed_volume.candidates run at this collocation tolerance
 NECKED_TOL = 1e-6
 # |c0| outside these bounds (but not 0) makes c0² or c0³ under- or overflow
 C0_MIN, C0_MAX = 1e-100, 1e100
@@ -201,7 +202,7 @@ class SolveRequest:
 
     def _necked(self, model: Model):
         """The N shape at the user's (V, Δ), C0 = 1 units (from --v/--c0 when given so)."""
-        from vesfem.phases.necked import necked_shape
+        from vesfem.phases.fixed_volume.necked import necked_shape
 
         if self.volume is not None:
             volume, delta = self.volume, self.excess_area

@@ -109,7 +109,7 @@ def phases(
     or with --c0 a fixed-c0 section in v (the classic SC budding diagrams)."""
     import numpy as np
 
-    from vesfem.phases.sequence import fixed_volume_sequence
+    from vesfem.phases.fixed_volume.sequence import fixed_volume_sequence
 
     if model.value != "sc":
         raise ParameterError("model must be sc for the fixed-volume phase sequence, "
@@ -234,7 +234,7 @@ def phase_diagram_command(
         raise ParameterError(f"--model must be sc or ade for phase-diagram, got {model.value}")
     import numpy as np
 
-    from vesfem.phases.diagram import phase_diagram
+    from vesfem.phases.fixed_volume.diagram import phase_diagram
 
     lo, hi = _range(radius_v, "radius-v", "2.52:10")
     if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi):

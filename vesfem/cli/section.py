@@ -42,7 +42,7 @@ def run_section(c0: float, v: str, picture: Path | None, as_json: bool,
     if picture is not None:
         check_output(picture, (".png",), "picture", "--picture")
     results_db(db)
-    from vesfem.phases.section import fixed_c0_sections
+    from vesfem.phases.budding.section import fixed_c0_sections
 
     with volume_ticks("section", len(volumes)) as tick:
         out = fixed_c0_sections([c0], volumes, progress=tick, db=db)[c0]

@@ -13,6 +13,11 @@ class ParameterError(ValueError):
     """A parameter outside its allowed range; the message names both."""
 
 
+class CheckpointWarning(UserWarning):
+    """A stored result was ignored (other code or settings, or unreadable); the next run
+    replaces it."""
+
+
 class ConvergenceError(RuntimeError):
     """A solve did not converge (or converged to something unphysical); no shape is returned."""
 

@@ -5,9 +5,9 @@ Three tables:
 
 * ``points``: one row per sweep point (:mod:`vesfem.sweeps.results`);
 * ``candidates``: one row per candidate phase of a fixed-volume sequence, keyed by the
-  volume, the sweep's settings and the phase label (:mod:`vesfem.phases.store`);
+  volume, the sweep's settings and the phase label (:mod:`vesfem.phases.fixed_volume.store`);
 * ``branches``: one row per ΔA/SC energy branch at fixed v with its solved shapes, keyed
-  by the branch kind, v and how it was computed (:mod:`vesfem.phases.branch_store`).
+  by the branch kind, v and how it was computed (:mod:`vesfem.phases.budding.branch_store`).
 
 Every row records the vesfem version and :func:`code_hash` of the code that computed it;
 a row of other code counts as missing and is replaced by the next save.  The file is

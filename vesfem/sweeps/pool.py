@@ -13,7 +13,7 @@ Every task runs with one BLAS thread (threadpoolctl), so results do not depend o
 number of workers, and inside the parent's time budget when it has one
 (:mod:`vesfem.core.budget`).  Pool workers exit when the parent dies, and are killed
 when the parent stops early (an error, a budget, Ctrl-C).  The module imports only the
-standard library at import time; :mod:`vesfem.phases.numeric` uses it too.
+standard library at import time; :mod:`vesfem.phases.fixed_volume.numeric` uses it too.
 """
 from __future__ import annotations
 

@@ -141,7 +141,7 @@ def plot_phase_sequence(result: dict, path, *, excess_area: tuple[float, float] 
     first-order transitions as open circles and second-order ones filled, and crosses
     where a candidate phase loses or regains stability to some m ≥ 1 (labelled with m).
 
-    ``result`` is what :func:`vesfem.phases.sequence.fixed_volume_sequence` returns.
+    ``result`` is what :func:`vesfem.phases.fixed_volume.sequence.fixed_volume_sequence` returns.
     """
     fig = Figure(figsize=figsize, dpi=dpi)
     ax = fig.add_subplot()
@@ -175,7 +175,7 @@ def plot_phase_sequence(result: dict, path, *, excess_area: tuple[float, float] 
 
 def plot_budding_diagram(diagram: dict, path, trajectories: dict | None = None) -> str:
     """The (v, m0) budding diagram of the ADE model (Fig. 4.2) from
-    :func:`vesfem.phases.ade_diagram.budding_diagram`: C^pear, M^pro, D^pear, M^pear and
+    :func:`vesfem.phases.budding.ade_diagram.budding_diagram`: C^pear, M^pro, D^pear, M^pear and
     L^pear (computed dots on the closed-form line), T and E, and dashed the lines where
     a branch becomes unstable to some m ≥ 1 (labelled with m); ``trajectories`` maps a
     label to m̂0 of a temperature trajectory m0 = m̂0/v (4.48), drawn thin (Fig. 4.6)."""
@@ -220,7 +220,7 @@ def plot_budding_diagram(diagram: dict, path, trajectories: dict | None = None) 
 
 def plot_section(section: dict, path) -> str:
     """F(v) = E/8π of every branch of a fixed-c0 SC section
-    (:func:`vesfem.phases.section.fixed_c0_sections`) in a file (:func:`draw_section`)."""
+    (:func:`vesfem.phases.budding.section.fixed_c0_sections`) in a file (:func:`draw_section`)."""
     fig = Figure(figsize=(6.4, 4.8))
     FigureCanvasAgg(fig)
     draw_section(fig.add_subplot(), section)
