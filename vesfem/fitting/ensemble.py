@@ -1,0 +1,285 @@
+"""The fit of a series of outlines (one or more frames) to a model state: per-frame fits
+warm-started from the previous frame, broken and outlier frames rejected with their
+reasons, the series' mean and spread, and the fit of the mean shape (as Döbereiner et al.,
+Phys. Rev. E 55, 4458 (1997)): every accepted frame's points put into its own fitted frame
+(centre, axis, R_A) and fitted together, then solved at the optimum
+(:mod:`vesfem.fitting.solved`), so the reported state is a solved shape.
+"""
+from __future__ import annotations
+
+import math
+from collections import Counter
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from vesfem.core.errors import ConvergenceError, ParameterError
+from vesfem.fitting.family import FAMILY_BRANCHES, load
+from vesfem.fitting.frame import FrameFit, fit_frame, refit_pose
+from vesfem.fitting.geometry import Outline, outline, to_model_frame
+
+__all__ = ["MODELS", "RMS_LIMIT", "OUTLIER_SIGMAS", "FrameResult", "FitResult", "fit_outlines",
+           "check_request"]
+
+MODELS = ("da", "sc", "ade")
+#: A frame whose best section is farther than this (rms, R_A units) is not a vesicle.
+RMS_LIMIT = 0.03
+#: Robust (median/MAD) deviation beyond which an accepted frame is an outlier.
+OUTLIER_SIGMAS = 6.0
+#: A warm-started fit is kept while its rms stays below this multiple of the previous one.
+WARM_SLACK = 1.5
+
+
+@dataclass
+class FrameResult:
+    """One frame: its fit (None when rejected before fitting), the rms of each branch tried
+    and why it was rejected (None when accepted)."""
+
+    label: str
+    outline: Outline | None
+    fit: FrameFit | None
+    tried: dict = field(default_factory=dict)
+    rejected: str | None = None
+
+    def values(self) -> dict:
+        f = self.fit
+        s = f.state()
+        return {"v": s["v"], "delta_a": s["delta_a"], "c0_bar": s["c0_bar"], "radius": f.radius}
+
+    def summary(self) -> dict:
+        out = {"frame": self.label, "accepted": self.rejected is None, "rejected": self.rejected,
+               "partial": None if self.outline is None else self.outline.partial}
+        if self.fit is not None:
+            f = self.fit
+            out.update(branch=f.branch, **self.values(), axis_angle=axis_degrees(f),
+                       centre=[float(x) for x in f.centre], rms_distance=f.rms,
+                       uncertainty=f.sigmas(), branches_tried=self.tried)
+        return out
+
+
+def axis_degrees(fit: FrameFit) -> float:
+    """The axis angle in degrees: mod 180 for up/down-symmetric branches, else the
+    direction (mod 360) of the bud or the stomatocyte's mouth."""
+    period = 180.0 if fit.family.symmetric else 360.0
+    return float(np.degrees(fit.angle) % period)
+
+
+@dataclass
+class FitResult:
+    """The fitted state of a series: the solved ``shape`` at the final fit, the frames,
+    ``values`` (the final v, Δa, c̄0, R_A, pose, rms) and ``uncertainty``; ``extra`` the
+    stability verdict and the placement when they were computed."""
+
+    model: str
+    alpha: float | None
+    c0: float
+    branch: str
+    shape: object
+    values: dict
+    uncertainty: dict
+    frames: list[FrameResult]
+    extra: dict = field(default_factory=dict)
+
+    @property
+    def accepted(self) -> list[FrameResult]:
+        return [f for f in self.frames if f.rejected is None]
+
+    def to_json(self) -> dict:
+        """The keys of ``vesfem fit --json`` (lengths in input units, angles in degrees)."""
+        v = self.values
+        r = v["radius"]
+        m = 4.0 * math.pi * v["delta_a"]
+        place = self.extra.get("placement") or {}
+        return {"model": self.model, "branch": self.branch, "v": v["v"], "delta_a": v["delta_a"],
+                "m": m, "c0_bar": v["c0_bar"], "c0": v["c0_bar"] if self.model == "sc" else None,
+                "m0": place.get("m0"), "radius": r, "area": 4.0 * math.pi * r * r,
+                "volume": v["v"] * 4.0 * math.pi * r**3 / 3.0, "axis_angle": v["axis_angle"],
+                "centre": v["centre"], "rms_distance": v["rms_distance"],
+                "uncertainty": self.uncertainty, "frames": [f.summary() for f in self.frames],
+                "stable": (self.extra.get("stable") or {}).get("stable"),
+                "stability": self.extra.get("stable"), "phase": place.get("phase"),
+                "distance_to": place.get("distance_to")}
+
+
+def check_request(model: str, branch: str, alpha, c0) -> None:
+    """ParameterError for a model, branch, α or c0 the fit does not take."""
+    if model not in MODELS:
+        raise ParameterError(f"model must be one of {', '.join(MODELS)}, got {model!r}")
+    if branch != "auto" and branch not in FAMILY_BRANCHES:
+        raise ParameterError(f"branch must be auto or one of {', '.join(FAMILY_BRANCHES)}, "
+                             f"got {branch!r}")
+    if model == "ade" and alpha is None:
+        raise ParameterError("the ade model needs alpha (α = κ̄/κ > 0, (4.12))")
+    if alpha is not None and not (math.isfinite(alpha) and alpha > 0):
+        raise ParameterError(f"alpha must be a finite number > 0, got {alpha}")
+    if not math.isfinite(c0) or (c0 != 0.0 and model != "ade"):
+        raise ParameterError(f"c0 (the ADE spontaneous curvature) must be finite and is for "
+                             f"--model ade only, got {c0}")
+
+
+def _frames(outlines) -> list[tuple[str, np.ndarray]]:
+    pairs = isinstance(outlines, dict) or (isinstance(outlines, list | tuple) and outlines
+                                           and isinstance(outlines[0], tuple)
+                                           and isinstance(outlines[0][0], str))
+    if not pairs:
+        return [("0", np.asarray(outlines, float))]
+    items = outlines.items() if isinstance(outlines, dict) else outlines
+    out = [(str(k), p if isinstance(p, ParameterError) else np.asarray(p, float))
+           for k, p in items]
+    if not out:
+        raise ParameterError("outlines: no frames given")
+    return out
+
+
+def _best(o: Outline, families: dict, branches, previous: FrameFit | None, tried: dict):
+    """The fit of ``o``: warm from ``previous`` while it stays good, else every branch."""
+    if previous is not None and previous.branch in branches:
+        fit = fit_frame(o, families[previous.branch], previous)
+        tried[fit.branch] = fit.rms
+        if fit.rms <= WARM_SLACK * previous.rms:
+            return fit
+    fits = []
+    for b in branches:
+        try:
+            fits.append(fit_frame(o, families[b]))
+        except ConvergenceError:
+            continue
+        tried[b] = fits[-1].rms
+    if not fits:
+        raise ConvergenceError("no branch could be fitted")
+    return min(fits, key=lambda f: f.rms / f.radius)
+
+
+def _reject_outliers(frames: list[FrameResult]) -> None:
+    good = [f for f in frames if f.rejected is None]
+    if len(good) < 5:
+        return
+    rms = np.array([f.fit.rms / f.fit.radius for f in good])
+    table = {k: np.array([f.values()[k] for f in good]) for k in ("v", "delta_a", "radius")}
+    table["rms/R_A"] = rms
+    for key, x in table.items():
+        med = float(np.median(x))
+        mad = 1.4826 * float(np.median(np.abs(x - med)))
+        if mad <= 0:
+            continue
+        for f, xi in zip(good, x, strict=True):
+            z = (xi - med) / mad
+            if f.rejected is None and (abs(z) > OUTLIER_SIGMAS if key != "rms/R_A"
+                                       else z > OUTLIER_SIGMAS):
+                f.rejected = (f"outlier: {key} = {xi:.5g} is {abs(z):.1f} robust sigmas from the "
+                              f"series median {med:.5g} (limit {OUTLIER_SIGMAS:g})")
+
+
+def _mean_shape_fit(accepted: list[FrameResult], family) -> FrameFit:
+    """The fit of the pooled, normalised outlines of ``accepted`` (one branch)."""
+    from vesfem.fitting.frame import MAX_POINTS
+
+    per = max(MAX_POINTS // len(accepted), 20)
+    pooled = []
+    for f in accepted:
+        q = to_model_frame(f.outline.points, f.fit.centre, f.fit.radius, f.fit.angle)
+        pooled.append(q[np.linspace(0, len(q) - 1, min(per, len(q))).round().astype(int)])
+    pts = np.vstack(pooled)[:, ::-1] * np.array([1.0, -1.0])   # the model frame at θ = 0
+    cloud = Outline(pts, 0.0, True)
+    coords = np.mean([f.fit.coords for f in accepted], axis=0)
+    start = FrameFit(family, np.concatenate([coords, [0.0, 0.0, 0.0, 0.0]]), None, np.inf,
+                     len(pts), np.zeros(0), cloud.centroid)
+    return fit_frame(cloud, family, start)
+
+
+def fit_outlines(outlines, *, model: str = "da", branch: str = "auto", alpha: float | None = None,
+                 c0: float = 0.0, stability: bool = True, budding: bool = False,
+                 db=None) -> FitResult:
+    """Fit measured outlines (an (n, 2) array, a list of (label, points) or a dict; a
+    ParameterError in place of points rejects that frame with its message) to the
+    ``model`` state of ``branch`` ("auto": the best of :data:`FAMILY_BRANCHES`).  Lengths in
+    the input's units.  ``stability`` adds the verdict (in ``model``) against every m ≤ 6;
+    ``alpha`` the ADE m0 and the distance to L^pear, ``budding`` the distance to D^pear
+    (slow, ``db`` reused).
+    ParameterError for bad input (a single broken outline too); ConvergenceError when no
+    frame can be fitted or the solve at the fitted state fails."""
+    check_request(model, branch, alpha, c0)
+    frames = _frames(outlines)
+    families = load()
+    branches = FAMILY_BRANCHES if branch == "auto" else (branch,)
+    results, previous = [], None
+    for label, pts in frames:
+        try:
+            if isinstance(pts, ParameterError):   # no outline found in the frame's image
+                raise pts
+            o = outline(pts, f"frame {label}")
+        except ParameterError as e:
+            if len(frames) == 1:
+                raise
+            results.append(FrameResult(label, None, None, rejected=f"broken outline: {e}"))
+            continue
+        r = FrameResult(label, o, None)
+        try:
+            r.fit = _best(o, families, branches, previous, r.tried)
+        except ConvergenceError as e:
+            r.rejected = f"fit failed: {e}"
+        else:
+            rel = r.fit.rms / r.fit.radius
+            if rel > RMS_LIMIT:
+                r.rejected = (f"not a vesicle outline: the nearest {r.fit.branch} section is "
+                              f"{rel:.3g} R_A away (rms; limit {RMS_LIMIT:g})")
+            else:
+                previous = r.fit
+        results.append(r)
+    _reject_outliers(results)
+    accepted = [f for f in results if f.rejected is None]
+    if not accepted:
+        reasons = "; ".join(f"{f.label}: {f.rejected}" for f in results[:3])
+        raise ConvergenceError(f"no frame could be fitted ({reasons})")
+    return _result(model, alpha, c0, results, accepted, families, stability, budding, db)
+
+
+def _result(model, alpha, c0, results, accepted, families, stability, budding, db) -> FitResult:
+    from vesfem.fitting.solved import in_model, solved_shape
+    from vesfem.fitting.synthetic import section_of_shape
+
+    main = Counter(f.fit.branch for f in accepted).most_common(1)[0][0]
+    on = [f for f in accepted if f.fit.branch == main]
+    fit = on[0].fit if len(on) == 1 else _mean_shape_fit(on, families[main])
+    shape = in_model(solved_shape(families[main], fit.state()), model, alpha, c0)
+    scale = float(np.mean([f.fit.radius for f in on]))
+    jac = fit.sigmas()
+    sig, spread = dict(jac), None
+    if len(on) == 1:
+        rms, centre, radius, angle = refit_pose(on[0].outline, section_of_shape(shape), fit)
+    else:   # the pooled outlines are in R_A = 1 units of each frame
+        cloud_rms, *_ = refit_pose(_cloud(on), section_of_shape(shape), fit)
+        rms, radius = cloud_rms * scale, scale * fit.radius
+        jac["radius"] = None if jac["radius"] is None else scale * jac["radius"]
+        centre = np.mean([f.fit.centre for f in on], axis=0)
+        angles = np.array([f.fit.angle for f in on])
+        angle = float(np.arctan2(np.mean(np.sin(angles)), np.mean(np.cos(angles))))
+        table = [f.values() for f in on]
+        spread = {k: float(np.std([t[k] for t in table], ddof=1)) for k in table[0]}
+        if families[main].dimension == 1:
+            spread["c0_bar"] = None
+        sig = {k: None if jac[k] is None else max(jac[k], spread[k] / math.sqrt(len(on)))
+               for k in jac}
+    values = {"v": shape.v, "delta_a": shape.reduced_area_difference, "c0_bar": shape.c0_bar,
+              "radius": radius, "centre": [float(x) for x in centre], "rms_distance": rms,
+              "axis_angle": float(np.degrees(angle) % (180.0 if families[main].symmetric
+                                                       else 360.0))}
+    uncertainty = {**sig, "jacobian": jac, "spread": spread, "frames_used": len(on)}
+    res = FitResult(model, alpha, c0, main, shape, values, uncertainty, results)
+    if stability:
+        from vesfem.fitting.placement import stability_verdict
+
+        res.extra["stable"] = stability_verdict(shape)
+    if alpha is not None:
+        from vesfem.fitting.placement import placement
+
+        res.extra["placement"] = placement(shape.v, shape.m, shape.c0_bar, alpha, c0,
+                                           budding=budding, db=db)
+    return res
+
+
+def _cloud(on: list[FrameResult]) -> Outline:
+    """The pooled normalised points of :func:`_mean_shape_fit`, as an Outline."""
+    pts = np.vstack([to_model_frame(f.outline.points, f.fit.centre, f.fit.radius, f.fit.angle)
+                     for f in on])[:, ::-1] * np.array([1.0, -1.0])
+    return Outline(pts, 0.0, True)
