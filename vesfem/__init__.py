@@ -62,6 +62,7 @@ _API = {
     "render_shape": "vesfem.viz.scene",
     "export_html": "vesfem.viz.scene",
     "plot_contour": "vesfem.viz.plots",
+    "explore": "vesfem.explorer",
 }
 
 __all__ = ["__version__", *_API]

@@ -11,6 +11,7 @@ from vesfem.cli.common import (
     dumps,
     epilog,
     pear_branch_volumes,
+    plain,
     prepare,
     results_db,
     volume_ticks,
@@ -75,6 +76,12 @@ def run_budding(alpha: float, c0: float, v: str, picture: Path | None, as_json: 
 
     with volume_ticks("budding", len(volumes)) as tick:
         out = budding_diagram(volumes, alpha, c0, progress=lambda row: tick(row["v"]), db=db)
+    if db is not None:   # the diagram itself, for vesfem explore
+        from vesfem.io.diagram_store import save_diagram
+
+        save_diagram(db, "budding", {"alpha": alpha, "c0": c0, "v": volumes}, plain(out),
+                     f"vesfem budding --alpha {alpha:.10g} --c0 {c0:.10g} --v "
+                     + ",".join(f"{x:.10g}" for x in volumes) + " --json")
     if picture is not None:
         from vesfem.viz.plots import plot_budding_diagram
 

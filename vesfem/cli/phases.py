@@ -15,6 +15,7 @@ from vesfem.cli.common import (
     dumps,
     epilog,
     not_a_directory,
+    plain,
     prepare,
     ticking,
 )
@@ -156,6 +157,13 @@ def phases(
            "excess_area": [lo, hi], "transitions": transitions, "points": points,
            "complete": not result["failed"], "failed": result["failed"],
            "nonaxisymmetric_onsets": onsets}
+    if db is not None:   # the sequence itself, for vesfem explore
+        from vesfem.io.diagram_store import save_diagram
+
+        save_diagram(db, "sequence", {"volume": volume, "excess_area": [lo, hi], "step": step,
+                                      "necks": necks}, plain(out),
+                     f"vesfem phases --model sc --volume {volume:.10g} --excess-area "
+                     f"{lo:.10g}:{hi:.10g} --step {step:.10g} --necks {necks} --json")
     if picture is not None:
         from vesfem.viz.plots import plot_phase_sequence
 

@@ -11,6 +11,7 @@ from vesfem.cli.common import (
     check_output,
     dumps,
     pear_branch_volumes,
+    plain,
     prepare,
     results_db,
     volume_ticks,
@@ -46,6 +47,12 @@ def run_section(c0: float, v: str, picture: Path | None, as_json: bool,
 
     with volume_ticks("section", len(volumes)) as tick:
         out = fixed_c0_sections([c0], volumes, progress=tick, db=db)[c0]
+    if db is not None:   # the section itself, for vesfem explore
+        from vesfem.io.diagram_store import save_diagram
+
+        save_diagram(db, "section", {"c0": c0, "v": volumes}, plain(out),
+                     f"vesfem phases --model sc --c0 {c0:.10g} --v "
+                     + ",".join(f"{x:.10g}" for x in volumes) + " --json")
     if picture is not None:
         from vesfem.viz.plots import plot_section
 

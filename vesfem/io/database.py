@@ -1,13 +1,17 @@
 """The results database: one SQLite file for the points of sweeps, the candidate
-phases of fixed-volume sequences and the energy branches of the budding diagrams.
+phases of fixed-volume sequences, the energy branches of the budding diagrams and the
+computed diagrams themselves.
 
-Three tables:
+Four tables:
 
 * ``points``: one row per sweep point (:mod:`vesfem.sweeps.results`);
 * ``candidates``: one row per candidate phase of a fixed-volume sequence, keyed by the
   volume, the sweep's settings and the phase label (:mod:`vesfem.phases.fixed_volume.store`);
 * ``branches``: one row per ΔA/SC energy branch at fixed v with its solved shapes, keyed
-  by the branch kind, v and how it was computed (:mod:`vesfem.phases.budding.branch_store`).
+  by the branch kind, v and how it was computed (:mod:`vesfem.phases.budding.branch_store`);
+* ``diagrams``: one row per computed diagram (a budding diagram, a fixed-c0 section, a
+  fixed-volume sequence): the JSON document its command prints, keyed by its kind and
+  parameters (:mod:`vesfem.io.diagram_store`), what ``vesfem explore`` draws.
 
 Every row records the vesfem version and :func:`code_hash` of the code that computed it;
 a row of other code counts as missing and is replaced by the next save.  The file is
@@ -33,7 +37,7 @@ from vesfem.core.errors import ParameterError
 __all__ = ["SCHEMA", "POINT_COLUMNS", "RESULT_COLUMNS", "open_db", "transaction",
            "code_hash", "current_code", "worker_name"]
 
-SCHEMA = 3                    # 1: points only; 2: and candidates; 3: and branches
+SCHEMA = 4   # 1: points only; 2: and candidates; 3: and branches; 4: and diagrams
 APPLICATION_ID = 0x76657366   # "vesf"
 # The subpackages whose sources decide what a row holds.
 SOLVER_CODE = ("core", "theory", "solver", "phases")
@@ -70,6 +74,13 @@ CREATE TABLE IF NOT EXISTS branches (
     finished_at REAL NOT NULL, worker TEXT NOT NULL,
     vesfem_version TEXT NOT NULL, code_hash TEXT NOT NULL,
     PRIMARY KEY (kind, v, settings)
+)""", """
+CREATE TABLE IF NOT EXISTS diagrams (
+    kind TEXT NOT NULL, params TEXT NOT NULL,
+    document BLOB NOT NULL, command TEXT NOT NULL,
+    finished_at REAL NOT NULL, worker TEXT NOT NULL,
+    vesfem_version TEXT NOT NULL, code_hash TEXT NOT NULL,
+    PRIMARY KEY (kind, params)
 )""")
 
 
