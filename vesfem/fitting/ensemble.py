@@ -24,10 +24,14 @@ __all__ = ["MODELS", "RMS_LIMIT", "OUTLIER_SIGMAS", "FrameResult", "FitResult", 
 MODELS = ("da", "sc", "ade")
 #: A frame whose best section is farther than this (rms, R_A units) is not a vesicle.
 RMS_LIMIT = 0.03
-#: Robust (median/MAD) deviation beyond which an accepted frame is an outlier.
+#: Deviation from the series median (in widths, :func:`_reject_outliers`) of an outlier.
 OUTLIER_SIGMAS = 6.0
 #: A warm-started fit is kept while its rms stays below this multiple of the previous one.
-WARM_SLACK = 1.5
+WARM_SLACK = 1.2
+#: The score (BIC) margin by which another branch must beat the previous frame's.
+STRONG = 10.0
+#: Rounds of the correction onto the solved shapes (:func:`_on_solved`).
+CORRECTIONS = 3
 
 
 @dataclass
@@ -132,59 +136,91 @@ def _frames(outlines) -> list[tuple[str, np.ndarray]]:
 
 
 def _best(o: Outline, families: dict, branches, previous: FrameFit | None, tried: dict):
-    """The fit of ``o``: warm from ``previous`` while it stays good, else every branch."""
+    """The fit of ``o``: warm from ``previous`` while it stays good, else the branch of
+    the lowest :meth:`FrameFit.score`, where the previous frame's branch is kept unless
+    another scores lower by :data:`STRONG` (a 2D outline near an ellipse fits a prolate
+    and an oblate about equally well)."""
+    warm = None
     if previous is not None and previous.branch in branches:
-        fit = fit_frame(o, families[previous.branch], previous)
-        tried[fit.branch] = fit.rms
-        if fit.rms <= WARM_SLACK * previous.rms:
-            return fit
-    fits = []
+        warm = fit_frame(o, families[previous.branch], previous)
+        tried[warm.branch] = warm.rms
+        if warm.rms <= WARM_SLACK * previous.rms:
+            return warm
+    fits = {}
     for b in branches:
         try:
-            fits.append(fit_frame(o, families[b]))
+            fits[b] = fit_frame(o, families[b])
         except ConvergenceError:
             continue
-        tried[b] = fits[-1].rms
+        tried[b] = fits[b].rms
+    if warm is not None and (warm.branch not in fits or warm.rms < fits[warm.branch].rms):
+        fits[warm.branch] = warm
+        tried[warm.branch] = warm.rms
     if not fits:
         raise ConvergenceError("no branch could be fitted")
-    return min(fits, key=lambda f: f.rms / f.radius)
+    n = min(f.n_points / f.tau for f in fits.values())   # the independent points
+    best = min(fits.values(), key=lambda f: f.score(n))
+    if warm is not None and fits[warm.branch].score(n) < best.score(n) + STRONG:
+        return fits[warm.branch]
+    return best
 
 
 def _reject_outliers(frames: list[FrameResult]) -> None:
+    """Reject accepted frames whose v, Δa, R_A (either way) or rms / R_A (above) lie more
+    than :data:`OUTLIER_SIGMAS` widths from the series median; the width is the larger of
+    the robust spread (1.4826 × the median absolute deviation) and the frames' median
+    one-sigma (a tenth of the median, for the rms), so frames that agree within their own
+    uncertainty stay.  Needs five frames."""
     good = [f for f in frames if f.rejected is None]
     if len(good) < 5:
         return
-    rms = np.array([f.fit.rms / f.fit.radius for f in good])
-    table = {k: np.array([f.values()[k] for f in good]) for k in ("v", "delta_a", "radius")}
-    table["rms/R_A"] = rms
-    for key, x in table.items():
+    sigmas = [f.fit.sigmas() for f in good]
+    for key in ("v", "delta_a", "radius", "rms/R_A"):
+        if key == "rms/R_A":
+            x = np.array([f.fit.rms / f.fit.radius for f in good])
+            floor = 0.1 * float(np.median(x))
+        else:
+            x = np.array([f.values()[key] for f in good])
+            floor = float(np.median([s[key] or 0.0 for s in sigmas]))
         med = float(np.median(x))
-        mad = 1.4826 * float(np.median(np.abs(x - med)))
-        if mad <= 0:
+        width = max(1.4826 * float(np.median(np.abs(x - med))), floor)
+        if width <= 0:
             continue
         for f, xi in zip(good, x, strict=True):
-            z = (xi - med) / mad
-            if f.rejected is None and (abs(z) > OUTLIER_SIGMAS if key != "rms/R_A"
-                                       else z > OUTLIER_SIGMAS):
-                f.rejected = (f"outlier: {key} = {xi:.5g} is {abs(z):.1f} robust sigmas from the "
-                              f"series median {med:.5g} (limit {OUTLIER_SIGMAS:g})")
+            z = (xi - med) / width
+            if f.rejected is None and (abs(z) if key != "rms/R_A" else z) > OUTLIER_SIGMAS:
+                f.rejected = (f"outlier: {key} = {xi:.5g} is {abs(z):.1f} widths from the series "
+                              f"median {med:.5g} (limit {OUTLIER_SIGMAS:g})")
 
 
-def _mean_shape_fit(accepted: list[FrameResult], family) -> FrameFit:
-    """The fit of the pooled, normalised outlines of ``accepted`` (one branch)."""
-    from vesfem.fitting.frame import MAX_POINTS
-
-    per = max(MAX_POINTS // len(accepted), 20)
-    pooled = []
-    for f in accepted:
-        q = to_model_frame(f.outline.points, f.fit.centre, f.fit.radius, f.fit.angle)
-        pooled.append(q[np.linspace(0, len(q) - 1, min(per, len(q))).round().astype(int)])
-    pts = np.vstack(pooled)[:, ::-1] * np.array([1.0, -1.0])   # the model frame at θ = 0
-    cloud = Outline(pts, 0.0, True)
-    coords = np.mean([f.fit.coords for f in accepted], axis=0)
+def _mean_shape_fit(on: list[FrameResult], family) -> tuple[FrameFit, Outline]:
+    """The fit of the pooled, normalised outlines of ``on`` (one branch), and that cloud."""
+    cloud = _cloud(on)
+    coords = np.mean([f.fit.coords for f in on], axis=0)
     start = FrameFit(family, np.concatenate([coords, [0.0, 0.0, 0.0, 0.0]]), None, np.inf,
-                     len(pts), np.zeros(0), cloud.centroid)
-    return fit_frame(cloud, family, start)
+                     len(cloud.points), np.zeros(0), cloud.centroid)
+    return fit_frame(cloud, family, start), cloud
+
+
+def _on_solved(fit: FrameFit, points: Outline, family):
+    """(fit, solved shape, the last shift): the fit corrected until its section is the
+    solved shape's at its state: each round refits with the family's sections shifted by
+    the solved minus the interpolated section at the last fit
+    (:class:`~vesfem.fitting.family.Corrected`), until (v, Δa) move by less than a tenth
+    of their sigma."""
+    from vesfem.fitting.family import Corrected
+    from vesfem.fitting.solved import solved_shape
+    from vesfem.fitting.synthetic import section_of_shape
+
+    shape = solved_shape(family, fit.state())
+    for _ in range(CORRECTIONS):
+        shift = section_of_shape(shape) - family.section(fit.coords)
+        new = fit_frame(points, Corrected(family, shift), fit)
+        old, now, sig = fit.state(), new.state(), new.sigmas()
+        fit, shape = new, solved_shape(family, new.state())
+        if all(abs(now[k] - old[k]) <= 0.1 * (sig[k] or 0.0) for k in ("v", "delta_a")):
+            break
+    return fit, shape, section_of_shape(shape) - family.section(fit.coords)
 
 
 def fit_outlines(outlines, *, model: str = "da", branch: str = "auto", alpha: float | None = None,
@@ -235,20 +271,28 @@ def fit_outlines(outlines, *, model: str = "da", branch: str = "auto", alpha: fl
 
 
 def _result(model, alpha, c0, results, accepted, families, stability, budding, db) -> FitResult:
-    from vesfem.fitting.solved import in_model, solved_shape
+    from vesfem.fitting.solved import in_model
     from vesfem.fitting.synthetic import section_of_shape
 
     main = Counter(f.fit.branch for f in accepted).most_common(1)[0][0]
     on = [f for f in accepted if f.fit.branch == main]
-    fit = on[0].fit if len(on) == 1 else _mean_shape_fit(on, families[main])
-    shape = in_model(solved_shape(families[main], fit.state()), model, alpha, c0)
+    fit, points = (on[0].fit, on[0].outline) if len(on) == 1 else _mean_shape_fit(on,
+                                                                                 families[main])
+    fit, solved, shift = _on_solved(fit, points, families[main])
+    if len(on) > 1:   # every frame refitted with the series' correction
+        from vesfem.fitting.family import Corrected
+
+        corrected = Corrected(families[main], shift)
+        for f in on:
+            f.fit = fit_frame(f.outline, corrected, f.fit)
+    shape = in_model(solved, model, alpha, c0)
     scale = float(np.mean([f.fit.radius for f in on]))
     jac = fit.sigmas()
     sig, spread = dict(jac), None
     if len(on) == 1:
         rms, centre, radius, angle = refit_pose(on[0].outline, section_of_shape(shape), fit)
     else:   # the pooled outlines are in R_A = 1 units of each frame
-        cloud_rms, *_ = refit_pose(_cloud(on), section_of_shape(shape), fit)
+        cloud_rms, *_ = refit_pose(points, section_of_shape(shape), fit)
         rms, radius = cloud_rms * scale, scale * fit.radius
         jac["radius"] = None if jac["radius"] is None else scale * jac["radius"]
         centre = np.mean([f.fit.centre for f in on], axis=0)

@@ -32,7 +32,8 @@ import numpy as np
 from vesfem.core.defaults import DEFAULT_TOL
 from vesfem.core.errors import ConvergenceError
 
-__all__ = ["FAMILY_BRANCHES", "K", "PATH", "Member", "Family", "load", "build", "section_of",
+__all__ = ["FAMILY_BRANCHES", "K", "PATH", "Member", "Family", "Corrected", "load", "build",
+           "section_of",
            "symmetric_volumes"]
 
 #: The branches a fit can use.
@@ -165,6 +166,21 @@ class Family:
         """The stored warm start (c0 = 0 branches) at the grid volume nearest ``v``."""
         k = int(np.argmin(np.abs(self.volumes - v)))
         return self.warm[k]
+
+
+@dataclass(frozen=True)
+class Corrected:
+    """``base`` with every section shifted by ``shift`` (K, 2): the interpolation error
+    near a fit, so that the fit lands on solved shapes (:mod:`vesfem.fitting.ensemble`)."""
+
+    base: Family
+    shift: np.ndarray
+
+    def section(self, p) -> np.ndarray:
+        return self.base.section(p) + self.shift
+
+    def __getattr__(self, name):
+        return getattr(self.base, name)
 
 
 # --------------------------------------------------------------------------

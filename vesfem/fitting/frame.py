@@ -5,7 +5,9 @@ distance (scipy.optimize.least_squares), over interpolated stored sections
 
 The covariance is the Gauss–Newton one, s² (JᵀJ)⁻¹ with s² the residual variance,
 multiplied by the integrated autocorrelation time of the signed residuals along the
-outline (a wiggle spans many neighbouring points, so they are not independent).
+outline (a wiggle spans many neighbouring points, so they are not independent).  The
+part of a frame's wiggle that the fit absorbs (its longest modes look like a change of
+shape) is not in the residuals: of a thermal series, the spread over frames says it.
 """
 from __future__ import annotations
 
@@ -45,6 +47,13 @@ class FrameFit:
     n_points: int
     residuals: np.ndarray = field(repr=False)
     data_centroid: np.ndarray | None = None
+    tau: float = 1.0
+
+    def score(self, n: float) -> float:
+        """The Bayesian information criterion n ln(rms²) + k ln n for ``n`` independent
+        points (the same n for every family fitted to one outline): lower is better; a
+        family with more coordinates must lower the rms enough to pay for them."""
+        return n * np.log(self.rms**2) + len(self.x) * np.log(n)
 
     @property
     def branch(self) -> str:
@@ -136,16 +145,15 @@ def correlation_factor(signed: np.ndarray) -> float:
 def _finish(family: Family, pts: np.ndarray, sol, outline: Outline) -> FrameFit:
     res, d = sol.fun, family.dimension
     n, p = len(res), len(sol.x)
-    s2 = float(res @ res) / max(n - p, 1)
     poly = full_section(family.section(sol.x[:d]))
     q = to_model_frame(pts, sol.x[d:d + 2], np.exp(sol.x[-2]), sol.x[-1])
     tau = correlation_factor(signed_distances(q, poly))
     try:
-        cov = np.linalg.pinv(sol.jac.T @ sol.jac) * s2 * tau
+        cov = np.linalg.pinv(sol.jac.T @ sol.jac) * float(res @ res) / max(n - p, 1) * tau
     except np.linalg.LinAlgError:
         cov = None
     return FrameFit(family, sol.x, cov, float(np.sqrt(np.mean(res**2))), n, res,
-                    outline.centroid)
+                    outline.centroid, tau)
 
 
 def _bounds(family: Family):
@@ -189,7 +197,7 @@ def fit_frame(outline: Outline, family: Family, start: FrameFit | None = None) -
     pts = _subsample(outline.points)
     scale = _scale(pts)
     best = None
-    if start is not None and start.family is family:
+    if start is not None and start.family.branch == family.branch:
         x0 = start.x.copy()   # the centre follows the outline's centroid
         x0[family.dimension:family.dimension + 2] += outline.centroid - start.data_centroid
         sol = _solve(family, pts, x0, scale)

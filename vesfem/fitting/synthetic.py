@@ -64,7 +64,8 @@ def render_image(outline: np.ndarray, shape: tuple[int, int], *, kind: str = "ph
                  background: float = 0.5, rng=None) -> np.ndarray:
     """A grey image (rows, columns) of the closed ``outline`` given in pixel coordinates
     (x = column, y = row): ``kind`` "phase" draws a dark membrane line with a bright halo
-    outside (:data:`HALO`), "fluorescence" a bright line; then a Gaussian blur of ``blur`` px and noise."""
+    outside (:data:`HALO`), "fluorescence" a bright line; then a Gaussian blur of ``blur``
+    px and noise."""
     from scipy.ndimage import gaussian_filter
 
     rng = np.random.default_rng(rng)
