@@ -390,6 +390,7 @@ def gather(path) -> dict:
     _sweeps(page, path)
     for d in page.diagrams:
         _competitors(d)
+        d["lines"] = [line for line in d["lines"] if line["x"]]
     page.diagrams = [d for d in page.diagrams if d["branches"] or d["lines"]]
     if not page.diagrams:
         raise ParameterError(f"db {str(path)!r} holds nothing to draw: no diagrams, "

@@ -12,14 +12,18 @@ as (r, z) gets C_m = dψ/ds and C_p = sin ψ / r from the polyline.
 from __future__ import annotations
 
 import math
+from types import SimpleNamespace
 
 import numpy as np
+
+from vesfem.core.contour import parallel_curvature_of
+from vesfem.core.shape import Shape
 
 __all__ = ["POINTS", "shape_record", "outline_record", "contour_record", "number"]
 
 #: Contour nodes kept per shape (the page revolves each one on the fly).
 POINTS = 96
-_SIGNIFICANT = 6
+_DIGITS = 7   # significant digits of the drawn r, z, H
 
 
 def number(x) -> float | None:
@@ -30,17 +34,25 @@ def number(x) -> float | None:
     return float(f"{x:.10g}") if math.isfinite(x) else None
 
 
-def _thin(n: int, keep: int | None) -> np.ndarray:
-    """At most :data:`POINTS` indices of ``n`` nodes, both ends and ``keep`` included."""
-    idx = np.unique(np.linspace(0, n - 1, min(n, POINTS)).round().astype(int))
+def _thin(r, z, keep: int | None) -> np.ndarray:
+    """At most :data:`POINTS` indices of the nodes (r, z), nearly evenly spaced in arc
+    length, both ends and ``keep`` included."""
+    s = np.concatenate([[0.0], np.cumsum(np.hypot(np.diff(r), np.diff(z)))])
+    idx = np.unique(np.searchsorted(s, np.linspace(0.0, s[-1], min(s.size, POINTS)))
+                    .clip(0, s.size - 1))
     if keep is not None:
         idx = np.unique(np.append(idx, keep))
     return idx
 
 
+def _neck(r: np.ndarray) -> int | None:
+    """The node of the neck of a meridian's radii ``r``, as for a solved shape."""
+    return Shape.neck_index.fget(SimpleNamespace(r=r))
+
+
 def _piece(r, z, h, keep: int | None = None) -> dict:
-    idx = _thin(len(r), keep)
-    return {key: [round(float(x), _SIGNIFICANT) for x in np.asarray(a)[idx]]
+    idx = _thin(np.asarray(r, float), np.asarray(z, float), keep)
+    return {key: [float(f"{x:.{_DIGITS}g}") for x in np.asarray(a, float)[idx]]
             for key, a in (("r", r), ("z", z), ("h", h))}
 
 
@@ -78,20 +90,19 @@ def shape_record(shape, energy: float, energy_name: str, command: str, *,
 
 
 def _curvatures(r: np.ndarray, z: np.ndarray) -> np.ndarray:
-    """H along a polyline meridian from pole to pole (ψ from the chords, dr/ds = cos ψ,
-    dz/ds = −sin ψ)."""
+    """H along a polyline meridian from pole to pole: ψ of the chords (dr/ds = cos ψ,
+    dz/ds = −sin ψ) at their midpoints, interpolated to the nodes (extrapolated to the
+    end nodes), C_m = dψ/ds, C_p = sin ψ / r (C_m on the axis)."""
     dr, dz = np.diff(r), np.diff(z)
-    ds = np.hypot(dr, dz)
-    s = np.concatenate([[0.0], np.cumsum(ds)])
+    s = np.concatenate([[0.0], np.cumsum(np.hypot(dr, dz))])
     mid = 0.5 * (s[1:] + s[:-1])
-    psi = np.unwrap(np.arctan2(-dz, dr))
-    psi = np.interp(s, mid, psi)
+    chord = np.unwrap(np.arctan2(-dz, dr))
+    psi = np.interp(s, mid, chord)
+    if mid.size > 1:
+        slope = np.diff(chord)[[0, -1]] / np.diff(mid)[[0, -1]]
+        psi[[0, -1]] = chord[[0, -1]] + slope * (s[[0, -1]] - mid[[0, -1]])
     c_m = np.gradient(psi, s)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        c_p = np.where(r > 1e-9 * s[-1], np.sin(psi) / r, c_m)
-    h = 0.5 * (c_m + c_p)
-    h[0], h[-1] = h[1], h[-2]     # the one-sided differences at the poles
-    return h
+    return 0.5 * (c_m + parallel_curvature_of(psi, r, c_m))
 
 
 def outline_record(point, command: str) -> dict:
@@ -101,9 +112,7 @@ def outline_record(point, command: str) -> dict:
     pieces, top = [], None
     if point.outline is not None:
         r, z = (np.asarray(a, float) for a in point.outline)
-        neck = None if point.neck_radius is None else int(np.argmin(
-            np.where((np.arange(r.size) > 0) & (np.arange(r.size) < r.size - 1), r, np.inf)))
-        pieces.append(_piece(r, z, _curvatures(r, z), neck))
+        pieces.append(_piece(r, z, _curvatures(r, z), _neck(r)))
         top = float(z.max())
     radii = list(point.radii)
     if radii:
@@ -121,18 +130,13 @@ def outline_record(point, command: str) -> dict:
 def contour_record(contour, row, command: str) -> dict:
     """The record of a sweep point: its stored ``contour`` (R_A = 1 units) and the
     numbers of its ``row`` (a mapping of the points table's columns)."""
-    psi, r = np.asarray(contour.psi), np.asarray(contour.r)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        c_p = np.where(r > 1e-12, np.sin(psi) / r, contour.c_meridional)
-    h = 0.5 * (np.asarray(contour.c_meridional) + c_p)
-    interior = r[1:-1]
-    neck = None if row.get("neck_radius") is None or interior.size == 0 else \
-        1 + int(np.argmin(interior))
+    r = np.asarray(contour.r)
+    h = 0.5 * (np.asarray(contour.c_meridional) + np.asarray(contour.c_parallel))
     rows = _rows([(c, row.get(c)) for c in ("v", "c0", "m", "m0", "alpha", "volume",
                                             "excess_area")] +
                  [("σ", row.get("sigma")), ("p", row.get("pressure")),
                   ("Δa", row.get("reduced_area_difference")),
                   ("neck radius", row.get("neck_radius"))])
-    return {"pieces": [_piece(r, contour.z, h, neck)], "units": "R_A = 1",
+    return {"pieces": [_piece(r, contour.z, h, _neck(r))], "units": "R_A = 1",
             "energy": number(row.get("energy")), "energy_name": "E", "numbers": rows,
             "stability": None, "command": command, "note": ""}
