@@ -83,7 +83,7 @@ def segments_cross(p: np.ndarray, closed: bool = True, block: int = 512) -> bool
         with np.errstate(divide="ignore", invalid="ignore"):
             t = (w[..., 0] * dj[..., 1] - w[..., 1] * dj[..., 0]) / den
             u = (w[..., 0] * di[..., 1] - w[..., 1] * di[..., 0]) / den
-        hit = keep & (den != 0) & (t > 0) & (t < 1) & (u > 0) & (u < 1)
+        hit = keep & (den != 0) & (t >= 0) & (t <= 1) & (u >= 0) & (u <= 1)
         if hit.any():
             return True
     return False
@@ -109,7 +109,8 @@ def outline(points, name: str = "outline") -> Outline:
                              f"got {len(p)}")
     steps = np.hypot(*np.diff(np.vstack([p, p[:1]]), axis=0).T)
     perimeter = float(steps.sum())
-    if perimeter <= 0 or abs(polygon_area(p)) < 1e-12 * perimeter**2:
+    spread = np.linalg.svd(p - p.mean(axis=0), compute_uv=False)
+    if perimeter <= 0 or spread[1] <= 1e-9 * spread[0]:
         raise ParameterError(f"{name}: the points enclose no area (all on a line)")
     k = int(np.argmax(steps))
     gap = float(steps[k] / perimeter)

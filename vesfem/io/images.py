@@ -44,7 +44,7 @@ def _read(path: Path) -> list[np.ndarray]:
     except Exception as e:   # noqa: BLE001 - every reader failure is an unreadable file
         raise ParameterError(f"{path}: unreadable image ({type(e).__name__}: "
                              f"{' '.join(str(e).split())[:200]})") from None
-    if a.ndim == 3 and a.shape[-1] in (3, 4) and path.suffix.lower() == ".png":
+    if a.ndim == 3 and a.shape[-1] in (3, 4) and min(a.shape[:2]) > 4:   # RGB(A): grey
         a = a[..., :3].mean(axis=-1)
     if a.ndim == 2:
         return [a]
