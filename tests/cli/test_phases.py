@@ -46,7 +46,8 @@ def test_phases_json_from_its_database(sweep272, tmp_path):
     (["--v", "0.8,0.9"], "--c0"),
     (["--c0", "3", "--v", "0.6:0.9:4"], "--v"),
     (["--c0", "3", "--v", "0.8"], "--v"),
-    (["--c0", "-1", "--v", "0.8,0.9"], "c0"),
+    (["--c0", "nan", "--v", "0.8,0.9"], "c0"),
+    (["--c0", "-1", "--v", "0.45:0.9:4"], "--v"),
     (["--c0", "3", "--v", "0.8,0.9", "--volume", "272"], "--volume"),
     (["--c0", "3", "--v", "0.8,0.9", "--picture", "f.svg"], "--picture"),
 ])
@@ -79,6 +80,36 @@ def test_fixed_c0_section_prints_the_computed_section(monkeypatch, tmp_path):
     out = json.loads(r.stdout)
     assert out["transitions"] == section_out["transitions"]
     assert out["picture"] == str(picture) and picture.stat().st_size > 0
+
+
+def test_section_at_nonpositive_c0_is_traced(monkeypatch, tmp_path):
+    """--c0 <= 0 runs the traced section (prolate, oblate, stomatocyte) at (c0, the
+    parsed volumes, down to v = 0.5) and draws its branches."""
+    from vesfem.phases.plane import section
+
+    section_out = {"model": "sc", "c0": 0.0,
+                   "branches": {"oblate": [[0.55, 2.1], [0.7, 1.7]],
+                                "stomatocyte": [[0.55, 1.98], [0.66, 1.96], [0.6, 2.0]]},
+                   "transitions": [{"name": "D^sto", "v": 0.59, "from": "oblate",
+                                    "to": "stomatocyte", "order": 1,
+                                    "energy_over_8pi": 1.98}],
+                   "branch_points": [{"name": "M^sto", "kind": "fold",
+                                      "branch": "stomatocyte", "v": 0.66,
+                                      "energy_over_8pi": 1.96}], "rows": []}
+    seen = {}
+
+    def fake(c0, volumes, **kwargs):
+        seen["args"] = (c0, list(volumes))
+        return dict(section_out)
+
+    monkeypatch.setattr(section, "traced_section", fake)
+    picture = tmp_path / "s.png"
+    r = run("phases", "--c0", "0", "--v", "0.5:0.7:3", "--picture", picture, "--json")
+    assert r.exit_code == 0, r.output
+    assert seen["args"] == (0.0, [0.5, 0.6, 0.7])
+    out = json.loads(r.stdout)
+    assert out["branch_points"] == section_out["branch_points"]
+    assert picture.stat().st_size > 0
 
 
 def test_phase_diagram_json():

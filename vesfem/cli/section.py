@@ -29,24 +29,48 @@ energy_over_8pi), branch_points (M^pro bifurcation, M^pear fold: name, kind, bra
 energy_over_8pi), rows (per v), and against perturbations cos(m phi), m = 1..6: every
 branch point stable_all_m and lowest_nonaxisymmetric {m, eigenvalue}, every transition
 those of each side (..._from, ..._to), every root and prolate of rows its own, and
-nonaxisymmetric_onsets (branch, m, kind, v) where a branch changes it between volumes."""
+nonaxisymmetric_onsets (branch, m, kind, v) where a branch changes it between volumes.
+
+With c0 <= 0 (0.5 <= v < 1) the section is traced instead: the prolate, oblate and
+stomatocyte branches followed in v by pseudo-arclength through their folds (branches as
+[v, E/8π] in path order, branch_ends: why each end stopped), D^ob and D^sto located on
+solved shapes, L^sto (the nested spheres at the kissing multiplier), the folds (M^sto)
+and the stomatocyte's bifurcation from the oblate branch (C^sto), and rows with every
+branch solved at each --v; about 2-3 minutes (no verdicts against m >= 1 yet)."""
+
+
+def plane_volumes(text: str) -> list[float]:
+    """The --v of a section at c0 <= 0 (VALUE, START:STOP:N or V1,V2,...), each in
+    [0.5, 1); ParameterError naming --v."""
+    from vesfem.sweeps.grid import parse_values
+
+    volumes = parse_values(text, "--v")
+    bad = [x for x in volumes if not 0.5 <= x < 1.0]
+    if bad:
+        raise ParameterError(f"--v must lie in [0.5, 1) for c0 <= 0, got {bad[0]:g}")
+    return volumes
 
 
 def run_section(c0: float, v: str, picture: Path | None, as_json: bool,
                 db: Path | None = None) -> None:
     """Validate, compute and print one section (``vesfem phases --c0``)."""
-    if not (math.isfinite(c0) and c0 > 0.0):
-        raise ParameterError(f"c0 must be a finite number > 0 for a budding section, got {c0}")
-    volumes = pear_branch_volumes(v)
+    if not math.isfinite(c0):
+        raise ParameterError(f"c0 must be a finite number, got {c0}")
+    volumes = pear_branch_volumes(v) if c0 > 0.0 else plane_volumes(v)
     if len(volumes) < 2:
         raise ParameterError("--v needs at least two volumes (START:STOP:N or V1,V2,...)")
     if picture is not None:
         check_output(picture, (".png",), "picture", "--picture")
     results_db(db)
-    from vesfem.phases.budding.section import fixed_c0_sections
-
     with volume_ticks("section", len(volumes)) as tick:
-        out = fixed_c0_sections([c0], volumes, progress=tick, db=db)[c0]
+        if c0 > 0.0:
+            from vesfem.phases.budding.section import fixed_c0_sections
+
+            out = fixed_c0_sections([c0], volumes, progress=tick, db=db)[c0]
+        else:
+            from vesfem.phases.plane.section import traced_section
+
+            out = traced_section(c0, volumes)
     if db is not None:   # the section itself, for vesfem explore
         from vesfem.io.diagram_store import save_diagram
 

@@ -228,14 +228,16 @@ def plot_section(section: dict, path) -> str:
 
 
 def draw_section(ax, section: dict) -> None:
-    """F(v) = E/8π of the prolate, pear and budded branches of a fixed-c0 SC section on
-    the matplotlib axes ``ax``, with its transitions (solid verticals, stars) and branch
-    points (dotted, circles), as in the classic SC diagrams; the L^pear star is the
-    energy of the two limiting spheres.  Dashed red verticals: where a branch loses or
-    regains stability to an azimuthal number m ≥ 1 (``nonaxisymmetric_onsets``)."""
-    styles = {"prolate": ("C0", "-o"), "pear": ("C2", "--^"), "budded": ("C3", "-s")}
+    """F(v) = E/8π of the prolate, pear and budded (oblate, stomatocyte) branches of a
+    fixed-c0 SC section on the matplotlib axes ``ax``, with its transitions (solid
+    verticals, stars) and branch points (dotted, circles), as in the classic SC
+    diagrams; the L^pear star is the energy of the two limiting spheres.  Dashed red
+    verticals: where a branch loses or regains stability to an azimuthal number m ≥ 1
+    (``nonaxisymmetric_onsets``)."""
+    styles = {"prolate": ("C0", "-o"), "pear": ("C2", "--^"), "budded": ("C3", "-s"),
+              "oblate": ("C1", "-d"), "stomatocyte": ("C4", "-v")}
     for name, (colour, fmt) in styles.items():
-        pts = np.array(section["branches"][name], float).reshape(-1, 2)
+        pts = np.array(section["branches"].get(name, []), float).reshape(-1, 2)
         if len(pts):
             ax.plot(pts[:, 0], pts[:, 1], fmt, color=colour, ms=4, label=name)
     for t in section["transitions"]:

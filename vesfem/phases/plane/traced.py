@@ -1,0 +1,165 @@
+"""The axisymmetric SC branches at fixed c0, each followed in v by pseudo-arclength
+through its folds (R_A = 1 units).
+
+A branch is started where its guess converges (``prolate`` and ``oblate`` from the
+spheroids, :func:`vesfem.solver.branches.solve_shape`; the ``stomatocyte`` at c0 = 0,
+followed to the section's c0 by pseudo-arclength in c0 at fixed v) and then traced in
+v both ways (:func:`vesfem.solver.arclength.arclength_path`) until it leaves the
+section's v range or ends:
+
+* at a **fold** (dv/ds = 0, a limit of metastability) the path turns and goes on: the
+  fold is located where it is (solved, not interpolated) and kept;
+* at a fold whose shape is up/down symmetric the asymmetric branch meets a symmetric
+  one (the stomatocyte leaving the oblate branch in a pitchfork): beyond it the path
+  is the mirror image of what was traced, so it ends there, a **bifurcation**;
+* where the neck radius falls below ``NECK_END`` the branch runs into its limit shape
+  (L^sto: two nested spheres, :mod:`vesfem.theory.vesiculation`), a **neck** end.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from vesfem.core.errors import ConvergenceError
+from vesfem.core.model import Model
+from vesfem.core.shape import Shape
+from vesfem.solver.arclength import arclength_path
+from vesfem.solver.branches import solve_shape
+from vesfem.solver.collocation import solve
+
+__all__ = ["NECK_END", "SYMMETRY_TOL", "TracedBranch", "BranchEnd", "asymmetry",
+           "start_shape", "trace_sc_branch"]
+
+#: A traced branch ends where its neck radius (R_A units) falls below this.
+NECK_END = 0.02
+#: A fold whose shape's :func:`asymmetry` is below this is a symmetric bifurcation.
+SYMMETRY_TOL = 1e-3
+#: The stomatocyte is started at c0 = 0 at this v (its guess converges there), then
+#: followed in c0.
+STOMATOCYTE_START_V = 0.64
+
+
+@dataclass(frozen=True)
+class BranchEnd:
+    """Where and why a traced path ended: ``kind`` "range" (left [v_min, v_max]),
+    "bifurcation" (a symmetric fold), "neck" (the neck closing) or
+    "stalled" (the continuation failed; ``message`` says why), at ``shape``."""
+
+    kind: str
+    v: float
+    shape: Shape = field(repr=False)
+    message: str = ""
+
+
+@dataclass(frozen=True)
+class TracedBranch:
+    """One branch at fixed c0: its solved ``shapes`` in path order (through its folds),
+    the located ``folds`` (each an :class:`vesfem.solver.arclength.Fold`) and its two
+    ``ends``."""
+
+    branch: str
+    c0: float
+    shapes: list[Shape] = field(repr=False)
+    folds: list = field(repr=False)
+    ends: list[BranchEnd] = field(repr=False)
+
+    @property
+    def v(self) -> np.ndarray:
+        return np.array([s.v for s in self.shapes])
+
+    @property
+    def energy_over_8pi(self) -> np.ndarray:
+        return np.array([s.energy for s in self.shapes]) / (8.0 * math.pi)
+
+
+def asymmetry(shape: Shape) -> float:
+    """max_s |ψ(s) + ψ(L − s) − π|: zero for an up/down symmetric contour."""
+    s = np.linspace(0.0, shape.length, 801)
+    psi = np.interp(s, shape.s, shape.psi)
+    return float(np.max(np.abs(psi + psi[::-1] - math.pi)))
+
+
+def start_shape(branch: str, c0: float, v: float, solve_kwargs: dict | None = None) -> Shape:
+    """A converged shape of ``branch`` at (v, c0) to trace from (raises ConvergenceError).
+
+    The stomatocyte at c0 ≠ 0 is followed from c0 = 0 by pseudo-arclength in c0 (its
+    guess converges only near c0 = 0); the last point before c0 is solved at c0."""
+    solve_kwargs = solve_kwargs or {}
+    if branch != "stomatocyte" or c0 == 0.0:
+        return solve_shape(Model("sc", v=v, c0=c0), branch, **solve_kwargs)
+    model = Model("sc", v=v, c0=0.0)
+    last = solve_shape(model, branch, **solve_kwargs)
+    reached = 0.0
+    for point in arclength_path(last, model, "c0", ds=0.1, direction=1 if c0 > 0 else -1,
+                                max_points=400, bounds=(min(c0, 0.0), max(c0, 0.0)),
+                                locate_folds=False, on_failure="stop",
+                                solve_kwargs=solve_kwargs):
+        neck = point.shape.neck_radius
+        if neck is not None and neck < NECK_END:
+            break
+        last, reached = point.shape, point.value
+    try:
+        if abs(reached - c0) < 0.2:
+            return solve(Model("sc", v=v, c0=c0), last.state.warm, branch=branch,
+                         junction=last.state.junction, **solve_kwargs)
+    except ConvergenceError:
+        pass
+    raise ConvergenceError(f"the {branch} branch could not be followed from c0 = 0 to "
+                           f"c0 = {c0:g} at v = {v:g} (it reached c0 = {reached:.6g})")
+
+
+def _half_path(shape: Shape, c0: float, direction: int, bounds, ds: float, max_points: int,
+               solve_kwargs: dict):
+    """The points of one direction of the trace after ``shape``, its folds and its end."""
+    model = Model("sc", v=shape.v, c0=c0)
+    shapes, folds = [], []
+    end = None
+    try:
+        for point in arclength_path(shape, model, "v", ds=ds, direction=direction,
+                                    max_points=max_points, bounds=bounds,
+                                    on_failure="raise", solve_kwargs=solve_kwargs):
+            if point.index == 0:
+                continue
+            if point.fold is not None:
+                if asymmetry(point.fold.shape) < SYMMETRY_TOL:
+                    end = BranchEnd("bifurcation", point.fold.value, point.fold.shape)
+                    shapes.append(point.fold.shape)
+                    break
+                folds.append(point.fold)
+            neck = point.shape.neck_radius
+            shapes.append(point.shape)
+            if neck is not None and neck < NECK_END:
+                end = BranchEnd("neck", point.value, point.shape)
+                break
+    except ConvergenceError as e:
+        last = shapes[-1] if shapes else shape
+        end = BranchEnd("stalled", last.v, last, str(e))
+    if end is None:   # the path left the range: its last step solved at the bound
+        last = shapes[-1] if shapes else shape
+        bound = min(bounds, key=lambda b: abs(b - last.v))
+        try:
+            last = solve(Model("sc", v=bound, c0=c0), last.state.warm, branch=last.branch,
+                         junction=last.state.junction, **solve_kwargs)
+            shapes.append(last)
+        except ConvergenceError:
+            pass
+        end = BranchEnd("range", last.v, last)
+    return shapes, folds, end
+
+
+def trace_sc_branch(branch: str, c0: float, v_min: float, v_max: float, *,
+                    v_start: float | None = None, ds: float = 0.02, max_points: int = 120,
+                    solve_kwargs: dict | None = None) -> TracedBranch:
+    """``branch`` (prolate, oblate or stomatocyte) at c0 traced in v over [v_min, v_max]."""
+    solve_kwargs = solve_kwargs or {}
+    if v_start is None:
+        v_start = STOMATOCYTE_START_V if branch == "stomatocyte" else 0.5 * (v_min + v_max)
+    v_start = min(max(v_start, v_min), v_max)
+    start = start_shape(branch, c0, v_start, solve_kwargs)
+    bounds = (v_min, v_max)
+    down, folds_down, end_down = _half_path(start, c0, -1, bounds, ds, max_points, solve_kwargs)
+    up, folds_up, end_up = _half_path(start, c0, 1, bounds, ds, max_points, solve_kwargs)
+    return TracedBranch(branch, c0, [*reversed(down), start, *up],
+                        [*reversed(folds_down), *folds_up], [end_down, end_up])
