@@ -142,3 +142,43 @@ def test_nonaxisymmetric_scan_ade_oblate_is_the_mapped_da_oblate(nonaxisymmetric
     assert len(out["ade_checks"]) == 2
     for c in out["ade_checks"]:
         assert abs(c["lambda_ade"]) < 1e-5 and abs(c["lambda_ade"] - c["lambda_da"]) < 1e-6
+
+
+# --- examples/fit_outline.py: fitting a measured vesicle (issue 22) --------------------
+@pytest.fixture(scope="module")
+def fit_outline(tmp_path_factory):
+    """The quick series fit, by the script's own main (its JSON record and its PNG)."""
+    import json
+
+    d = tmp_path_factory.mktemp("fit_outline")
+    p = subprocess.run([sys.executable, str(EXAMPLES / "fit_outline.py"), "--quick",
+                        "--out", str(d), "--meshes", str(d)], capture_output=True, text=True,
+                       timeout=TIMEOUT, cwd=d)
+    assert p.returncode == 0, p.stderr[-3000:]
+    return d, p.stdout, json.loads((d / "fit_outline_quick.json").read_text())
+
+
+def test_fit_outline_quick_writes_its_png(fit_outline):
+    d, stdout, _ = fit_outline
+    png = d / "fit_outline.png"
+    assert str(png) in stdout.splitlines()
+    background, n_colours, _, _ = stats(rgb(png))
+    assert background < 0.97 and n_colours > 20
+
+
+def test_fit_outline_recovers_the_pear_and_rejects_the_bad_frames(fit_outline):
+    """The series' state is the solved pear's within its reported one-sigma × 3, the broken
+    and the square frames are rejected with their reasons, the rest used; the image of a
+    frame gives the same branch and v within 0.005."""
+    _, _, out = fit_outline
+    fit, truth, u = out["fit"], out["truth"], out["fit"]["uncertainty"]
+    assert fit["branch"] == truth["branch"] == "pear"
+    for key in ("v", "delta_a", "c0_bar", "radius"):
+        assert abs(fit[key] - truth[key]) <= 3 * u[key], key
+    assert out["rejected"]["broken"].startswith("broken outline")
+    assert out["rejected"]["square"].startswith("not a vesicle outline")
+    assert u["frames_used"] == out["frames"] - 2
+    assert fit["m0"] == pytest.approx(fit["m"] + 2 * fit["c0_bar"] / 4.0)
+    assert fit["distance_to"]["L_pear"] < 0
+    image = out["image"]
+    assert image["branch"] == "pear" and abs(image["v"] - truth["v"]) < 0.005
