@@ -63,6 +63,11 @@ _API = {
     "export_html": "vesfem.viz.scene",
     "plot_contour": "vesfem.viz.plots",
     "explore": "vesfem.explorer",
+    # fitting: measured outlines (microscope) to a model state
+    "fit_outlines": "vesfem.fitting.ensemble",
+    "read_outlines": "vesfem.io.outlines",
+    "read_frames": "vesfem.io.images",
+    "find_outline": "vesfem.io.images",
 }
 
 __all__ = ["__version__", *_API]
