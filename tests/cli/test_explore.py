@@ -56,3 +56,11 @@ def test_an_output_that_cannot_be_written(sweep_db, tmp_path):
     (tmp_path / "dir.html").mkdir()
     assert_one_line_error(run("explore", sweep_db, "--output", tmp_path / "dir.html"), 2,
                           "output", "is a directory")
+
+
+def test_help_has_the_examples_and_the_exit_status():
+    r = run("explore", "--help")
+    assert r.exit_code == 0
+    lines = [line.strip() for line in r.stdout.splitlines()]
+    assert "vesfem explore results.sqlite --output explorer.html" in lines
+    assert "Exit status: 0 the page is written;" in r.stdout

@@ -218,18 +218,20 @@ def _section(page: _Page, stored, branches: _Branches) -> None:
     for name, pts in doc["branches"].items():
         d["lines"].append(_line(name, pts, [f"{name}<br>v = {p[0]:.5g}<br>E/8π = {p[1]:.7g}"
                                             for p in pts], dash="dot"))
-    for t in [*doc["transitions"], *doc["branch_points"]]:
-        what = (f"{t['from']} → {t['to']}, order {t['order']}" if "from" in t else
-                f"{t['kind']} of the {t['branch']} branch")
+    for t in [*doc.get("transitions", []), *doc.get("branch_points", [])]:
+        if t.get("v") is None or t.get("energy_over_8pi") is None:
+            continue
+        what = (f"{t['from']} → {t.get('to')}, order {t.get('order')}" if "from" in t else
+                f"{t.get('kind')} of the {t.get('branch')} branch")
         d["lines"].append(_line(t["name"], [[t["v"], t["energy_over_8pi"]]],
                                 [f"{t['name']}: {what}<br>v = {t['v']:.5g}<br>E/8π = "
                                  f"{t['energy_over_8pi']:.7g}{_verdict(t)}"], mode="markers",
                                 symbol="diamond-open" if "from" in t else "star"))
     series = defaultdict(lambda: ([], [], []))
-    for row in doc["rows"]:
+    for row in doc.get("rows", []):
         v = row["v"]
         pear = branches.energy_branch("pear", v)
-        for root in row["roots"]:
+        for root in row.get("roots", []):
             if pear is None:
                 break
             k = int(np.argmin(np.abs(pear.m - root["m"])))
@@ -246,7 +248,8 @@ def _section(page: _Page, stored, branches: _Branches) -> None:
             xs, ys, ids = series[root["kind"]]
             xs.append(v), ys.append(e), ids.append(i)
         prolate = branches.energy_branch("prolate", v)
-        if prolate is not None and prolate.c0_bar.min() <= c0 <= prolate.c0_bar.max():
+        if prolate is not None and row.get("prolate") is not None and \
+                prolate.c0_bar.min() <= c0 <= prolate.c0_bar.max():
             k = int(np.argmin(np.abs(prolate.c0_bar - c0)))
             e = row["prolate"]
             i = page.shape(shape_record(
