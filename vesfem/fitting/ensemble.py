@@ -15,7 +15,7 @@ import numpy as np
 
 from vesfem.core.errors import ConvergenceError, ParameterError
 from vesfem.fitting.family import FAMILY_BRANCHES, load
-from vesfem.fitting.frame import FrameFit, fit_frame, refit_pose
+from vesfem.fitting.frame import FrameFit, coarse, fit_frame, refit_pose
 from vesfem.fitting.geometry import Outline, outline, to_model_frame
 
 __all__ = ["MODELS", "RMS_LIMIT", "OUTLIER_SIGMAS", "FrameResult", "FitResult", "fit_outlines",
@@ -30,6 +30,9 @@ OUTLIER_SIGMAS = 6.0
 WARM_SLACK = 1.2
 #: The score (BIC) margin by which another branch must beat the previous frame's.
 STRONG = 10.0
+#: A branch whose best coarse start is this many times farther (rms) than the best
+#: branch's is not refined.
+GATE = 3.0
 #: Rounds of the correction onto the solved shapes (:func:`_on_solved`).
 CORRECTIONS = 3
 
@@ -137,7 +140,8 @@ def _frames(outlines) -> list[tuple[str, np.ndarray]]:
 
 def _best(o: Outline, families: dict, branches, previous: FrameFit | None, tried: dict):
     """The fit of ``o``: warm from ``previous`` while it stays good, else the branch of
-    the lowest :meth:`FrameFit.score`, where the previous frame's branch is kept unless
+    the lowest :meth:`FrameFit.score` (of those within :data:`GATE` at the coarse search;
+    ``tried`` gets the rms of each refined one), where the previous frame's branch is kept unless
     another scores lower by :data:`STRONG` (a 2D outline near an ellipse fits a prolate
     and an oblate about equally well)."""
     warm = None
@@ -146,10 +150,13 @@ def _best(o: Outline, families: dict, branches, previous: FrameFit | None, tried
         tried[warm.branch] = warm.rms
         if warm.rms <= WARM_SLACK * previous.rms:
             return warm
-    fits = {}
+    fits, starts = {}, {b: coarse(o, families[b]) for b in branches}
+    first = min(c[0][0] for c in starts.values())
     for b in branches:
+        if starts[b][0][0] > GATE * first:   # far off already at the coarse search
+            continue
         try:
-            fits[b] = fit_frame(o, families[b])
+            fits[b] = fit_frame(o, families[b], candidates=starts[b])
         except ConvergenceError:
             continue
         tried[b] = fits[b].rms

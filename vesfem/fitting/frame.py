@@ -28,7 +28,7 @@ from vesfem.fitting.geometry import (
     to_model_frame,
 )
 
-__all__ = ["FrameFit", "fit_frame", "refit_pose", "correlation_factor"]
+__all__ = ["FrameFit", "fit_frame", "coarse", "refit_pose", "correlation_factor"]
 
 ANGLES = 4             # trial axis angles of the coarse search: the principal axes, both ways
 KEEP = 3               # coarse candidates refined by least squares
@@ -173,10 +173,12 @@ def _solve(family: Family, pts: np.ndarray, x0: np.ndarray, scale: float):
                          method="trf", xtol=1e-8, ftol=1e-10, max_nfev=400)
 
 
-def _coarse(family: Family, outline: Outline, pts: np.ndarray) -> list[np.ndarray]:
-    """Starting points: every family start × the principal axes both ways, pose from the
-    outline's centroid, long axis and area; the KEEP lowest rms."""
+def coarse(outline: Outline, family: Family) -> list[tuple[float, np.ndarray]]:
+    """Starting points, best first, as (rms, x): every family start × the principal axes
+    both ways, pose from the outline's centroid, long axis and area."""
+    pts = _subsample(outline.points)
     centre, phi = outline.centroid, outline.principal_angle()
+    fun = _residual_fn(family, pts)
     scored = []
     for coords in family.starts():
         poly = full_section(family.section(coords))
@@ -184,16 +186,18 @@ def _coarse(family: Family, outline: Outline, pts: np.ndarray) -> list[np.ndarra
             np.sqrt(np.mean(np.sum((pts - centre) ** 2, axis=1)) / np.mean(np.sum(poly**2, 1)))
         for k in range(ANGLES):
             x = np.concatenate([coords, centre, [np.log(size), phi + k * np.pi / 2]])
-            r = _residual_fn(family, pts)(x)
-            scored.append((float(r @ r), x))
+            r = fun(x)
+            scored.append((float(np.sqrt(np.mean(r**2))), x))
     scored.sort(key=lambda t: t[0])
-    return [x for _, x in scored[:KEEP]]
+    return scored
 
 
-def fit_frame(outline: Outline, family: Family, start: FrameFit | None = None) -> FrameFit:
+def fit_frame(outline: Outline, family: Family, start: FrameFit | None = None,
+              candidates: list | None = None) -> FrameFit:
     """The least-squares fit of ``family`` to ``outline``: from ``start`` (a previous
     frame's fit of the same family) when given and it stays as good, else from the
-    coarse search.  ConvergenceError when no start converges."""
+    :data:`KEEP` best of the coarse search (``candidates``: :func:`coarse`, when already
+    made).  ConvergenceError when no start converges."""
     pts = _subsample(outline.points)
     scale = _scale(pts)
     best = None
@@ -205,7 +209,7 @@ def fit_frame(outline: Outline, family: Family, start: FrameFit | None = None) -
             best = sol
             if np.sqrt(np.mean(sol.fun**2)) <= 1.5 * start.rms:
                 return _finish(family, pts, sol, outline)
-    for x0 in _coarse(family, outline, pts):
+    for _, x0 in (coarse(outline, family) if candidates is None else candidates)[:KEEP]:
         sol = _solve(family, pts, x0, scale)
         if sol.success and (best is None or sol.cost < best.cost):
             best = sol
