@@ -1,7 +1,9 @@
 """The page's own JavaScript (run after plotly.js): the diagram chooser, clicks, the
 branch slider, the shape panel (numbers, meridian section and revolved surface coloured
 by the mean curvature H) and the competing shapes at the selected state.  It reads the
-JSON of ``<script id="vesfem-data">`` (:mod:`vesfem.explorer.page`)."""
+JSON of ``<script id="vesfem-data">`` (:mod:`vesfem.explorer.page`).  It marks
+``vesfem-diagram`` and ``vesfem-shape`` (performance.mark) when a diagram and a shape are
+drawn, which benchmarks/bench_explorer.py reads."""
 
 SCRIPT = r"""
 "use strict";
@@ -116,6 +118,7 @@ function showShape(index, branchName) {
   Plotly.react("meridian", mt, ml, CONFIG);
   const [st, sl] = surface(rec);
   Plotly.react("surface", st, sl, CONFIG);
+  performance.mark("vesfem-shape");
 }
 
 function branchOf(diagram, shapeIndex) {
@@ -190,7 +193,9 @@ function showDiagram(d) {
       if (pt) select(pt.customdata[0], pt.customdata[1]);
     });
     document.body.dataset.ready = String(d);
-    if (diagram.branches.length) setTimeout(() => select(0, 0), 0);
+    performance.mark("vesfem-diagram");
+    // the first shape after the diagram is painted
+    if (diagram.branches.length) requestAnimationFrame(() => setTimeout(() => select(0, 0), 0));
   });
 }
 
