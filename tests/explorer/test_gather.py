@@ -157,6 +157,8 @@ def test_sweeps_are_drawn_along_v_with_the_other_branch_competing(data, explorer
 
 def test_the_sequence_has_its_candidates_with_their_stability(data, explorer_db):
     d = _diagram(data, "sequence")
+    assert d["command"] == ("vesfem phases --model sc --volume 272 --excess-area 0:0.03 "
+                            "--step 0.01 --necks 4 --json")          # as the fixture ran it
     df = load_phase_points(explorer_db, volume=VOLUME)
     for b in d["branches"]:
         rows = df[df["label"] == b["name"]].sort_values("delta")

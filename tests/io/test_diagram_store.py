@@ -1,0 +1,90 @@
+"""Computed diagrams in the results database (vesfem.io.diagram_store): a round trip, a
+later save of the same kind and params replacing the row, rows of other code marked
+not current, unreadable rows and unknown kinds refused; and the diagram commands with
+--db storing what they print, with the command that computes it again."""
+from __future__ import annotations
+
+import json
+import shlex
+import sqlite3
+
+import pytest
+
+from tests.cli.helpers import run
+from vesfem.core.errors import ParameterError
+from vesfem.io.diagram_store import load_diagrams, save_diagram
+
+SECTION = {"model": "sc", "c0": 3.0,
+           "branches": {"prolate": [[0.8, 0.3], [0.9, 0.2]], "pear": [],
+                        "budded": [[0.8, 0.25], [0.9, 0.3]]},
+           "transitions": [{"name": "D^pear", "v": 0.85, "from": "prolate", "to": "budded",
+                            "order": 1, "energy_over_8pi": 0.27}],
+           "branch_points": [], "rows": []}
+
+
+def test_a_round_trip_and_a_replacing_save(tmp_path):
+    db = tmp_path / "r.sqlite"
+    save_diagram(db, "section", {"c0": 3.0, "v": [0.8, 0.9]}, SECTION, "vesfem phases ...")
+    save_diagram(db, "section", {"c0": 2.4, "v": [0.8, 0.9]}, {"c0": 2.4}, "vesfem phases")
+    save_diagram(db, "section", {"v": [0.8, 0.9], "c0": 3.0}, dict(SECTION, rows=[{"v": 1}]),
+                 "again")                                   # the same params, other order
+    first, second = load_diagrams(db)
+    assert (first.params, second.params) == ({"c0": 2.4, "v": [0.8, 0.9]},
+                                             {"c0": 3.0, "v": [0.8, 0.9]})
+    assert second.document == dict(SECTION, rows=[{"v": 1}]) and second.command == "again"
+    assert first.current and second.current
+    assert load_diagrams(db, "budding") == []
+
+
+def test_other_code_unreadable_rows_and_unknown_kinds(tmp_path):
+    db = tmp_path / "r.sqlite"
+    save_diagram(db, "budding", {"alpha": 4.0}, {"alpha": 4.0}, "vesfem budding")
+    with sqlite3.connect(db) as conn:
+        conn.execute("UPDATE diagrams SET code_hash = 'old'")
+    stored, = load_diagrams(db)
+    assert not stored.current and stored.document == {"alpha": 4.0}
+    with sqlite3.connect(db) as conn:
+        conn.execute("UPDATE diagrams SET document = x'00ff'")
+    with pytest.raises(ValueError, match="budding diagram .* cannot be read"):
+        load_diagrams(db)
+    with pytest.raises(ValueError, match="kind must be one of budding, section, sequence"):
+        save_diagram(db, "picture", {}, {}, "")
+    with pytest.raises(ValueError, match="NaN|Out of range"):
+        save_diagram(db, "budding", {"alpha": 1.0}, {"x": float("nan")}, "")
+    with pytest.raises(ParameterError, match="no such results database"):
+        load_diagrams(tmp_path / "missing.sqlite")
+
+
+def test_a_section_with_db_stores_what_it_prints(monkeypatch, tmp_path):
+    from vesfem.phases.budding import section
+
+    monkeypatch.setattr(section, "fixed_c0_sections",
+                        lambda c0_values, volumes, **kwargs: {3.0: dict(SECTION)})
+    db = tmp_path / "r.sqlite"
+    r = run("phases", "--c0", "3", "--v", "0.8:0.9:2", "--db", db, "--json")
+    assert r.exit_code == 0, r.stderr
+    stored, = load_diagrams(db, "section")
+    assert stored.document == json.loads(r.stdout)
+    assert stored.params == {"c0": 3.0, "v": [0.8, 0.9]}
+    words = shlex.split(stored.command)
+    assert words[0] == "vesfem"
+    again = run(*words[1:], "--db", db)                    # the stored command runs
+    assert again.exit_code == 0, again.stderr
+    assert json.loads(again.stdout) == stored.document and len(load_diagrams(db)) == 1
+
+
+def test_a_budding_diagram_with_db_stores_what_it_prints(monkeypatch, tmp_path):
+    from vesfem.phases.budding import ade_diagram
+
+    out = {"alpha": 4.0, "c0": 0.0, "rows": [{"v": 0.85, "D": 17.6}], "C_pear": [],
+           "M_pro": [], "D_pear": [[0.85, 17.6]], "M_pear": [], "L_pear": [],
+           "L_pear_computed": [], "tricritical": None, "E": [0.7071, 19.2],
+           "nonaxisymmetric_onsets": []}
+    monkeypatch.setattr(ade_diagram, "budding_diagram", lambda *a, **k: dict(out))
+    db = tmp_path / "r.sqlite"
+    r = run("budding", "--alpha", "4", "--v", "0.85", "--db", db, "--json")
+    assert r.exit_code == 0, r.stderr
+    stored, = load_diagrams(db, "budding")
+    assert stored.document == json.loads(r.stdout) == out
+    assert stored.params == {"alpha": 4.0, "c0": 0.0, "v": [0.85]}
+    assert stored.command == "vesfem budding --alpha 4 --c0 0 --v 0.85 --json"
