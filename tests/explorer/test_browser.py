@@ -2,7 +2,8 @@
 playwright (nothing downloads a browser).  The page loads without console errors; a
 mouse click on a point of the budding diagram shows that point's energy, W of the stored
 shape as an ADE shape (4.14), computed here from the database; the slider steps to the
-next shape of the branch; a screenshot of the page is not blank."""
+next shape of the branch; every diagram draws with its first shape; a screenshot of the
+page is not blank."""
 from __future__ import annotations
 
 import math
@@ -111,6 +112,19 @@ def test_the_slider_steps_along_the_branch(page, explorer_db):
     assert page.locator("#slider-label").inner_text().startswith(
         f"point {start} of {len(energies)}")
     assert page.errors == []
+
+
+def test_every_diagram_draws_with_its_first_shape(page):
+    kinds = page.evaluate("DATA.diagrams.map((d) => d.kind)")
+    for d in [*range(1, len(kinds)), 0]:
+        page.select_option("#diagram-select", str(d))
+        page.wait_for_function(f"document.body.dataset.ready === '{d}' && "
+                               "window.vesfemExplorer.state.p === 0")
+        first = page.evaluate("DATA.shapes[DATA.diagrams[window.vesfemExplorer.state.d]"
+                              ".branches[0].shapes[0]].energy")
+        page.wait_for_function(f"Number(document.getElementById('shape-energy')"
+                               f".dataset.value) === {first!r}")
+    assert sorted(kinds) == ["budding", "sequence", "sweep"] and page.errors == []
 
 
 def test_a_screenshot_is_not_blank(page, tmp_path):
