@@ -7,10 +7,14 @@ a frame) of a prolate (SC, c0 = 0, v = 0.83) and of a ΔA pear (v = 0.85, Δa = 
 written as CSV and fitted by the command line in a fresh process (start-up, the
 family's load, every branch tried on the first frame, the solve at the fitted state,
 the stability against m = 0 … 6: everything a user waits for), best and median of
-``--rounds`` (default 3) wall times.  Goals: one frame < 2 s, 100 frames < 60 s.
+``--rounds`` (default 3) wall times, with the process's CPU time (user + system: less
+sensitive to a busy machine) and the fit alone in this process (``fit_outlines`` on the
+read frames, imports and the family's load done).  Goals: one frame < 2 s, 100 frames
+< 60 s.
 """
 import argparse
 import math
+import resource
 import subprocess
 import sys
 import tempfile
@@ -40,10 +44,28 @@ def frames(shape, n: int):
                                             noise=0.03, rng=k)) for k in range(n)]
 
 
-def timed(path: Path) -> float:
+def _children_cpu() -> float:
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
+def timed(path: Path) -> tuple[float, float]:
+    """(wall, CPU) seconds of ``vesfem fit PATH --json`` in a fresh process."""
+    t0, c0 = time.perf_counter(), _children_cpu()
+    p = subprocess.run([sys.executable, "-m", "vesfem.cli", "fit", str(path), "--json"],
+                       capture_output=True, text=True)
+    if p.returncode != 0:
+        raise SystemExit(f"vesfem fit {path} failed ({p.returncode}): {p.stderr.strip()}")
+    return time.perf_counter() - t0, _children_cpu() - c0
+
+
+def in_process(path: Path) -> float:
+    from vesfem.fitting.ensemble import fit_outlines
+    from vesfem.io.outlines import read_outlines
+
+    frames = read_outlines(path)
     t0 = time.perf_counter()
-    subprocess.run([sys.executable, "-m", "vesfem.cli", "fit", str(path), "--json"],
-                   check=True, capture_output=True, text=True)
+    fit_outlines(frames)
     return time.perf_counter() - t0
 
 
@@ -55,10 +77,12 @@ def main():
         for name, shape in shapes().items():
             for n, goal in GOALS.items():
                 path = write_outlines(Path(d) / f"{n}.csv", frames(shape, n))
-                t = [timed(path) for _ in range(args.rounds)]
-                verdict = "ok" if min(t) < goal else "over"
-                print(f"{name:>24}, {n:3d} frame{'s' if n > 1 else ' '}: best {min(t):6.2f} s, "
-                      f"median {np.median(t):6.2f} s (goal < {goal:g} s: {verdict})")
+                wall, cpu = np.array([timed(path) for _ in range(args.rounds)]).T
+                fit = min(in_process(path) for _ in range(args.rounds))
+                verdict = "ok" if wall.min() < goal else "over"
+                print(f"{name:>24}, {n:3d} frame{'s' if n > 1 else ' '}: wall best "
+                      f"{wall.min():6.2f} s, median {np.median(wall):6.2f} s (goal < {goal:g} s: "
+                      f"{verdict}); CPU {cpu.min():6.2f} s; the fit alone {fit:6.2f} s")
 
 
 if __name__ == "__main__":
