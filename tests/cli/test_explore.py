@@ -64,3 +64,18 @@ def test_help_has_the_examples_and_the_exit_status():
     lines = [line.strip() for line in r.stdout.splitlines()]
     assert "vesfem explore results.sqlite --output explorer.html" in lines
     assert "Exit status: 0 the page is written;" in r.stdout
+
+
+def test_a_database_of_an_older_schema_is_drawn(sweep_db, tmp_path):
+    """A results database written before the diagrams table (schema 3) is explored."""
+    import shutil
+    import sqlite3
+
+    old = tmp_path / "old.sqlite"
+    shutil.copy(sweep_db, old)
+    with sqlite3.connect(old) as conn:
+        conn.execute("DROP TABLE diagrams")
+        conn.execute("PRAGMA user_version = 3")
+    r = run("explore", old, "--output", tmp_path / "old.html")
+    assert r.exit_code == 0, r.stderr
+    assert "sweep: sc shapes" in (tmp_path / "old.html").read_text(encoding="utf-8")

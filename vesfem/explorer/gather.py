@@ -366,11 +366,13 @@ def _sweeps(page: _Page, path: Path) -> None:
 def gather(path) -> dict:
     """The page data of the results database at ``path``: ``db``, ``diagrams`` and
     ``shapes``.  ParameterError when the file is missing, not a results database, or
-    holds nothing drawable."""
+    holds nothing drawable; a results database of an older schema is upgraded first."""
     from vesfem.io.diagram_store import load_diagrams
 
     path = Path(path)
-    conn = open_db(path, create=False)
+    # an existing database of an older schema is brought to this one (it gains the
+    # diagrams table, empty); a missing one is not created
+    conn = open_db(path, create=path.exists())
     try:
         branches = _Branches(_branch_rows(conn))
         sequences = _candidate_sweeps(conn)
