@@ -283,6 +283,10 @@ def _result(model, alpha, c0, results, accepted, families, stability, budding, d
 
     main = Counter(f.fit.branch for f in accepted).most_common(1)[0][0]
     on = [f for f in accepted if f.fit.branch == main]
+    for f in accepted:
+        if f.fit.branch != main:
+            f.rejected = (f"another branch: fitted as {f.fit.branch}, the series is {main} "
+                          f"({len(on)} of {len(accepted)} frames)")
     fit, points = (on[0].fit, on[0].outline) if len(on) == 1 else _mean_shape_fit(on,
                                                                                  families[main])
     fit, solved, shift = _on_solved(fit, points, families[main])
@@ -303,8 +307,9 @@ def _result(model, alpha, c0, results, accepted, families, stability, budding, d
         rms, radius = cloud_rms * scale, scale * fit.radius
         jac["radius"] = None if jac["radius"] is None else scale * jac["radius"]
         centre = np.mean([f.fit.centre for f in on], axis=0)
-        angles = np.array([f.fit.angle for f in on])
-        angle = float(np.arctan2(np.mean(np.sin(angles)), np.mean(np.cos(angles))))
+        turns = 2.0 if families[main].symmetric else 1.0   # up/down-symmetric: mod π
+        angles = turns * np.array([f.fit.angle for f in on])
+        angle = float(np.arctan2(np.mean(np.sin(angles)), np.mean(np.cos(angles)))) / turns
         table = [f.values() for f in on]
         spread = {k: float(np.std([t[k] for t in table], ddof=1)) for k in table[0]}
         if families[main].dimension == 1:
