@@ -85,6 +85,7 @@ def _csv(path, points):
     ("crossing", "intersects itself"),
     ("few", "at least 20 distinct points"),
     ("no outline", "no closed outline"),
+    ("no outline in any frame", "no frame has an outline to fit (2 frames"),
 ])
 def test_bad_input_is_one_line_and_exit_2(tmp_path, case, said):
     t = np.linspace(0, 2 * np.pi, 80, endpoint=False)
@@ -97,6 +98,8 @@ def test_bad_input_is_one_line_and_exit_2(tmp_path, case, said):
                                                                       np.sin(t + 0.01)])),
         "few": lambda: _csv(tmp_path / "f.csv", circle[::5]),
         "no outline": lambda: _png(tmp_path / "flat.png"),
+        "no outline in any frame": lambda: [_png(tmp_path / f"f{k}.png") for k in range(2)]
+        and tmp_path,
     }[case]()
     assert_one_line_error(run("fit", path), 2, said)
 

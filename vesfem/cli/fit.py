@@ -66,8 +66,6 @@ def _frames(path: str, pixel_size: float | None, contrast: str, outlines: Path |
             frames.append((label, find_outline(img, size, contrast=contrast, name=label)))
         except ParameterError as e:
             frames.append((label, e))
-    if len(frames) == 1 and isinstance(frames[0][1], ParameterError):
-        raise frames[0][1]
     if outlines is not None:
         write_outlines(prepare(outlines), [f for f in frames
                                            if not isinstance(f[1], ParameterError)])

@@ -239,8 +239,8 @@ def fit_outlines(outlines, *, model: str = "da", branch: str = "auto", alpha: fl
     the input's units.  ``stability`` adds the verdict (in ``model``) against every m ≤ 6;
     ``alpha`` the ADE m0 and the distance to L^pear, ``budding`` the distance to D^pear
     (slow, ``db`` reused).
-    ParameterError for bad input (a single broken outline too); ConvergenceError when no
-    frame can be fitted or the solve at the fitted state fails."""
+    ParameterError for bad input (a single broken outline, or every outline broken);
+    ConvergenceError when no frame can be fitted or the solve at the fitted state fails."""
     check_request(model, branch, alpha, c0)
     frames = _frames(outlines)
     families = load()
@@ -269,6 +269,9 @@ def fit_outlines(outlines, *, model: str = "da", branch: str = "auto", alpha: fl
             else:
                 previous = r.fit
         results.append(r)
+    if all(f.outline is None for f in results):   # bad input, not a failed fit
+        raise ParameterError(f"no frame has an outline to fit ({len(results)} frames; "
+                             f"{results[0].label}: {results[0].rejected})")
     _reject_outliers(results)
     accepted = [f for f in results if f.rejected is None]
     if not accepted:
