@@ -38,7 +38,8 @@ state reported is the solved shape there.  JSON keys: model, branch, v, delta_a,
 (= 4πΔa), c0_bar, c0 (sc), m0 (with --alpha, (4.13)), radius (R_A), area, volume,
 axis_angle (degrees; the bud's or mouth's direction for pear, budded, stomatocyte),
 centre, rms_distance (input units), uncertainty (one sigma of v, delta_a, c0_bar,
-radius: the larger of the fit's Jacobian and the spread over frames / √n; both kept),
+radius: the larger of the fit's Jacobian and the spread over frames / √n; both kept;
+c0_bar none on prolates, oblates and stomatocytes, whose outline hardly depends on it),
 frames (per frame: accepted, rejected with the reason, its values), stable and stability
 (the fitted shape in the model against m = 0..6), phase and distance_to (m0 minus the
 D^pear / L^pear line of Fig. 4.2 at --alpha; D^pear only with --budding, about 45 s).
