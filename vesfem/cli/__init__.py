@@ -9,7 +9,9 @@ options and examples.  Units: docs/CONVENTIONS.md.
 * :mod:`vesfem.cli.branch`: branch;
 * :mod:`vesfem.cli.phases`: phases, phase-diagram;
 * :mod:`vesfem.cli.sweep`: sweep;
-* :mod:`vesfem.cli.stability`: stability, fluctuations.
+* :mod:`vesfem.cli.stability`: stability, fluctuations;
+* :mod:`vesfem.cli.explore`: explore;
+* :mod:`vesfem.cli.fit`: fit.
 
 Exit status (:mod:`vesfem.cli.guard`): 0 done, 1 not converged / a check failed / cannot
 render / the time budget ran out, 2 bad input, 3 internal error (``vesfem --debug ...``
@@ -24,7 +26,7 @@ import sys
 import typer
 from typer.core import TyperGroup
 
-from vesfem.cli import branch, budding, phases, shape, stability, sweep
+from vesfem.cli import branch, budding, explore, fit, phases, shape, stability, sweep
 from vesfem.cli.guard import EXIT_STATUS, report, reset_debug, set_debug
 from vesfem.cli.guard import click_exceptions as _cx
 
@@ -96,7 +98,7 @@ def _options(debug: bool = typer.Option(
     set_debug(debug)
 
 
-for _module in (shape, branch, phases, sweep, budding, stability):
+for _module in (shape, branch, phases, sweep, budding, stability, explore, fit):
     _module.register(app)
 del _module
 
