@@ -112,6 +112,46 @@ def test_section_at_nonpositive_c0_is_traced(monkeypatch, tmp_path):
     assert picture.stat().st_size > 0
 
 
+def test_plane_diagram_prints_lines_and_draws_them(monkeypatch, tmp_path):
+    """--plane v,c0 runs plane_diagram at the parsed c0 values and volumes and prints
+    and draws what it returns."""
+    from vesfem.phases.plane import diagram
+
+    seen = {}
+
+    def fake(c0_values, volumes, **kwargs):
+        seen["args"] = (list(c0_values), list(volumes), kwargs["workers"])
+        return {"model": "sc", "plane": "v,c0", "sections": [], "reused": [],
+                "lines": [{"name": "D^ob", "kind": "first-order",
+                           "points": [[0.64, -1.0], [0.65, 0.0]]}],
+                "regions": [{"v": 0.6, "c0": 0.0, "phase": "oblate",
+                             "energy_over_8pi": 1.9},
+                            {"v": 0.7, "c0": 0.0, "phase": "prolate",
+                             "energy_over_8pi": 1.7}]}
+
+    monkeypatch.setattr(diagram, "plane_diagram", fake)
+    picture = tmp_path / "sbl.png"
+    r = run("phase-diagram", "--model", "sc", "--plane", "v,c0", "--v", "0.6:0.7:2",
+            "--c0", "-1:0:2", "--workers", "1", "--picture", picture, "--json")
+    assert r.exit_code == 0, r.output
+    assert seen["args"] == ([-1.0, 0.0], [0.6, 0.7], 1)
+    out = json.loads(r.stdout)
+    assert out["lines"][0]["points"] == [[0.64, -1.0], [0.65, 0.0]]
+    assert picture.stat().st_size > 0
+
+
+@pytest.mark.parametrize("args, word", [
+    (["--plane", "v,m0"], "--plane"),
+    (["--plane", "v,c0", "--model", "ade"], "--plane"),
+    (["--plane", "v,c0", "--v", "0.3:0.9:3", "--c0", "0,1"], "--v"),
+    (["--plane", "v,c0", "--v", "0.6:0.9:3", "--c0", "abc"], "--c0"),
+    (["--plane", "v,c0", "--v", "0.6:0.9:3", "--c0", "0,1", "--workers", "0"], "--workers"),
+    (["--model", "ade", "--c0", "abc"], "--c0"),
+])
+def test_plane_diagram_bad_input(args, word):
+    assert_one_line_error(run("phase-diagram", *args), 2, word)
+
+
 def test_phase_diagram_json():
     """vesfem phase-diagram: the documented keys and H_2 = (2^(1/3) − 1, 2·2^(1/3)) (Table 3.1)."""
     res = run("phase-diagram", "--n-max", "2", "--json")

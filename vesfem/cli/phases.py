@@ -20,6 +20,7 @@ from vesfem.cli.common import (
     ticking,
 )
 from vesfem.cli.guard import Failure, exit_status, guarded, stage
+from vesfem.cli.plane import PLANE_HELP
 from vesfem.cli.section import SECTION_HELP
 from vesfem.core.errors import ParameterError
 
@@ -197,6 +198,8 @@ vesfem phase-diagram --volume 272 --volume 113.1 --db phases.sqlite --json
 
 vesfem phase-diagram --model ade --alpha 4 --c0 0 --v 0.76:0.92:9 --json
 
+vesfem phase-diagram --model sc --plane v,c0 --v 0.5:0.95:10 --c0 -1:3:5 --db sbl.sqlite
+
 The SC phase diagram at large volume (Fig. 3.11, C0 = 1 units): the quasi-analytic
 boundaries of section 3.5 as curves Δ(R_V) with their order, the special points of
 Table 3.1 (H_n exact; E_n, D_n, N_n computed, each beside the thesis's value) and, for
@@ -206,6 +209,8 @@ n_max, boundaries, special_points, grey_region, numeric, nonaxisymmetric_onsets 
 sweeps' dots where a phase loses or regains stability to some m >= 1; every numeric
 transition carries the m >= 1 verdict of both sides).  With --model ade (and --alpha,
 --c0, --v, --picture) it is 'vesfem budding' (see its --help).
+
+""" + PLANE_HELP + """
 
 """ + exit_status("phase-diagram", "done", "a numerical sweep was incomplete or failed (the "
                   "rest is still printed) or the time budget (--max-seconds, default "
@@ -217,10 +222,16 @@ def phase_diagram_command(
     model: ModelName = typer.Option(ModelName.sc, help="sc: Fig. 3.11 (C0 = 1 units); ade: "
                                     "the budding diagram of Fig. 4.2 (vesfem budding)"),
     alpha: float = typer.Option(4.0, help="ade: α = κ̄/κ > 0"),
-    c0: float = typer.Option(0.0, help="ade: reduced spontaneous curvature c0 = C0 R_A"),
-    v: str = typer.Option("0.8,0.85,0.9", help="ade: reduced volumes, VALUE, START:STOP:N or "
-                          "V1,V2,..."),
-    picture: Path | None = typer.Option(None, help="ade: draw the (v, m0) diagram (.png)"),
+    c0: str = typer.Option("0", help="ade: reduced spontaneous curvature c0 = C0 R_A; "
+                           "--plane v,c0: the values START:STOP:N or C1,C2,..."),
+    v: str = typer.Option("0.8,0.85,0.9", help="ade, --plane: reduced volumes, VALUE, "
+                          "START:STOP:N or V1,V2,..."),
+    picture: Path | None = typer.Option(None, help="ade: draw the (v, m0) diagram; "
+                                        "--plane: the (v, c0) diagram (.png)"),
+    plane: str | None = typer.Option(None, help="sc: 'v,c0' for the (v, c0) diagram of "
+                                     "traced sections instead of Fig. 3.11"),
+    workers: int | None = typer.Option(None, help="--plane: processes (default: one per "
+                                       "core)"),
     radius_v: str = typer.Option("2.5198:10",
                                  help="range LO:HI of R_V (V = 4πR_V³/3, C0 = 1 units)"),
     delta_max: float = typer.Option(0.7, help="largest excess area Δ, in (0, 1]"),
@@ -234,10 +245,17 @@ def phase_diagram_command(
 ):
     """The large-volume phase diagram of the SC model (Fig. 3.11, Table 3.1), or with
     --model ade the ADE budding diagram (Fig. 4.2)."""
+    if plane is not None:
+        if model is not ModelName.sc or plane.replace(" ", "") != "v,c0":
+            raise ParameterError(f"--plane must be 'v,c0' with --model sc, got {plane!r} "
+                                 f"with --model {model.value}")
+        from vesfem.cli.plane import run_plane
+
+        return run_plane(v, c0, picture, as_json, db, workers)
     if model is ModelName.ade:
         from vesfem.cli.budding import run_budding
 
-        return run_budding(alpha, c0, v, picture, as_json, db)
+        return run_budding(alpha, _number(c0, "--c0"), v, picture, as_json, db)
     if model is not ModelName.sc:
         raise ParameterError(f"--model must be sc or ade for phase-diagram, got {model.value}")
     import numpy as np
@@ -282,6 +300,13 @@ def phase_diagram_command(
     if bad:
         raise Failure(1, "incomplete numerical sweeps: " + "; ".join(
             f"V = {nv.volume:g} {nv.status}" for nv in bad))
+
+
+def _number(text: str, option: str) -> float:
+    try:
+        return float(text)
+    except ValueError:
+        raise ParameterError(f"{option} must be a number, got {text!r}") from None
 
 
 def register(app: typer.Typer) -> None:

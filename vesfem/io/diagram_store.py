@@ -3,7 +3,8 @@
 One row of the ``diagrams`` table (:mod:`vesfem.io.database`) per diagram: its ``kind``
 (:data:`KINDS`: ``budding``, the ADE budding diagram of ``vesfem budding``; ``section``,
 a fixed-c0 SC section of ``vesfem phases --c0``; ``sequence``, the fixed-volume phase
-sequence of ``vesfem phases --volume``), ``params`` (canonical JSON of what was asked
+sequence of ``vesfem phases --volume``; ``plane-section``, a traced section of the SC
+(v, c0) diagram, :mod:`vesfem.phases.plane.diagram`), ``params`` (canonical JSON of what was asked
 for: α, c0, the volumes, ...), the ``document`` (the command's ``--json`` object as
 zlib-compressed JSON: lines, transitions, branch points, rows), the ``command`` that
 computes it again, ``finished_at``, ``worker``, ``vesfem_version`` and ``code_hash``.
@@ -26,7 +27,7 @@ from vesfem.io.database import current_code, open_db, transaction, worker_name
 
 __all__ = ["KINDS", "StoredDiagram", "save_diagram", "load_diagrams"]
 
-KINDS = ("budding", "section", "sequence")
+KINDS = ("budding", "section", "sequence", "plane-section")
 
 
 @dataclass(frozen=True)

@@ -39,7 +39,7 @@ from vesfem.theory._arrays import scalar_or_array
 
 __all__ = ["end_point", "inner_limit_volume", "limit_area_difference", "limit_m0",
            "limit_multiplier", "limit_radii", "limit_series", "limit_volume",
-           "series_coefficients"]
+           "sc_limit_state", "series_coefficients"]
 
 SQRT2 = math.sqrt(2.0)
 V_END = SQRT2 / 2.0           # v at the end point E, two equal spheres
@@ -96,6 +96,23 @@ def inner_limit_volume(delta_a):
     if np.any(a < 0.0) or np.any(a > 1.0):
         raise ParameterError(f"delta_a must lie in [0, 1] on L^sto, got {delta_a!r}")
     return scalar_or_array(0.5 * a * (3.0 - a * a))
+
+
+def sc_limit_state(c0: float, inner: bool = False) -> tuple[float, float, float] | None:
+    """(v, Δa, E/8π) of the SC model's limit shape at c0: two spheres on a vanishing neck
+    at the kissing multiplier, 2Δa/(Δa² − 1) = c0 (E.4), with E = 16π − 8π c0 Δa + 2π c0²
+    (the sum of (1/2)∮(2H − c0)² over both).  Outside (L^pear, ``inner=False``):
+    Δa = (1 + √(1 + c0²))/c0 on 1 < Δa <= √2, i.e. c0 >= 2√2; inside (L^sto, ``inner``:
+    the inner sphere's curvature counts negative, 1/r1 − 1/r2 = c0): Δa = (1 −
+    √(1 + c0²))/c0 < 1, c0 < 0.  None where the limit does not exist."""
+    if not (c0 < 0.0 if inner else c0 > 0.0):
+        return None
+    delta_a = ((-1.0 if inner else 1.0) * math.sqrt(1.0 + c0 * c0) + 1.0) / c0
+    if delta_a > SQRT2:
+        return None
+    v = inner_limit_volume(delta_a) if inner else limit_volume(delta_a)
+    energy = 16.0 * math.pi - 8.0 * math.pi * c0 * delta_a + 2.0 * math.pi * c0**2
+    return float(v), float(delta_a), energy / (8.0 * math.pi)
 
 
 def limit_area_difference(v):

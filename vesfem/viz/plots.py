@@ -256,3 +256,38 @@ def draw_section(ax, section: dict) -> None:
     ax.set_ylabel("E / 8π")
     ax.set_title(f"SC model, c0 = {section['c0']:g} (R_A = 1 units)")
     ax.legend(fontsize=8)
+
+
+PLANE_PHASES = {"prolate": "C0", "oblate": "C1", "stomatocyte": "C4", "pear": "C2",
+                "budded": "C3"}
+
+
+def plot_plane(diagram: dict, path) -> str:
+    """The SC (v, c0) phase diagram (:func:`vesfem.phases.plane.diagram.plane_diagram`)
+    in a file (:func:`draw_plane`)."""
+    fig = Figure(figsize=(6.4, 5.2))
+    FigureCanvasAgg(fig)
+    draw_plane(fig.add_subplot(), diagram)
+    return _save(fig, path)
+
+
+def draw_plane(ax, diagram: dict) -> None:
+    """The SC (v, c0) diagram on the matplotlib axes ``ax``: each solved grid point
+    coloured by its lowest-energy branch, the first-order lines solid, the continuous
+    ones dashed, folds dotted and bifurcations dash-dotted, each named at its end."""
+    for phase, colour in PLANE_PHASES.items():
+        pts = np.array([[r["v"], r["c0"]] for r in diagram["regions"] if r["phase"] == phase],
+                       float).reshape(-1, 2)
+        if len(pts):
+            ax.plot(pts[:, 0], pts[:, 1], "s", color=colour, alpha=0.35, ms=7, label=phase)
+    styles = {"first-order": "-", "continuous": "--", "fold": ":", "bifurcation": "-."}
+    for line in diagram["lines"]:
+        pts = np.array(line["points"], float).reshape(-1, 2)
+        ax.plot(pts[:, 0], pts[:, 1], styles.get(line["kind"], "-"), color="k", lw=1.2,
+                marker="o" if len(pts) == 1 else None, ms=3)
+        ax.annotate(line["name"], pts[-1], fontsize=8, xytext=(3, 3),
+                    textcoords="offset points")
+    ax.set_xlabel("reduced volume v")
+    ax.set_ylabel("reduced spontaneous curvature c0 (R_A = 1)")
+    ax.set_title("SC phase diagram (lowest-energy branch)")
+    ax.legend(fontsize=8, loc="best")

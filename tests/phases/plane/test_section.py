@@ -5,30 +5,37 @@ import math
 import pytest
 
 from vesfem.core.model import Model
-from vesfem.phases.plane.section import inner_limit_state, traced_section
+from vesfem.phases.plane.section import traced_section
 from vesfem.solver.branches import solve_shape
+from vesfem.theory.vesiculation import sc_limit_state
 
 EIGHT_PI = 8.0 * math.pi
 
 
-@pytest.mark.parametrize("c0", [-0.5, -1.0, -2.0])
-def test_inner_limit_is_two_nested_kissing_spheres(c0):
-    """L^sto: r1² + r2² = 1, 1/r1 − 1/r2 = c0 (the inner sphere's curvature is negative
-    on the outward normal), v = r1³ − r2³, E the sum of (1/2)∮(2H − c0)² of both."""
-    v, delta_a, energy = inner_limit_state(c0)
+@pytest.mark.parametrize("c0", [-0.5, -1.0, -2.0, 2.9, 4.0, 8.0])
+def test_limit_shapes_are_kissing_spheres(c0):
+    """L^pear (c0 > 0) and L^sto (c0 < 0): r1² + r2² = 1, 1/r1 ± 1/r2 = c0 (the inner
+    sphere's curvature is negative on the outward normal), v = r1³ ± r2³, E the sum of
+    (1/2)∮(2H − c0)² over both spheres."""
+    sign = -1.0 if c0 < 0 else 1.0
+    v, delta_a, energy = sc_limit_state(c0, inner=c0 < 0)
+    # r1 ± r2 = Δa with r1² + r2² = 1
     r1 = 0.5 * (delta_a + math.sqrt(2.0 - delta_a**2))
-    r2 = r1 - delta_a
-    assert 0 < r2 < r1
+    r2 = sign * (delta_a - r1)
+    assert 0 < r2 <= r1
     assert r1**2 + r2**2 == pytest.approx(1.0, abs=1e-14)
-    assert 1 / r1 - 1 / r2 == pytest.approx(c0, rel=1e-12)
-    assert v == pytest.approx(r1**3 - r2**3, rel=1e-12)
-    spheres = sum(0.5 * 4 * math.pi * r * r * (2 * sign / r - c0) ** 2
-                  for r, sign in ((r1, 1), (r2, -1)))
+    assert 1 / r1 + sign / r2 == pytest.approx(c0, rel=1e-12)
+    assert v == pytest.approx(r1**3 + sign * r2**3, rel=1e-12)
+    spheres = sum(0.5 * 4 * math.pi * r * r * (2 * s / r - c0) ** 2
+                  for r, s in ((r1, 1), (r2, sign)))
     assert energy == pytest.approx(spheres / EIGHT_PI, rel=1e-12)
 
 
-def test_no_inner_limit_without_negative_c0():
-    assert inner_limit_state(0.0) is None and inner_limit_state(1.0) is None
+@pytest.mark.parametrize("c0, inner", [(0.0, False), (0.0, True), (1.0, True),
+                                       (-1.0, False), (2.8, False)])
+def test_no_limit_shape_outside_its_c0_range(c0, inner):
+    """L^sto needs c0 < 0, L^pear c0 >= 2√2 (Δa <= √2: r2 <= r1)."""
+    assert sc_limit_state(c0, inner=inner) is None
 
 
 @pytest.fixture(scope="module")

@@ -39,7 +39,7 @@ from vesfem.phases.verdicts import verdict_of_lowest as _verdict
 from vesfem.solver.branches import solve_shape
 from vesfem.solver.collocation import solve
 from vesfem.solver.continuation import follow
-from vesfem.theory.vesiculation import limit_volume
+from vesfem.theory.vesiculation import sc_limit_state
 
 __all__ = ["section_point", "fixed_c0_sections"]
 
@@ -131,17 +131,6 @@ def _between(a, b, t):
     return _verdict([[m, (1 - t) * x + t * b.of(m)] for m, x in a.lowest])
 
 
-def _limit_state(c0: float) -> tuple[float, float] | None:
-    """(v, E/8π) on L^pear where c̄0_L = c0 (4.26), (E.4): 2Δa/(Δa² − 1) = c0, and the
-    SC energy 16π − 2c0·4πΔa + 2πc0² of the two spheres; None for c0 < 2√2 (the limit
-    ends at E, Δa = √2)."""
-    delta_a = (1.0 + math.sqrt(1.0 + c0 * c0)) / c0 if c0 > 0 else math.inf
-    if delta_a > math.sqrt(2.0):
-        return None
-    energy = 16.0 * math.pi - 8.0 * math.pi * c0 * delta_a + 2.0 * math.pi * c0**2
-    return float(limit_volume(delta_a)), energy / EIGHT_PI
-
-
 def _section(c0: float, points: list[dict]) -> dict:
     v = np.array([p["v"] for p in points])
     s = [p["sections"][c0] for p in points]
@@ -168,9 +157,9 @@ def _section(c0: float, points: list[dict]) -> dict:
                             "to": low, "order": 1,
                             "energy_over_8pi": at(prolate, t, k),
                             **transition_fields(verdict_at(high, t, k), verdict_at(low, t, k))})
-    limit = _limit_state(c0)
+    limit = sc_limit_state(c0)
     if limit is not None and v.min() <= limit[0] <= v.max():
-        v_l, energy = limit
+        v_l, _, energy = limit
         transitions.append({"name": "L^pear", "v": v_l, "from": "budded",
                             "to": "vesiculated", "order": 2, "energy_over_8pi": energy,
                             **transition_fields(None, None)})
