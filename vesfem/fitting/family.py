@@ -17,7 +17,8 @@ Every stored member is a solved shape, and each is a ΔA state (v, Δa) with its
 Sections are stored on :data:`K` points by normalised arclength from the north pole
 (r = 0, z > 0) to the south pole, R_A = 1, centred at the centroid of the section's
 enclosed area, asymmetric ones turned so that +z points to the bud / the mouth.
-Rebuild with ``python -m vesfem.fitting.family [PATH]`` (about 6 minutes on 2 cores).
+Rebuild with ``python -m vesfem.fitting.family [PATH]`` (262 s on 2 busy cores; equal to
+the shipped file to 6e-6, its float32 sections).
 """
 from __future__ import annotations
 

@@ -33,6 +33,7 @@ __all__ = ["FrameFit", "fit_frame", "coarse", "refit_pose", "correlation_factor"
 ANGLES = 4             # trial axis angles of the coarse search: the principal axes, both ways
 KEEP = 3               # coarse candidates refined by least squares
 MAX_POINTS = 600       # measured points used (evenly subsampled beyond)
+WARM_KEEP = 1.5        # a warm-started fit within this multiple of its start's rms is kept
 
 
 @dataclass
@@ -207,7 +208,7 @@ def fit_frame(outline: Outline, family: Family, start: FrameFit | None = None,
         sol = _solve(family, pts, x0, scale)
         if sol.success:
             best = sol
-            if np.sqrt(np.mean(sol.fun**2)) <= 1.5 * start.rms:
+            if np.sqrt(np.mean(sol.fun**2)) <= WARM_KEEP * start.rms:
                 return _finish(family, pts, sol, outline)
     for _, x0 in (coarse(outline, family) if candidates is None else candidates)[:KEEP]:
         sol = _solve(family, pts, x0, scale)
