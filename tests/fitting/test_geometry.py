@@ -61,3 +61,15 @@ def test_a_budded_state_lies_below_the_vesiculation_line(truths):
     assert out["m0"] == pytest.approx(ade_m0(s.m, s.c0_bar, 3.0))
     assert out["distance_to"]["L_pear"] < 0 and out["phase"] is None
     assert placement(s.v, s.m, s.c0_bar + 100.0, alpha=3.0)["phase"] == "vesiculated"
+
+
+def test_the_pear_is_a_da_minimum_and_an_sc_saddle(truths):
+    """The verdict is the chosen model's: the ΔA pear is stable against every m ≤ 6 at
+    fixed Δa, the same contour as an SC shape at c0 = c̄0 is unstable to m = 0 (the SC
+    pear is the saddle between prolate and budded shape)."""
+    from vesfem.fitting.placement import stability_verdict
+
+    pear = truths["pear"]
+    assert stability_verdict(in_model(pear, "da"))["stable"] is True
+    sc = stability_verdict(in_model(pear, "sc"))
+    assert sc["stable"] is False and [u["m"] for u in sc["unstable_modes"]] == [0]
