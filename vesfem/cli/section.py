@@ -36,7 +36,8 @@ stomatocyte branches followed in v by pseudo-arclength through their folds (bran
 [v, E/8π] in path order, branch_ends: why each end stopped), D^ob and D^sto located on
 solved shapes, L^sto (the nested spheres at the kissing multiplier), the folds (M^sto)
 and the stomatocyte's bifurcation from the oblate branch (C^sto), and rows with every
-branch solved at each --v; about 2-3 minutes (no verdicts against m >= 1 yet)."""
+branch solved at each --v, each with its verdict against cos(m phi), m = 1..6 (as
+every transition and branch point); about 2-3 minutes, longer for narrow necks."""
 
 
 def plane_volumes(text: str) -> list[float]:

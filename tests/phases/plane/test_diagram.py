@@ -31,6 +31,14 @@ def test_regions_take_the_lowest_solved_branch():
     assert (low["phase"], high["phase"]) == ("oblate", "oblate")
     (neg,) = regions_of([_section(-1.0, [0.9])])
     assert neg["phase"] == "prolate" and neg["energy_over_8pi"] == pytest.approx(0.1)
+    assert neg["stable_all_m"] is None                 # no verdict in the row
+    section = _section(-1.0, [0.9])
+    section["rows"][0]["verdicts"] = {"prolate": {"stable_all_m": False,
+                                                  "lowest_nonaxisymmetric": {"m": 2}},
+                                      "oblate": {"stable_all_m": True,
+                                                 "lowest_nonaxisymmetric": {"m": 3}}}
+    (neg,) = regions_of([section])
+    assert neg["stable_all_m"] is False and neg["lowest_nonaxisymmetric"] == {"m": 2}
 
 
 def test_a_rerun_reads_the_sections_back(monkeypatch, tmp_path):

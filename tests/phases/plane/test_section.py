@@ -5,6 +5,7 @@ import math
 import pytest
 
 from vesfem.core.model import Model
+from vesfem.fem.onsets import verdict, verdict_fields
 from vesfem.phases.plane.section import traced_section
 from vesfem.solver.branches import solve_shape
 from vesfem.theory.vesiculation import sc_limit_state
@@ -48,6 +49,7 @@ def test_prolate_oblate_transition_is_where_fresh_solves_cross(symmetric_section
     from their guesses at its v have equal energies, the prolate lower above it."""
     (t,) = [t for t in symmetric_section["transitions"] if t["name"] == "D^ob"]
     assert 0.6 < t["v"] < 0.7 and (t["from"], t["to"]) == ("prolate", "oblate")
+    assert {"stable_all_m_from", "stable_all_m_to"} <= set(t)
 
     def energies(v):
         return [solve_shape(Model("sc", v=v, c0=0.0), b).energy / EIGHT_PI
@@ -59,11 +61,18 @@ def test_prolate_oblate_transition_is_where_fresh_solves_cross(symmetric_section
     assert above[0] < above[1] and below[0] > below[1]
 
 
-def test_rows_are_solved_shapes(symmetric_section):
+def test_rows_are_solved_shapes_with_their_verdicts(symmetric_section):
+    """Every row entry is the energy of the shape solved afresh at its v, and its verdict
+    against m >= 1 that of the fresh shape."""
     for row in symmetric_section["rows"]:
         for branch in ("prolate", "oblate"):
-            fresh = solve_shape(Model("sc", v=row["v"], c0=0.0), branch).energy / EIGHT_PI
-            assert row[branch] == pytest.approx(fresh, abs=1e-8)
+            fresh = solve_shape(Model("sc", v=row["v"], c0=0.0), branch)
+            assert row[branch] == pytest.approx(fresh.energy / EIGHT_PI, abs=1e-8)
+            mine, theirs = row["verdicts"][branch], verdict_fields(verdict(fresh))
+            assert mine["stable_all_m"] == theirs["stable_all_m"]
+            assert mine["lowest_nonaxisymmetric"]["m"] == theirs["lowest_nonaxisymmetric"]["m"]
+            assert mine["lowest_nonaxisymmetric"]["eigenvalue"] == pytest.approx(
+                theirs["lowest_nonaxisymmetric"]["eigenvalue"], rel=1e-6)
     assert symmetric_section["missing"] == {}
     assert {e["kind"] for ends in symmetric_section["branch_ends"].values()
             for e in ends} == {"range"}

@@ -64,16 +64,21 @@ def lines_of(sections: list[dict]) -> list[dict]:
 
 
 def regions_of(sections: list[dict]) -> list[dict]:
-    """``{"v", "c0", "phase", "energy_over_8pi"}`` per solved grid point: the branch of
-    lowest energy among those solved there (no entry where none was)."""
+    """``{"v", "c0", "phase", "energy_over_8pi", "stable_all_m",
+    "lowest_nonaxisymmetric"}`` per solved grid point: the branch of lowest energy among
+    those solved there and its verdict against m >= 1 (no entry where none was)."""
     out = []
     for section in sorted(sections, key=lambda s: s["c0"]):
         for row in section["rows"]:
-            energies = {k: e for k, e in row.items() if k != "v" and e is not None}
+            energies = {k: e for k, e in row.items()
+                        if k not in ("v", "verdicts") and e is not None}
             if energies:
                 phase = min(energies, key=energies.get)
                 out.append({"v": row["v"], "c0": section["c0"], "phase": phase,
-                            "energy_over_8pi": energies[phase]})
+                            "energy_over_8pi": energies[phase],
+                            **row.get("verdicts", {}).get(
+                                phase, {"stable_all_m": None,
+                                        "lowest_nonaxisymmetric": None})})
     return out
 
 

@@ -14,6 +14,9 @@ the fold is the ``pear`` branch (the saddle), the rest the ``budded`` branch.
   sheet that is lowest there.  ``from`` is the branch lowest at the larger v.
 * ``L^pear`` and ``L^sto`` (continuous): the kissing spheres outside and nested
   (:func:`vesfem.theory.vesiculation.sc_limit_state`).
+* Every transition carries the verdict against cos(mφ), m = 1..6, of both its shapes
+  (``stable_all_m_from``, ``..._to``), every branch point and every row's shape its own
+  (:mod:`vesfem.fem.onsets`).
 * Branch points: every located fold (``M^sto``, ``M^pear``, the limits of metastability
   of the stomatocytes and budded shapes; ``F^pro``, ``F^ob`` on the symmetric branches,
   such as the prolate's turn near v = √2/2 at large c0; kind ``fold``) and the
@@ -30,7 +33,9 @@ from scipy.optimize import brentq
 from vesfem.core.errors import ConvergenceError
 from vesfem.core.model import Model
 from vesfem.core.shape import Shape
+from vesfem.fem.onsets import verdict, verdict_fields
 from vesfem.phases.plane.traced import TracedBranch, trace_sc_branch
+from vesfem.phases.verdicts import transition_fields
 from vesfem.solver.collocation import solve
 from vesfem.theory.vesiculation import sc_limit_state
 
@@ -174,15 +179,17 @@ def _transitions(sheets: dict[str, list], solve_kwargs: dict) -> list[dict]:
             try:
                 v_t = brentq(gap, *_bracket(gap, 0.5 * (grid[k] + grid[k + 1]), lo, hi),
                              xtol=V_XTOL)
-                energy = _solved_on(sheet_a, v_t, solve_kwargs).energy
+                shapes = {a: _solved_on(sheet_a, v_t, solve_kwargs),
+                          b: _solved_on(sheet_b, v_t, solve_kwargs)}
             except (ConvergenceError, ValueError):
                 continue
             if any(r["name"] == name and abs(r["v"] - v_t) < 1e-6 for r in out):
                 continue   # the same root from the neighbouring grid interval
             upper = a if diff[k + 1] < 0.0 else b   # lowest at the larger v
-            out.append({"name": name, "v": float(v_t), "from": upper,
-                        "to": b if upper == a else a, "order": 1,
-                        "energy_over_8pi": energy / EIGHT_PI})
+            lower = b if upper == a else a
+            out.append({"name": name, "v": float(v_t), "from": upper, "to": lower,
+                        "order": 1, "energy_over_8pi": shapes[a].energy / EIGHT_PI,
+                        **transition_fields(verdict(shapes[upper]), verdict(shapes[lower]))})
     return out
 
 
@@ -193,13 +200,15 @@ def _branch_points(traced: dict[str, TracedBranch]) -> list[dict]:
             kind = "budded" if name == "pear" and k == 0 else name
             out.append({"name": FOLD_NAMES[kind], "kind": "fold", "branch": kind,
                         "v": float(fold.value),
-                        "energy_over_8pi": fold.shape.energy / EIGHT_PI})
+                        "energy_over_8pi": fold.shape.energy / EIGHT_PI,
+                        **verdict_fields(verdict(fold.shape))})
         for end in t.ends:
             if end.kind == "bifurcation":
                 label, on = BIFURCATION[name]
                 out.append({"name": label, "kind": "bifurcation", "branch": on,
                             "from_branch": name, "v": float(end.v),
-                            "energy_over_8pi": end.shape.energy / EIGHT_PI})
+                            "energy_over_8pi": end.shape.energy / EIGHT_PI,
+                            **verdict_fields(verdict(end.shape))})
     return out
 
 
@@ -216,18 +225,21 @@ def _limits(c0: float, v_min: float, v_max: float) -> list[dict]:
 
 def _rows(sheets: dict[str, list], volumes, solve_kwargs: dict) -> list[dict]:
     """Per v of ``volumes``, each branch's lowest shape solved there (E/8π; None where
-    the branch has no shape at that v or the solve fails)."""
+    the branch has no shape at that v or the solve fails) and, under ``verdicts``, its
+    verdict against the modes cos(mφ), m = 1..6."""
     rows = []
     for v in volumes:
-        row = {"v": v}
+        row, verdicts = {"v": v}, {}
         for name, s in sheets.items():
             sheet, _ = _lowest_sheet(s, v)
             try:
-                row[name] = None if sheet is None else \
-                    _solved_on(sheet, v, solve_kwargs).energy / EIGHT_PI
+                shape = None if sheet is None else _solved_on(sheet, v, solve_kwargs)
             except ConvergenceError:
-                row[name] = None
-        rows.append(row)
+                shape = None
+            row[name] = None if shape is None else shape.energy / EIGHT_PI
+            if shape is not None:
+                verdicts[name] = verdict_fields(verdict(shape))
+        rows.append({**row, "verdicts": verdicts})
     return rows
 
 
