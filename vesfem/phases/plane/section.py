@@ -9,9 +9,10 @@ its fold ``M^pear`` and comes back as the budded shapes towards L^pear; its shee
 the fold is the ``pear`` branch (the saddle), the rest the ``budded`` branch.
 
 * ``D^ob`` (prolate ↔ oblate), ``D^sto`` (oblate ↔ stomatocyte), ``D^pear`` (prolate
-  ↔ budded): Brent's method on the energy difference of the two branches' lowest
-  shapes, each evaluation a solve at v warm-started from the nearest traced shape of the
-  sheet that is lowest there.  ``from`` is the branch lowest at the larger v.
+  ↔ budded, or ↔ pear where the pear path has no fold in the range): Brent's method on
+  the energy difference of the two branches' lowest shapes, each evaluation a solve at v
+  warm-started from the nearest traced shape of the sheet that is lowest there.
+  ``from`` is the branch lowest at the larger v.
 * ``L^pear`` and ``L^sto`` (continuous): the kissing spheres outside and nested
   (:func:`vesfem.theory.vesiculation.sc_limit_state`).
 * Every transition carries the verdict against cos(mφ), m = 1..6, of both its shapes
@@ -158,6 +159,8 @@ def _bracket(f, x: float, lo: float, hi: float, first: float = 1e-3) -> tuple[fl
 def _transitions(sheets: dict[str, list], solve_kwargs: dict) -> list[dict]:
     out = []
     for name, a, b in TRANSITIONS:
+        if b == "budded" and "budded" not in sheets:
+            b = "pear"   # a pear path without a fold: no separate budded sheet
         sa, sb = sheets.get(a), sheets.get(b)
         if not sa or not sb:
             continue

@@ -40,8 +40,11 @@ NECK_END = 0.02
 #: A fold whose shape's :func:`asymmetry` is below this is a symmetric bifurcation.
 SYMMETRY_TOL = 1e-3
 #: Where the trace of a branch starts by default (the stomatocyte at c0 = 0, then
-#: followed in c0; the pear where its guess converges); others mid-range.
+#: followed in c0; the pear where its guess converges); the symmetric branches start at
+#: the range's largest v, nearest the sphere, where their spheroid guesses hold.
 START_V = {"stomatocyte": 0.64, "pear": 0.85}
+#: The branches solved on the whole contour, up/down asymmetric.
+ASYMMETRIC = ("stomatocyte", "pear")
 #: The most points of the stomatocyte's path in c0 to the section's c0.
 START_POINTS = 80
 
@@ -177,10 +180,13 @@ def trace_sc_branch(branch: str, c0: float, v_min: float, v_max: float, *,
     widened to it."""
     solve_kwargs = solve_kwargs or {}
     if v_start is None:
-        v_start = START_V.get(branch, 0.5 * (v_min + v_max))
+        v_start = START_V.get(branch, v_max)
     if branch not in START_V:
         v_start = min(max(v_start, v_min), v_max)
     start = start_shape(branch, c0, v_start, solve_kwargs)
+    if branch in ASYMMETRIC and asymmetry(start) < SYMMETRY_TOL:
+        raise ConvergenceError(f"the {branch} route to (v, c0) = ({v_start:g}, {c0:g}) ends "
+                               "on an up/down symmetric shape: no such branch there")
     bounds = (min(v_min, v_start), max(v_max, v_start))
     down, folds_down, end_down = _half_path(start, c0, -1, bounds, ds, max_points, solve_kwargs)
     up, folds_up, end_up = _half_path(start, c0, 1, bounds, ds, max_points, solve_kwargs)
