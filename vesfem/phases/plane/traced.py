@@ -2,9 +2,9 @@
 through its folds (R_A = 1 units).
 
 A branch is started where its guess converges (``prolate`` and ``oblate`` from the
-spheroids and the ``pear`` from (v, c0) = (0.85, 3),
-:func:`vesfem.solver.branches.solve_shape`; the ``stomatocyte`` at c0 = 0, followed to
-the section's c0 by pseudo-arclength in c0 at fixed v) and then traced in v both ways
+spheroids, :func:`vesfem.solver.branches.solve_shape`; the ``stomatocyte`` at
+(0.64, c0 = 0) and the ``pear`` at (0.85, 3), each followed to the section's c0 by
+pseudo-arclength in c0 at fixed v, :func:`start_shape`) and then traced in v both ways
 (:func:`vesfem.solver.arclength.arclength_path`) until it leaves the section's v range
 or ends:
 
@@ -31,6 +31,7 @@ from vesfem.core.shape import Shape
 from vesfem.solver.arclength import arclength_path
 from vesfem.solver.branches import solve_shape
 from vesfem.solver.collocation import solve
+from vesfem.solver.sc_shapes import PEAR_START
 
 __all__ = ["NECK_END", "SYMMETRY_TOL", "START_V", "TracedBranch", "BranchEnd", "asymmetry",
            "start_shape", "trace_sc_branch"]
@@ -42,7 +43,9 @@ SYMMETRY_TOL = 1e-3
 #: Where the trace of a branch starts by default (the stomatocyte at c0 = 0, then
 #: followed in c0; the pear where its guess converges); the symmetric branches start at
 #: the range's largest v, nearest the sphere, where their spheroid guesses hold.
-START_V = {"stomatocyte": 0.64, "pear": 0.85}
+START_V = {"stomatocyte": 0.64, "pear": PEAR_START[0]}
+#: The c0 at which a branch's guess converges, from where it is followed in c0.
+ROUTE_C0 = {"stomatocyte": 0.0, "pear": PEAR_START[1]}
 #: The branches solved on the whole contour, up/down asymmetric.
 ASYMMETRIC = ("stomatocyte", "pear")
 #: The most points of the stomatocyte's path in c0 to the section's c0.
@@ -92,16 +95,21 @@ def asymmetry(shape: Shape) -> float:
 def start_shape(branch: str, c0: float, v: float, solve_kwargs: dict | None = None) -> Shape:
     """A converged shape of ``branch`` at (v, c0) to trace from (raises ConvergenceError).
 
-    The stomatocyte at c0 ≠ 0 is followed from c0 = 0 by pseudo-arclength in c0 (its
-    guess converges only near c0 = 0); the last point before c0 is solved at c0."""
+    The stomatocyte and the pear are solved where their guesses converge (c0 = 0 and
+    c0 = 3, :data:`ROUTE_C0`) and followed from there to c0 by pseudo-arclength in c0 at
+    fixed v; where the branch turns back in c0 (a fold) or its neck closes before c0 is
+    reached, it does not exist at (v, c0) on that route.  The last point before c0 is
+    solved at c0."""
     solve_kwargs = solve_kwargs or {}
-    if branch != "stomatocyte" or c0 == 0.0:
-        return solve_shape(Model("sc", v=v, c0=c0), branch, **solve_kwargs)
-    model = Model("sc", v=v, c0=0.0)
+    origin = ROUTE_C0.get(branch, c0)
+    model = Model("sc", v=v, c0=origin)
     last = solve_shape(model, branch, **solve_kwargs)
-    reached = 0.0
-    for point in arclength_path(last, model, "c0", ds=0.1, direction=1 if c0 > 0 else -1,
-                                max_points=START_POINTS, bounds=(min(c0, 0.0), max(c0, 0.0)),
+    if origin == c0:
+        return last
+    reached = origin
+    for point in arclength_path(last, model, "c0", ds=0.1, direction=1 if c0 > origin else -1,
+                                max_points=START_POINTS,
+                                bounds=(min(c0, origin), max(c0, origin)),
                                 locate_folds=False, on_failure="stop",
                                 solve_kwargs=solve_kwargs):
         neck = point.shape.neck_radius
@@ -114,8 +122,8 @@ def start_shape(branch: str, c0: float, v: float, solve_kwargs: dict | None = No
                          junction=last.state.junction, **solve_kwargs)
     except ConvergenceError:
         pass
-    raise ConvergenceError(f"the {branch} branch could not be followed from c0 = 0 to "
-                           f"c0 = {c0:g} at v = {v:g}: it turned back or its neck closed "
+    raise ConvergenceError(f"the {branch} branch could not be followed from c0 = {origin:g} "
+                           f"to c0 = {c0:g} at v = {v:g}: it turned back or its neck closed "
                            f"at c0 = {reached:.6g}")
 
 
