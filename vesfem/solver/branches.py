@@ -1,7 +1,8 @@
 """Any named branch at a requested state point, in any model (the public entry point).
 
 SC shapes come from the branch's guess (:mod:`vesfem.solver.sc_shapes`); ΔA and ADE
-shapes from the SC shape at the same v, continued in m or m0; pears of ΔA and ADE from
+shapes from the SC shape at the same v, continued in m or m0 (ΔA prolates beyond the
+SC prolates' band of Δa from :mod:`vesfem.solver.da_prolate`); pears of ΔA and ADE from
 the ΔA pear branch (:mod:`vesfem.solver.area_difference`); the sphere is solved where it
 is an isolated solution.
 """
@@ -10,13 +11,14 @@ from __future__ import annotations
 from dataclasses import replace
 
 from vesfem.core.defaults import BRANCHES
-from vesfem.core.errors import ParameterError
+from vesfem.core.errors import ConvergenceError, ParameterError
 from vesfem.core.model import Model
 from vesfem.core.shape import Shape
 from vesfem.core.state import Ensemble
 from vesfem.core.units import FOUR_PI
 from vesfem.solver.area_difference import pears
 from vesfem.solver.collocation import solve
+from vesfem.solver.da_prolate import da_prolate
 from vesfem.solver.guesses import sphere_guess
 from vesfem.solver.sc_shapes import continued, sc_shape
 
@@ -30,7 +32,9 @@ def solve_shape(model: Model, branch: str, **solve_kwargs) -> Shape:
     the guess's range).  ΔA and ADE shapes start from the SC shape at the same
     v, which is an exact ΔA shape at its own m (q = 0) and an exact ADE shape
     at m0 = m, and are then continued in m (ΔA) or m0 (ADE); pears are followed
-    along the ΔA pear branch in m instead (:mod:`vesfem.solver.area_difference`).
+    along the ΔA pear branch in m instead (:mod:`vesfem.solver.area_difference`).  A ΔA
+    prolate the continuation in m does not reach is sought on the symmetric branch of
+    larger Δa (:mod:`vesfem.solver.da_prolate`).
     Raises ParameterError for an unknown branch or an impossible request and
     ConvergenceError when no converged shape is found.
     """
@@ -52,7 +56,12 @@ def solve_shape(model: Model, branch: str, **solve_kwargs) -> Shape:
     start = replace(model, **{parameter: shape.m})
     warm = shape.state.warm
     shape = solve(start, warm, branch=branch, junction=shape.state.junction, **solve_kwargs)
-    return continued(shape, start, parameter, getattr(model, parameter), solve_kwargs)
+    try:
+        return continued(shape, start, parameter, getattr(model, parameter), solve_kwargs)
+    except ConvergenceError:
+        if (model.name, branch) != ("da", "prolate"):
+            raise
+    return da_prolate(model, solve_kwargs)
 
 
 def _sphere_shape(model: Model) -> Shape:
