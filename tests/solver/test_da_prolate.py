@@ -36,6 +36,14 @@ def test_the_prolate_has_the_requested_area_difference(delta_a):
     assert shape.c0_bar > 5.0   # G'(m) = 2 c̄0 (4.4) is far from the SC prolate's 0
 
 
+def test_solve_shape_reaches_1_09_quickly():
+    # natural continuation in m from the SC prolate runs off along its band (c̄0 → ∞) and
+    # is cut at |c̄0| = C0_BAR_MAX; the other sheet gives the shape of da_prolate
+    shape = solve_shape(Model("da", v=V, m=FOUR_PI * 1.09), "prolate")
+    assert abs(shape.reduced_area_difference - 1.09) < 1e-10
+    assert 10.0 < shape.c0_bar < 12.0
+
+
 def test_both_routes_give_one_shape_at_1_10():
     # solve_shape reaches Δa = 1.10 by natural continuation; da_prolate by arclength
     direct = solve_shape(Model("da", v=V, m=FOUR_PI * 1.10), "prolate")
@@ -45,7 +53,8 @@ def test_both_routes_give_one_shape_at_1_10():
 
 
 def test_below_the_fold_there_is_no_symmetric_prolate():
-    with pytest.raises(ConvergenceError, match=r"fold at Δa = 1\.0848"):
+    with pytest.raises(ConvergenceError, match=r"does not reach it and the branch of "
+                                               r"larger Δa turns at a fold at Δa = 1\.0848"):
         da_prolate(Model("da", v=V, m=FOUR_PI * 1.08), {})
 
 

@@ -18,7 +18,7 @@ from vesfem.core.state import Ensemble
 from vesfem.core.units import FOUR_PI
 from vesfem.solver.area_difference import pears
 from vesfem.solver.collocation import solve
-from vesfem.solver.da_prolate import da_prolate
+from vesfem.solver.da_prolate import RunAway, bounded, da_prolate
 from vesfem.solver.guesses import sphere_guess
 from vesfem.solver.sc_shapes import continued, sc_shape
 
@@ -56,12 +56,12 @@ def solve_shape(model: Model, branch: str, **solve_kwargs) -> Shape:
     start = replace(model, **{parameter: shape.m})
     warm = shape.state.warm
     shape = solve(start, warm, branch=branch, junction=shape.state.junction, **solve_kwargs)
-    try:
+    if (model.name, branch) != ("da", "prolate"):
         return continued(shape, start, parameter, getattr(model, parameter), solve_kwargs)
-    except ConvergenceError:
-        if (model.name, branch) != ("da", "prolate"):
-            raise
-    return da_prolate(model, solve_kwargs)
+    try:
+        return continued(shape, start, parameter, model.m, solve_kwargs, check=bounded)
+    except (ConvergenceError, RunAway):
+        return da_prolate(model, solve_kwargs)
 
 
 def _sphere_shape(model: Model) -> Shape:

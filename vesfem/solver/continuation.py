@@ -27,23 +27,31 @@ def secant_guess(prev: Guess, last: Guess, ratio: float) -> Guess:
 
 def follow(start: Shape, model: Model, parameter: str, values: Iterable[float], *,
            min_step: float = 1e-4, max_halvings: int = 6, on_failure: str = "stop",
-           solve_kwargs: dict | None = None) -> Iterator[Shape]:
+           solve_kwargs: dict | None = None,
+           check: Callable[[Shape], None] | None = None) -> Iterator[Shape]:
     """Yield shapes along ``values`` of the model ``parameter`` starting from ``start``.
 
     Intermediate steps are inserted automatically when a step fails to
     converge; after ``max_halvings`` failures in a row, or below ``min_step``,
     iteration stops (``on_failure="stop"``) or raises ConvergenceError
     (``"raise"``): the end of a branch (a fold) is found quickly.  Shapes already yielded are kept
-    by the caller, so an interrupted sweep loses nothing computed.
+    by the caller, so an interrupted sweep loses nothing computed.  ``check`` is called
+    with every solved step; what it raises (other than ConvergenceError, which fails the
+    step) ends the continuation.
     """
     # A failing step should fail fast: cap the mesh at a few times the start's.  A step
     # starts from a solved neighbour: residual meshes (collocation.solve's ``remesh``).
     kw = dict(branch=start.branch, junction=start.state.junction,
               max_nodes=max(5000, 4 * start.nodes), remesh=True)
     kw.update(solve_kwargs or {})
-    return follow_path(start, lambda value, guess: solve(replace(model, **{parameter: value}),
-                                                         guess, **kw),
-                       getattr(model, parameter), values, min_step=min_step,
+
+    def solve_at(value, guess):
+        shape = solve(replace(model, **{parameter: value}), guess, **kw)
+        if check is not None:
+            check(shape)
+        return shape
+
+    return follow_path(start, solve_at, getattr(model, parameter), values, min_step=min_step,
                        max_halvings=max_halvings, on_failure=on_failure, name=parameter)
 
 

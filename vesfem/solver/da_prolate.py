@@ -22,7 +22,7 @@ followed in m by pseudo-arclength (:mod:`vesfem.solver.arclength`, small steps, 
 the path does not jump onto the first sheet near the fold) towards the requested m, up
 to a fold or the requested m, where one natural step solves it.
 :func:`vesfem.solver.branches.solve_shape` uses it where natural continuation from the
-SC prolate at c0 = 0 fails.
+SC prolate at c0 = 0 fails, or runs off to |c̄0| > :data:`C0_BAR_MAX` (:func:`bounded`).
 """
 from __future__ import annotations
 
@@ -37,8 +37,8 @@ from vesfem.solver.arclength import ArclengthPoint, arclength_path
 from vesfem.solver.collocation import solve
 from vesfem.solver.sc_shapes import continued, sc_shape
 
-__all__ = ["ANCHOR_C0", "CARRIED", "DS", "MAX_POINTS", "C0_BAR_MAX", "prolate_anchors",
-           "prolate_path", "da_prolate"]
+__all__ = ["ANCHOR_C0", "CARRIED", "DS", "MAX_POINTS", "C0_BAR_MAX", "RunAway", "bounded",
+           "prolate_anchors", "prolate_path", "da_prolate"]
 
 #: The c0 of the SC prolates, solved from the spheroid guess, that start the paths.
 ANCHOR_C0 = (6.0, 8.0, 10.0, 12.0, 15.0, 20.0)
@@ -49,6 +49,19 @@ CARRIED = (0.85, 10.0)
 DS, MAX_POINTS = 0.02, 200
 #: A path whose |c̄0| passes this runs along the end of the first sheet's band (c̄0 → ±∞).
 C0_BAR_MAX = 1e3
+
+
+class RunAway(Exception):
+    """Natural continuation in m reached |c̄0| > :data:`C0_BAR_MAX`: it runs along the end of
+    the first sheet's band, where it would stall (slowly) short of any m beyond it."""
+
+
+def bounded(shape: Shape) -> None:
+    """Raise :class:`RunAway` where |c̄0| of ``shape`` exceeds :data:`C0_BAR_MAX` (the
+    ``check`` of the natural continuation in m of the ΔA prolate)."""
+    if abs(shape.c0_bar) > C0_BAR_MAX:
+        raise RunAway(f"|c̄0| = {abs(shape.c0_bar):.4g} > {C0_BAR_MAX:g} at Δa = "
+                      f"{shape.m / FOUR_PI:.6g}")
 
 
 def prolate_anchors(v: float, solve_kwargs: dict, near: float | None = None) -> list[Shape]:
@@ -151,4 +164,4 @@ def da_prolate(model: Model, solve_kwargs: dict) -> Shape:
                   f"[{min(low) / FOUR_PI:.6g}, {max(high) / FOUR_PI:.6g}]")
     raise ConvergenceError(
         f"no symmetric ΔA prolate at v = {model.v:g}, Δa = {model.m / FOUR_PI:.6g}: natural "
-        f"continuation in m from the SC prolate at c0 = 0 stalled and {reason}")
+        f"continuation in m from the SC prolate at c0 = 0 does not reach it and {reason}")

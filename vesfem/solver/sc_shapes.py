@@ -92,10 +92,11 @@ def lean(shape: Shape, model: Model, solve_kwargs) -> Shape:
         return shape
 
 
-def continued(shape: Shape, model: Model, parameter: str, target: float, solve_kwargs) -> Shape:
+def continued(shape: Shape, model: Model, parameter: str, target: float, solve_kwargs,
+              check=None) -> Shape:
     """``shape`` followed in ``parameter`` to ``target`` by natural continuation (raises
-    ConvergenceError where a step fails)."""
+    ConvergenceError where a step fails; ``check`` as for :func:`follow`)."""
     if getattr(model, parameter) == target:
         return shape
     return list(follow(shape, model, parameter, [target], on_failure="raise",
-                       solve_kwargs=solve_kwargs))[-1]
+                       solve_kwargs=solve_kwargs, check=check))[-1]
