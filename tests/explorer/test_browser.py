@@ -61,15 +61,16 @@ def _pixels(page) -> dict[str, list[tuple[float, float]]]:
             for name, points in found.items()}
 
 
-def _clear_point(pixels: dict, name: str) -> int:
-    """The point of trace ``name`` farthest on the screen from every other point."""
+def _clear_point(pixels: dict, name: str, candidates) -> int:
+    """The point among ``candidates`` of trace ``name`` farthest on the screen from every
+    other point."""
     others = [q for n, points in pixels.items() for k, q in enumerate(points)]
 
     def room(k):
         x, y = pixels[name][k]
         return min(math.hypot(x - a, y - b) for a, b in others if (a, b) != (x, y))
 
-    return max(range(len(pixels[name])), key=room)
+    return max(candidates, key=room)
 
 
 def _shown_energy(page) -> float:
@@ -86,7 +87,10 @@ def test_a_click_on_a_budding_point_shows_its_energy(page, explorer_db):
     energies = _pear_energies(explorer_db)
     pixels = _pixels(page)
     name = f"pear, v = {V:g}"
-    k = _clear_point(pixels, name)
+    # a point where another stored branch competes (the prolate branch spans its m0; which
+    # of the pear's points it spans depends on which stored prolate row the run shares)
+    competing = page.evaluate("DATA.diagrams[0].branches[0].competitors.map((c) => c.length)")
+    k = _clear_point(pixels, name, [i for i, c in enumerate(competing) if c > 0 and i > 0])
     assert len(pixels[name]) == len(energies) and k > 0
     x, y = pixels[name][k]
     page.mouse.move(x, y)                        # plotly clicks the point it hovers
@@ -97,7 +101,7 @@ def test_a_click_on_a_budding_point_shows_its_energy(page, explorer_db):
     assert _shown_energy(page) == pytest.approx(energies[k], rel=1e-9)
     assert page.locator("#shape-branch").inner_text() == f"pear, v = {V:g}"
     assert page.locator("#shape-command").inner_text().startswith("vesfem solve --model ade")
-    assert page.locator("#competitors .card").count() == 2          # the prolate competes
+    assert page.locator("#competitors .card").count() == 1 + competing[k] >= 2
     assert page.errors == []
 
 
