@@ -11,9 +11,14 @@ on two sheets:
   ±∞ at the ends of that band;
 * the prolates of larger Δa, which the spheroid guess reaches directly at larger c0
   (at v = 0.85 for c0 = 8 … 20): at v = 0.85 this sheet turns at a fold in m at
-  Δa = 1.084841 (c̄0 = 23.2, G/8π = 1.286356, just above the first sheet's energy at
-  that Δa), and above it c̄0 falls with Δa (G'' < 0, (4.4)) towards the dumbbells
-  (Δa = 1.10 at c̄0 = 8.9, Δa = 1.43 at c̄0 ≈ 4.9); past the fold c̄0 keeps growing.
+  Δa = 1.084841 (c̄0 = 23.2, G/8π = 1.286356, above the first sheet's energy at that Δa);
+  above the fold c̄0 falls with Δa (G'' < 0, (4.4); Δa = 1.10 at c̄0 = 8.9, a minimum
+  c̄0 ≈ 3.5 near Δa = 1.34), past it c̄0 keeps growing.  Upwards the sheet ends at the
+  sphere with two equal buds on its axis, R² + 2r² = 1, R³ + 2r³ = v, Δa = R + 2r
+  (1.4350 at v = 0.85, followed to 1.4269, where the necks cost ever more nodes).  At
+  v = 0.75 the fold is at Δa = 1.17623 (c̄0 = 17.4), below the SC prolate at c0 = 0
+  (1.17876), and the end at 1.5598; at v = 0.95 the fold is at Δa ≈ 1.0232 (c̄0 = 19.4),
+  the SC prolate at 1.02209, the end at 1.2535.
 
 :func:`da_prolate` solves a ΔA prolate on the second sheet: from each SC prolate solved
 from the guess at :data:`ANCHOR_C0`, or solved at (v, c0) = :data:`CARRIED` and followed
