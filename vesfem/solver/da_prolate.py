@@ -42,7 +42,7 @@ from vesfem.solver.arclength import ArclengthPoint, arclength_path
 from vesfem.solver.collocation import solve
 from vesfem.solver.sc_shapes import continued, sc_shape
 
-__all__ = ["ANCHOR_C0", "CARRIED", "DS", "MAX_POINTS", "C0_BAR_MAX", "RunAway", "bounded",
+__all__ = ["ANCHOR_C0", "CARRIED", "DS", "UP", "MAX_POINTS", "C0_BAR_MAX", "RunAway", "bounded",
            "prolate_anchors", "prolate_path", "da_prolate"]
 
 #: The c0 of the SC prolates, solved from the spheroid guess, that start the paths.
@@ -52,6 +52,8 @@ ANCHOR_C0 = (6.0, 8.0, 10.0, 12.0, 15.0, 20.0)
 CARRIED = (0.85, 10.0)
 #: The largest pseudo-arclength step (θ-metric of the first secant) and the path length.
 DS, MAX_POINTS = 0.02, 200
+#: How much larger the largest step is upwards in m, away from the fold.
+UP = 4.0
 #: A path whose |c̄0| passes this runs along the end of the first sheet's band (c̄0 → ±∞).
 C0_BAR_MAX = 1e3
 
@@ -112,13 +114,15 @@ def prolate_path(start: Shape, direction: int, *, target: float | None = None,
                  solve_kwargs: dict | None = None) -> list[ArclengthPoint]:
     """The symmetric ΔA branch through ``start`` followed in m by pseudo-arclength in the
     sense of ``direction``, with steps from DS/16 (the first a natural step in m) to
-    :data:`DS` (small: near the fold a larger one lands on the first sheet): up to the
+    :data:`DS` downwards (small: near the fold a larger one lands on the first sheet) and
+    :data:`UP` times that upwards, towards the two-bud end: up to the
     first point past ``target`` (an m), past the first fold, where |c̄0| passes
     :data:`C0_BAR_MAX`, after :data:`MAX_POINTS` or where a step fails.  The last point
     is the one past the target or the fold."""
     points: list[ArclengthPoint] = []
     model = Model("da", v=start.v, m=start.m)
-    for point in arclength_path(start, model, "m", ds=DS / 16, ds_min=DS / 16, ds_max=DS,
+    for point in arclength_path(start, model, "m", ds=DS / 16, ds_min=DS / 16,
+                                ds_max=DS if direction < 0 else UP * DS,
                                 max_points=MAX_POINTS, direction=direction,
                                 locate_folds=False, on_failure="stop",
                                 solve_kwargs=solve_kwargs):
