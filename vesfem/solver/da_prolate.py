@@ -42,8 +42,8 @@ from vesfem.solver.arclength import ArclengthPoint, arclength_path
 from vesfem.solver.collocation import solve
 from vesfem.solver.sc_shapes import continued, sc_shape
 
-__all__ = ["ANCHOR_C0", "CARRIED", "DS", "UP", "MAX_POINTS", "C0_BAR_MAX", "RunAway", "bounded",
-           "prolate_anchors", "prolate_path", "da_prolate"]
+__all__ = ["ANCHOR_C0", "CARRIED", "DS", "UP", "MAX_POINTS", "C0_BAR_MAX", "PATH_C0_BAR_MAX",
+           "RunAway", "bounded", "prolate_anchors", "prolate_path", "da_prolate"]
 
 #: The c0 of the SC prolates, solved from the spheroid guess, that start the paths.
 ANCHOR_C0 = (6.0, 8.0, 10.0, 12.0, 15.0, 20.0)
@@ -54,8 +54,12 @@ CARRIED = (0.85, 10.0)
 DS, MAX_POINTS = 0.02, 200
 #: How much larger the largest step is upwards in m, away from the fold.
 UP = 4.0
-#: A path whose |c̄0| passes this runs along the end of the first sheet's band (c̄0 → ±∞).
+#: Natural continuation in m whose |c̄0| passes this runs along the end of the first
+#: sheet's band (c̄0 → ±∞).
 C0_BAR_MAX = 1e3
+#: The same for the paths of the second sheet, whose |c̄0| stays below 30 at v = 0.75,
+#: 0.85, 0.95 up to its fold: one past this runs along the first sheet (or past the fold).
+PATH_C0_BAR_MAX = 100.0
 
 
 class RunAway(Exception):
@@ -117,7 +121,7 @@ def prolate_path(start: Shape, direction: int, *, target: float | None = None,
     :data:`DS` downwards (small: near the fold a larger one lands on the first sheet) and
     :data:`UP` times that upwards, towards the two-bud end: up to the
     first point past ``target`` (an m), past the first fold, where |c̄0| passes
-    :data:`C0_BAR_MAX`, after :data:`MAX_POINTS` or where a step fails.  The last point
+    :data:`PATH_C0_BAR_MAX`, after :data:`MAX_POINTS` or where a step fails.  The last point
     is the one past the target or the fold."""
     points: list[ArclengthPoint] = []
     model = Model("da", v=start.v, m=start.m)
@@ -127,7 +131,7 @@ def prolate_path(start: Shape, direction: int, *, target: float | None = None,
                                 locate_folds=False, on_failure="stop",
                                 solve_kwargs=solve_kwargs):
         points.append(point)
-        if abs(point.shape.c0_bar) > C0_BAR_MAX:
+        if abs(point.shape.c0_bar) > PATH_C0_BAR_MAX:
             return points
         if len(points) < 2:
             continue
