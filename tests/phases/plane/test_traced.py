@@ -52,3 +52,17 @@ def test_asymmetry_tells_pears_from_oblates(pear):
     oblate = solve_shape(Model("sc", v=0.85, c0=0.0), "oblate")
     assert asymmetry(oblate) < 1e-8
     assert min(asymmetry(s) for s in pear.shapes) > 100 * SYMMETRY_TOL
+
+
+def test_the_path_is_named_pear_up_to_the_fold_and_budded_beyond(pear):
+    """The section names the saddle sheet (wider neck, higher energy) pear and the other
+    budded; both end at the fold shape."""
+    from vesfem.phases.plane.section import named_paths
+
+    paths = named_paths({"pear": pear})
+    (fold,) = pear.folds
+    assert paths["pear"][-1] is fold.shape and paths["budded"][0] is fold.shape
+    v = fold.value - 2e-3
+    saddle = _solve(min(paths["pear"], key=lambda s: abs(s.v - v)), v)
+    budded = _solve(min(paths["budded"], key=lambda s: abs(s.v - v)), v)
+    assert budded.energy < saddle.energy and budded.neck_radius < saddle.neck_radius

@@ -89,10 +89,18 @@ def named_paths(traced: dict[str, TracedBranch]) -> dict[str, list[Shape]]:
         fold = t.folds[0].shape
         k = next(i for i, s in enumerate(t.shapes) if s is fold)
         first, rest = t.shapes[:k + 1], t.shapes[k:]
-        # the saddle sheet is the one that starts at the bifurcation
-        from_bifurcation = t.ends[0].kind == "bifurcation"
-        out["pear"], out["budded"] = (first, rest) if from_bifurcation else (rest, first)
+        out["pear"], out["budded"] = (first, rest) if _saddle_first(t, k) else (rest, first)
     return out
+
+
+def _saddle_first(t: TracedBranch, k: int) -> bool:
+    """Whether the pear path's part before its fold (at index ``k``) is the saddle: the
+    pear's neck is the wider of the two next to the fold; without necks to compare, the
+    part that starts at the bifurcation from the prolates."""
+    before, after = t.shapes[max(k - 1, 0)], t.shapes[min(k + 1, len(t.shapes) - 1)]
+    if before.neck_radius is not None and after.neck_radius is not None:
+        return before.neck_radius > after.neck_radius
+    return t.ends[0].kind == "bifurcation"
 
 
 def _in_range(path: list[Shape], v_min: float, v_max: float) -> list[list[Shape]]:
