@@ -6,8 +6,9 @@ Every stored member is a solved shape, and each is a ΔA state (v, Δa) with its
 
 * ``prolate``, ``oblate``, ``stomatocyte``: the SC branches at c0 = 0 (c̄0 = 0), one
   parameter, on a grid uniform in w = √(1 − v) (the l = 2 deformation grows as √(1 − v),
-  (3.39)).  ΔA prolates and oblates exist only in a thin band of Δa at each v (README:
-  dΔa/dc0 ≈ 1e-6), so the outline fixes v and Δa(v) but not c̄0.
+  (3.39)).  The SC prolates and oblates span only a thin band of Δa at each v as c0
+  varies (README: dΔa/dc0 ≈ 1e-6), so their outline fixes v and Δa(v) but not c̄0 (the
+  second sheet of ΔA prolates, :mod:`vesfem.solver.da_prolate`, is not in the family).
 * ``pear``, ``budded``: the ΔA pear branch of the shipped atlas (:mod:`vesfem.solver.atlas`)
   at each of its volumes, every stored path point re-solved (ΔA, own equations) for its
   section; split where c̄0(m) has its minimum along the path: c̄0 falling with m is the
