@@ -95,17 +95,24 @@ def test_example_runs_quick_and_writes_its_png(runs, name):
 
 
 # --- examples/nonaxisymmetric_scan.py: the m >= 1 scans of issue 21, item 4 -----------
+def _quick_with_record(tmp_path_factory, script: str):
+    """Run ``script`` --quick in a fresh directory: (the directory, its stdout, the JSON
+    record ``<name>_quick.json`` it writes there)."""
+    import json
+
+    name = script.removesuffix(".py")
+    d = tmp_path_factory.mktemp(name)
+    p = subprocess.run([sys.executable, str(EXAMPLES / script), "--quick", "--out", str(d),
+                        "--meshes", str(d)], capture_output=True, text=True, timeout=TIMEOUT,
+                       cwd=d)
+    assert p.returncode == 0, p.stderr[-3000:]
+    return d, p.stdout, json.loads((d / f"{name}_quick.json").read_text())
+
+
 @pytest.fixture(scope="module")
 def nonaxisymmetric(tmp_path_factory):
     """The quick scans, by the script's own main (its JSON records and its PNG)."""
-    import json
-
-    d = tmp_path_factory.mktemp("nonaxisymmetric")
-    p = subprocess.run([sys.executable, str(EXAMPLES / "nonaxisymmetric_scan.py"), "--quick",
-                        "--out", str(d), "--meshes", str(d)], capture_output=True, text=True,
-                       timeout=TIMEOUT, cwd=d)
-    assert p.returncode == 0, p.stderr[-3000:]
-    return d, p.stdout, json.loads((d / "nonaxisymmetric_scan_quick.json").read_text())
+    return _quick_with_record(tmp_path_factory, "nonaxisymmetric_scan.py")
 
 
 def test_nonaxisymmetric_scan_quick_writes_its_png(nonaxisymmetric):
@@ -148,14 +155,7 @@ def test_nonaxisymmetric_scan_ade_oblate_is_the_mapped_da_oblate(nonaxisymmetric
 @pytest.fixture(scope="module")
 def fit_outline(tmp_path_factory):
     """The quick series fit, by the script's own main (its JSON record and its PNG)."""
-    import json
-
-    d = tmp_path_factory.mktemp("fit_outline")
-    p = subprocess.run([sys.executable, str(EXAMPLES / "fit_outline.py"), "--quick",
-                        "--out", str(d), "--meshes", str(d)], capture_output=True, text=True,
-                       timeout=TIMEOUT, cwd=d)
-    assert p.returncode == 0, p.stderr[-3000:]
-    return d, p.stdout, json.loads((d / "fit_outline_quick.json").read_text())
+    return _quick_with_record(tmp_path_factory, "fit_outline.py")
 
 
 def test_fit_outline_quick_writes_its_png(fit_outline):

@@ -86,15 +86,16 @@ def ticking(**kw):
 
 
 @contextlib.contextmanager
-def volume_ticks(name: str, total: int):
-    """A :func:`ticking` bar over ``total`` volumes for the command ``name``; yields
-    ``tick(v)``, which advances it and names the stage for a budget message."""
+def volume_ticks(name: str, total: int, what: str = "v"):
+    """A :func:`ticking` bar over ``total`` values of ``what`` (volumes by default) for
+    the command ``name``; yields ``tick(x)``, which advances it and names the stage for a
+    budget message."""
     with ticking(total=total, desc=name, leave=False) as bar:
 
-        def tick(v: float) -> None:
+        def tick(x: float) -> None:
             bar.update()
-            bar.set_postfix_str(f"v={v:g}")
-            stage(f"{name} after v = {v:g}")
+            bar.set_postfix_str(f"{what}={x:g}")
+            stage(f"{name} after {what} = {x:g}")
 
         stage(name)
         yield tick

@@ -6,8 +6,7 @@ from pathlib import Path
 
 import typer
 
-from vesfem.cli.common import check_output, dumps, prepare, results_db, ticking
-from vesfem.cli.guard import stage
+from vesfem.cli.common import check_output, dumps, prepare, results_db, volume_ticks
 from vesfem.cli.section import plane_volumes
 from vesfem.core.errors import ParameterError
 
@@ -40,12 +39,7 @@ def run_plane(v: str, c0: str, picture: Path | None, as_json: bool, db: Path | N
     results_db(db)
     from vesfem.phases.plane.diagram import plane_diagram
 
-    with ticking(total=len(c0_values), desc="plane", leave=False) as bar:
-        def tick(c0: float) -> None:
-            bar.update()
-            stage(f"the (v, c0) diagram after c0 = {c0:g}")
-
-        stage("the (v, c0) diagram")
+    with volume_ticks("the (v, c0) diagram", len(c0_values), what="c0") as tick:
         out = plane_diagram(c0_values, volumes, workers=workers, progress=tick, db=db)
     if picture is not None:
         from vesfem.viz.plots import plot_plane

@@ -151,7 +151,7 @@ def solved_crossing(volume: float, candidates: dict[str, list[PhasePoint]], befo
         return solved[x][0].energy - solved[x][1].energy
 
     try:
-        bracket = _bracket(difference, centre, bounds)
+        bracket = sign_change_bracket(difference, centre, bounds)
         if bracket is None:
             return None
         root = brentq(difference, *bracket, xtol=xtol)
@@ -162,8 +162,10 @@ def solved_crossing(volume: float, candidates: dict[str, list[PhasePoint]], befo
     return solved[root] if root in solved else solved[min(solved, key=lambda x: abs(x - root))]
 
 
-def _bracket(f, centre: float, bounds, first: float = 1e-3) -> tuple[float, float] | None:
-    """An interval about ``centre`` inside ``bounds`` where ``f`` changes sign."""
+def sign_change_bracket(f, centre: float, bounds,
+                        first: float = 1e-3) -> tuple[float, float] | None:
+    """An interval about ``centre`` inside ``bounds`` where ``f`` changes sign, widened
+    fourfold from ``first`` of the bounds' width; None where there is none."""
     lo_bound, hi_bound = bounds
     width = first * (hi_bound - lo_bound)
     while True:

@@ -35,6 +35,7 @@ from vesfem.core.errors import ConvergenceError
 from vesfem.core.model import Model
 from vesfem.core.shape import Shape
 from vesfem.fem.onsets import verdict, verdict_fields
+from vesfem.phases.fixed_volume.crossings import sign_change_bracket
 from vesfem.phases.plane.traced import TracedBranch, trace_sc_branch
 from vesfem.phases.verdicts import transition_fields
 from vesfem.solver.collocation import solve
@@ -151,19 +152,6 @@ def _solved_on(sheet: list[Shape], v: float, solve_kwargs: dict) -> Shape:
                  junction=near.state.junction, **solve_kwargs)
 
 
-def _bracket(f, x: float, lo: float, hi: float, first: float = 1e-3) -> tuple[float, float]:
-    """An interval around ``x`` within [lo, hi] where the solved ``f`` changes sign (the
-    interpolated crossing ``x`` is off the solved one by the interpolation error),
-    widened by doubling; ValueError where none is found."""
-    h = first
-    while h < hi - lo:
-        a, b = max(lo, x - h), min(hi, x + h)
-        if f(a) * f(b) < 0.0:
-            return a, b
-        h *= 2.0
-    raise ValueError("no solved sign change")
-
-
 def _transitions(sheets: dict[str, list], solve_kwargs: dict) -> list[dict]:
     out = []
     for name, a, b in TRANSITIONS:
@@ -184,16 +172,23 @@ def _transitions(sheets: dict[str, list], solve_kwargs: dict) -> list[dict]:
                 continue
             sheet_a, sheet_b = _lowest_sheet(sa, grid[k])[0], _lowest_sheet(sb, grid[k])[0]
 
-            def gap(v, sheet_a=sheet_a, sheet_b=sheet_b):
-                return (_solved_on(sheet_a, v, solve_kwargs).energy
-                        - _solved_on(sheet_b, v, solve_kwargs).energy)
+            solved = {}   # v -> the two shapes: bracket, Brent and the record share them
+
+            def gap(v, sheet_a=sheet_a, sheet_b=sheet_b, solved=solved):
+                if v not in solved:
+                    solved[v] = (_solved_on(sheet_a, v, solve_kwargs),
+                                 _solved_on(sheet_b, v, solve_kwargs))
+                return solved[v][0].energy - solved[v][1].energy
             try:
-                v_t = brentq(gap, *_bracket(gap, 0.5 * (grid[k] + grid[k + 1]), lo, hi),
-                             xtol=V_XTOL)
-                shapes = {a: _solved_on(sheet_a, v_t, solve_kwargs),
-                          b: _solved_on(sheet_b, v_t, solve_kwargs)}
-            except (ConvergenceError, ValueError):
+                # the interpolated crossing is off the solved one by the interpolation error
+                bracket = sign_change_bracket(gap, 0.5 * (grid[k] + grid[k + 1]), (lo, hi))
+                if bracket is None:
+                    continue
+                v_t = brentq(gap, *bracket, xtol=V_XTOL)
+                gap(v_t)
+            except ConvergenceError:
                 continue
+            shapes = dict(zip((a, b), solved[v_t], strict=True))
             if any(r["name"] == name and abs(r["v"] - v_t) < 1e-6 for r in out):
                 continue   # the same root from the neighbouring grid interval
             upper = a if diff[k + 1] < 0.0 else b   # lowest at the larger v
