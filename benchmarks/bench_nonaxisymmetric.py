@@ -7,7 +7,7 @@ functions replaced by no-ops), and prints both times and their ratio:
 
 * ``sequence``: ``vesfem phases --volume V`` (fixed_volume_sequence, V = 272, Δ ≤ DMAX);
 * ``budding``: one row of ``vesfem budding`` (budding_row, α = 4, c0 = 0, v = 0.85);
-* ``section``: one volume of ``vesfem phases --c0 3`` (section_point, v = 0.85);
+* ``section``: ``vesfem phases --c0 3 --v 0.85,0.86`` (the traced section);
 * ``da``: one volume of each line of Fig. 4.1 (da_diagram: C^pear and C^sto at v = 0.8).
 
 Run:  python benchmarks/bench_nonaxisymmetric.py [sequence|budding|section|da ...] [DMAX]
@@ -17,9 +17,10 @@ import time
 import warnings
 from contextlib import contextmanager
 
-from vesfem.phases.budding import ade_diagram, section
+from vesfem.phases.budding import ade_diagram
 from vesfem.phases.budding import verdicts as budding_verdicts
 from vesfem.phases.fixed_volume import sequence, verdicts
+from vesfem.phases.plane import section
 
 
 @contextmanager
@@ -28,7 +29,7 @@ def scan_off():
     from vesfem.fem import onsets
 
     saved = (verdicts.with_verdict, verdicts.sequence_onsets, verdicts.phase_at,
-             ade_diagram.budding_verdicts, section.section_verdicts,
+             ade_diagram.budding_verdicts, section.verdict, section.verdict_fields,
              budding_verdicts.oblate_verdicts, onsets.verdict_fields, onsets.verdict)
     budding_verdicts.oblate_verdicts = lambda onset: {}
     onsets.verdict_fields = lambda v: {}          # the verdict at C of tricritical.bifurcation
@@ -37,12 +38,13 @@ def scan_off():
     verdicts.sequence_onsets = lambda volume, candidates, **kw: []
     verdicts.phase_at = lambda *a, **kw: None
     ade_diagram.budding_verdicts = lambda row, *a, **kw: row
-    section.section_verdicts = lambda point, shapes: None
+    section.verdict = lambda shape, *a, **kw: None
+    section.verdict_fields = lambda v: {}
     try:
         yield
     finally:
         (verdicts.with_verdict, verdicts.sequence_onsets, verdicts.phase_at,
-         ade_diagram.budding_verdicts, section.section_verdicts,
+         ade_diagram.budding_verdicts, section.verdict, section.verdict_fields,
          budding_verdicts.oblate_verdicts, onsets.verdict_fields, onsets.verdict) = saved
 
 
@@ -55,7 +57,7 @@ def run(name: str, dmax: float):
         from vesfem.phases.budding.da_diagram import da_diagram
 
         return da_diagram([0.8], [0.8], workers=1)
-    return section.section_point(0.85, [3.0])
+    return section.traced_section(3.0, [0.85, 0.86])
 
 
 def main(argv):

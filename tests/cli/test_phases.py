@@ -44,7 +44,7 @@ def test_phases_json_from_its_database(sweep272, tmp_path):
     ([], "--volume"),
     (["--c0", "3"], "--v"),
     (["--v", "0.8,0.9"], "--c0"),
-    (["--c0", "3", "--v", "0.6:0.9:4"], "--v"),
+    (["--c0", "3", "--v", "0.4:0.9:4"], "--v"),
     (["--c0", "3", "--v", "0.8"], "--v"),
     (["--c0", "nan", "--v", "0.8,0.9"], "c0"),
     (["--c0", "-1", "--v", "0.45:0.9:4"], "--v"),
@@ -56,30 +56,33 @@ def test_phases_bad_input(args, word):
 
 
 def test_fixed_c0_section_prints_the_computed_section(monkeypatch, tmp_path):
-    """--c0/--v run fixed_c0_sections at (c0, the parsed volumes) and print what it
-    returns, with the picture of its branches."""
-    from vesfem.phases.budding import section
+    """--c0 > 0 runs the traced section too (with the pear path) at (c0, the parsed
+    volumes) and prints what it returns, with the picture of its branches."""
+    from vesfem.phases.plane import section
 
     section_out = {"model": "sc", "c0": 3.0,
                    "branches": {"prolate": [[0.8, 0.3], [0.9, 0.2]], "pear": [],
                                 "budded": [[0.8, 0.25], [0.9, 0.3]]},
                    "transitions": [{"name": "D^pear", "v": 0.85, "from": "prolate",
                                     "to": "budded", "order": 1, "energy_over_8pi": 0.27}],
-                   "branch_points": [], "rows": []}
+                   "branch_points": [], "rows": [],
+                   "missing": {"stomatocyte": "it turned back"}}
     seen = {}
 
-    def fake(c0_values, volumes, **kwargs):
-        seen["args"] = (list(c0_values), list(volumes))
-        return {3.0: dict(section_out)}
+    def fake(c0, volumes, **kwargs):
+        seen["args"] = (c0, list(volumes))
+        return dict(section_out)
 
-    monkeypatch.setattr(section, "fixed_c0_sections", fake)
+    monkeypatch.setattr(section, "traced_section", fake)
     picture = tmp_path / "s.png"
-    r = run("phases", "--c0", "3", "--v", "0.8:0.9:2", "--picture", picture, "--json")
+    r = run("phases", "--c0", "3", "--v", "0.9,0.8", "--picture", picture, "--json")
     assert r.exit_code == 0, r.output
-    assert seen["args"] == ([3.0], [0.8, 0.9])
+    assert seen["args"] == (3.0, [0.8, 0.9])
     out = json.loads(r.stdout)
     assert out["transitions"] == section_out["transitions"]
     assert out["picture"] == str(picture) and picture.stat().st_size > 0
+    text = run("phases", "--c0", "3", "--v", "0.8,0.9")
+    assert "D^pear" in text.stdout and "no stomatocyte branch: it turned back" in text.stdout
 
 
 def test_section_at_nonpositive_c0_is_traced(monkeypatch, tmp_path):
@@ -95,7 +98,7 @@ def test_section_at_nonpositive_c0_is_traced(monkeypatch, tmp_path):
                                     "energy_over_8pi": 1.98}],
                    "branch_points": [{"name": "M^sto", "kind": "fold",
                                       "branch": "stomatocyte", "v": 0.66,
-                                      "energy_over_8pi": 1.96}], "rows": []}
+                                      "energy_over_8pi": 1.96}], "rows": [], "missing": {}}
     seen = {}
 
     def fake(c0, volumes, **kwargs):

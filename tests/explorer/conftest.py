@@ -4,7 +4,9 @@ It holds the ADE budding diagram at α = 20, v = 0.82 with its stored ΔA pear a
 prolate branches (the budding diagram, its branches and the command are those of
 tests/phases/budding/test_branch_store.py, in the run's shared branch database: taken
 from there when that test has already computed them), SC prolate and oblate sweeps at
-three v, and the fixed-volume phase sequence at V = 272 up to Δ = 0.03.  Every xdist
+three v, the fixed-volume phase sequence at V = 272 up to Δ = 0.03, and the traced SC
+sections of the prolates and oblates at c0 = 0 and 0.5 over v = 0.6, 0.7 (one grid of
+the (v, c0) diagram, :data:`PLANE`).  Every xdist
 worker reads the same file (built under a lock by the first).
 """
 from __future__ import annotations
@@ -19,11 +21,15 @@ import pytest
 from tests.cli.helpers import run
 from vesfem.io.database import open_db
 from vesfem.io.diagram_store import load_diagrams
+from vesfem.phases.plane.diagram import save_section
+from vesfem.phases.plane.section import traced_section
 
 V, ALPHA = 0.82, 20.0
 BUDDING = {"alpha": ALPHA, "c0": 0.0, "v": [V]}
 SWEEP_V = ("0.95", "0.9", "0.85")
 VOLUME = 272.0
+#: the traced sections: c0 values, volumes, branches
+PLANE = ((0.0, 0.5), (0.6, 0.7), ("prolate", "oblate"))
 
 
 def _run(*args):
@@ -59,6 +65,10 @@ def _build(path: Path, branch_db: Path) -> None:
              "0", "--db", path, "--workers", "1")
     _run("phases", "--model", "sc", "--volume", VOLUME, "--excess-area", "0:0.03", "--step",
          "0.01", "--necks", "4", "--db", path, "--json")
+    c0_values, volumes, branches = PLANE
+    for c0 in c0_values:
+        section = traced_section(c0, volumes, branches=branches)
+        save_section(path, json.loads(json.dumps(section)), volumes, branches)
 
 
 @pytest.fixture(scope="session")

@@ -120,15 +120,21 @@ def test_the_slider_steps_along_the_branch(page, explorer_db):
 
 def test_every_diagram_draws_with_its_first_shape(page):
     kinds = page.evaluate("DATA.diagrams.map((d) => d.kind)")
+    shaped = page.evaluate("DATA.diagrams.map((d) => d.branches.length > 0)")
     for d in [*range(1, len(kinds)), 0]:
         page.select_option("#diagram-select", str(d))
+        if not shaped[d]:   # the sections and the (v, c0) diagram store no shapes
+            page.wait_for_function(f"document.body.dataset.ready === '{d}'")
+            assert page.locator("#shape-panel").is_hidden()
+            continue
         page.wait_for_function(f"document.body.dataset.ready === '{d}' && "
                                "window.vesfemExplorer.state.p === 0")
         first = page.evaluate("DATA.shapes[DATA.diagrams[window.vesfemExplorer.state.d]"
                               ".branches[0].shapes[0]].energy")
         page.wait_for_function(f"Number(document.getElementById('shape-energy')"
                                f".dataset.value) === {first!r}")
-    assert sorted(kinds) == ["budding", "sequence", "sweep"] and page.errors == []
+    assert sorted(kinds) == ["budding", "plane", "section", "section", "sequence", "sweep"]
+    assert page.errors == []
 
 
 def test_a_screenshot_is_not_blank(page, tmp_path):

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from tests.cli.helpers import solve_json
-from tests.explorer.conftest import ALPHA, SWEEP_V, VOLUME, V
+from tests.explorer.conftest import ALPHA, PLANE, SWEEP_V, VOLUME, V
 from vesfem.core.errors import ParameterError
 from vesfem.explorer.gather import gather
 from vesfem.explorer.records import POINTS, outline_record, shape_record
@@ -25,6 +25,7 @@ from vesfem.io.shape_codec import decode_shapes
 from vesfem.phases.budding.point import EnergyBranch
 from vesfem.phases.fixed_volume.candidates import PhasePoint
 from vesfem.phases.fixed_volume.store import load_phase_points
+from vesfem.phases.plane.diagram import lines_of, regions_of
 from vesfem.sweeps.results import load_results
 
 EIGHT_PI = 8.0 * math.pi
@@ -50,7 +51,8 @@ def _stored_branch(db, kind) -> EnergyBranch:
 
 
 def test_every_kind_of_diagram_in_the_database_is_gathered(data):
-    assert sorted(d["kind"] for d in data["diagrams"]) == ["budding", "sequence", "sweep"]
+    assert sorted(d["kind"] for d in data["diagrams"]) == ["budding", "plane", "section",
+                                                            "section", "sequence", "sweep"]
     ids = [i for d in data["diagrams"] for b in d["branches"] for i in b["shapes"]]
     assert sorted(ids) == list(range(len(data["shapes"])))          # each record drawn once
 
@@ -179,6 +181,50 @@ def test_the_sequence_has_its_candidates_with_their_stability(data, explorer_db)
         [numbers["sphere 1 radius"], numbers["sphere 2 radius"]], rel=1e-5)   # H = 1/R
     lowest = [line for line in d["lines"] if line["name"] == "lowest"]
     assert lowest and lowest[0]["x"] == sorted(lowest[0]["x"])
+
+
+def _drawn_at(line: dict, points) -> None:
+    """The drawn line passes through ``points`` ([x, y] each; the page keeps 10 digits)."""
+    np.testing.assert_allclose(np.array([line["x"], line["y"]]).T, np.array(points),
+                               rtol=1e-9)
+
+
+def test_each_traced_section_is_drawn_from_its_document(data, explorer_db):
+    """A section diagram per stored plane section: each branch's path, each transition
+    and branch point at its (v, E/8π), and the rows' solved energies."""
+    docs = {d.document["c0"]: d for d in load_diagrams(explorer_db, "plane-section")}
+    assert sorted(docs) == sorted(PLANE[0])
+    drawn = [d for d in data["diagrams"] if d["kind"] == "section"]
+    for d in drawn:
+        stored = next(s for c0, s in docs.items() if d["title"] == f"SC section at c0 = "
+                      f"{c0:g} (R_A = 1)")
+        doc, lines = stored.document, {line["name"]: line for line in d["lines"]}
+        assert d["command"] == stored.command and d["branches"] == []
+        for name, pts in doc["branches"].items():
+            _drawn_at(lines[name], pts)
+            rows = [r for r in doc["rows"] if r[name] is not None]
+            assert lines[f"{name}, solved at the rows"]["y"] == pytest.approx(
+                [r[name] for r in rows], rel=1e-9)
+        for t in doc["transitions"] + doc["branch_points"]:
+            _drawn_at(lines[t["name"]], [[t["v"], t["energy_over_8pi"]]])
+    assert len(drawn) == len(docs)
+    (d_ob,) = [t for t in docs[0.0].document["transitions"] if t["name"] == "D^ob"]
+    assert 0.6 < d_ob["v"] < 0.7      # the prolate/oblate crossing of c0 = 0 is in range
+
+
+def test_the_sections_of_one_grid_make_the_plane_diagram(data, explorer_db):
+    """The (v, c0) diagram of the stored sections: the lines of
+    :func:`~vesfem.phases.plane.diagram.lines_of` and the lowest solved branch per row."""
+    docs = [d.document for d in load_diagrams(explorer_db, "plane-section")]
+    d = _diagram(data, "plane")
+    lines = {line["name"]: line for line in d["lines"]}
+    for line in lines_of(docs):
+        _drawn_at(lines[line["name"]], line["points"])
+    regions = regions_of(docs)
+    assert sum(len(line["x"]) for name, line in lines.items()
+               if name.startswith("lowest: ")) == len(regions) == 4
+    assert {name.removeprefix("lowest: ") for name in lines if name.startswith("lowest")} \
+        == {r["phase"] for r in regions}
 
 
 def test_nothing_to_draw_and_not_a_results_database(tmp_path):

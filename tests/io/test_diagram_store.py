@@ -19,14 +19,14 @@ SECTION = {"model": "sc", "c0": 3.0,
                         "budded": [[0.8, 0.25], [0.9, 0.3]]},
            "transitions": [{"name": "D^pear", "v": 0.85, "from": "prolate", "to": "budded",
                             "order": 1, "energy_over_8pi": 0.27}],
-           "branch_points": [], "rows": []}
+           "branch_points": [], "rows": [], "missing": {}}
 
 
 def test_a_round_trip_and_a_replacing_save(tmp_path):
     db = tmp_path / "r.sqlite"
-    save_diagram(db, "section", {"c0": 3.0, "v": [0.8, 0.9]}, SECTION, "vesfem phases ...")
-    save_diagram(db, "section", {"c0": 2.4, "v": [0.8, 0.9]}, {"c0": 2.4}, "vesfem phases")
-    save_diagram(db, "section", {"v": [0.8, 0.9], "c0": 3.0}, dict(SECTION, rows=[{"v": 1}]),
+    save_diagram(db, "plane-section", {"c0": 3.0, "v": [0.8, 0.9]}, SECTION, "vesfem phases ...")
+    save_diagram(db, "plane-section", {"c0": 2.4, "v": [0.8, 0.9]}, {"c0": 2.4}, "vesfem phases")
+    save_diagram(db, "plane-section", {"v": [0.8, 0.9], "c0": 3.0}, dict(SECTION, rows=[{"v": 1}]),
                  "again")                                   # the same params, other order
     first, second = load_diagrams(db)
     assert (first.params, second.params) == ({"c0": 2.4, "v": [0.8, 0.9]},
@@ -47,7 +47,7 @@ def test_other_code_unreadable_rows_and_unknown_kinds(tmp_path):
         conn.execute("UPDATE diagrams SET document = x'00ff'")
     with pytest.raises(ValueError, match="budding diagram .* cannot be read"):
         load_diagrams(db)
-    with pytest.raises(ValueError, match="kind must be one of budding, section, sequence"):
+    with pytest.raises(ValueError, match="kind must be one of budding, sequence, plane-section"):
         save_diagram(db, "picture", {}, {}, "")
     with pytest.raises(ValueError, match="NaN|Out of range"):
         save_diagram(db, "budding", {"alpha": 1.0}, {"x": float("nan")}, "")
@@ -56,21 +56,26 @@ def test_other_code_unreadable_rows_and_unknown_kinds(tmp_path):
 
 
 def test_a_section_with_db_stores_what_it_prints(monkeypatch, tmp_path):
-    from vesfem.phases.budding import section
+    """phases --c0 --db stores the section under the key of the (v, c0) diagram's
+    sections (so phase-diagram reuses it) and a rerun reads it instead of tracing."""
+    from vesfem.phases.plane import section
+    from vesfem.phases.plane.diagram import stored_sections
 
-    monkeypatch.setattr(section, "fixed_c0_sections",
-                        lambda c0_values, volumes, **kwargs: {3.0: dict(SECTION)})
+    calls = []
+    monkeypatch.setattr(section, "traced_section",
+                        lambda c0, volumes, **kwargs: calls.append(c0) or dict(SECTION))
     db = tmp_path / "r.sqlite"
     r = run("phases", "--c0", "3", "--v", "0.8:0.9:2", "--db", db, "--json")
     assert r.exit_code == 0, r.stderr
-    stored, = load_diagrams(db, "section")
+    stored, = load_diagrams(db, "plane-section")
     assert stored.document == json.loads(r.stdout)
-    assert stored.params == {"c0": 3.0, "v": [0.8, 0.9]}
+    assert stored_sections(db, [0.8, 0.9]) == {3.0: stored.document}
     words = shlex.split(stored.command)
     assert words[0] == "vesfem"
     again = run(*words[1:], "--db", db)                    # the stored command runs
     assert again.exit_code == 0, again.stderr
     assert json.loads(again.stdout) == stored.document and len(load_diagrams(db)) == 1
+    assert calls == [3.0]                                   # read back, not traced again
 
 
 def test_a_budding_diagram_with_db_stores_what_it_prints(monkeypatch, tmp_path):

@@ -87,15 +87,16 @@ def ticking(**kw):
 
 @contextlib.contextmanager
 def volume_ticks(name: str, total: int, what: str = "v"):
-    """A :func:`ticking` bar over ``total`` values of ``what`` (volumes by default) for
-    the command ``name``; yields ``tick(x)``, which advances it and names the stage for a
-    budget message."""
+    """A :func:`ticking` bar over ``total`` values of ``what`` (volumes by default; a
+    number or a name) for the command ``name``; yields ``tick(x)``, which advances it and
+    names the stage for a budget message."""
     with ticking(total=total, desc=name, leave=False) as bar:
 
-        def tick(x: float) -> None:
+        def tick(x) -> None:
+            label = f"{x:g}" if isinstance(x, (int, float)) else str(x)
             bar.update()
-            bar.set_postfix_str(f"{what}={x:g}")
-            stage(f"{name} after {what} = {x:g}")
+            bar.set_postfix_str(f"{what}={label}")
+            stage(f"{name} after {what} = {label}")
 
         stage(name)
         yield tick

@@ -7,49 +7,37 @@ from pathlib import Path
 
 import typer
 
-from vesfem.cli.common import (
-    check_output,
-    dumps,
-    pear_branch_volumes,
-    plain,
-    prepare,
-    results_db,
-    volume_ticks,
-)
+from vesfem.cli.common import check_output, dumps, plain, prepare, results_db, volume_ticks
 from vesfem.core.errors import ParameterError
 
 __all__ = ["run_section", "SECTION_HELP"]
 
 SECTION_HELP = """With --c0 (and --v instead of --volume) it is a fixed-c0 section of the SC
-model in R_A = 1 units: at every v the prolate and the pears of the ΔA pear branch at
-c̄0 = c0 ("pear": the saddle, "budded": the minimum), about 45 s per v, in parallel.
-JSON keys: model, c0, branches (prolate, pear, budded: lists of [v, E/8π]), transitions
-(D^pear first order, L^pear the vesiculation: name, v, from, to, order,
-energy_over_8pi), branch_points (M^pro bifurcation, M^pear fold: name, kind, branch, v,
-energy_over_8pi), rows (per v), and against perturbations cos(m phi), m = 1..6: every
-branch point stable_all_m and lowest_nonaxisymmetric {m, eigenvalue}, every transition
-those of each side (..._from, ..._to), every root and prolate of rows its own, and
-nonaxisymmetric_onsets (branch, m, kind, v) where a branch changes it between volumes.
-
-With c0 <= 0 (0.5 <= v < 1) the section is traced instead: the prolate, oblate and
-stomatocyte branches followed in v by pseudo-arclength through their folds (branches as
-[v, E/8π] in path order, branch_ends: why each end stopped), D^ob and D^sto located on
-solved shapes, L^sto (the nested spheres at the kissing multiplier), the folds (M^sto)
-and the stomatocyte's bifurcation from the oblate branch (C^sto), and rows with every
-branch solved at each --v, each with its verdict against cos(m phi), m = 1..6 (as
-every transition and branch point); about 2-3 minutes, longer for narrow necks."""
+model in R_A = 1 units (any finite c0, 0.5 <= v < 1): the prolate, oblate, stomatocyte
+and (c0 > 0) pear branches, each followed in v by pseudo-arclength through its folds;
+the pear path's sheet up to its fold is "pear" (the saddle), beyond it "budded".
+JSON keys: model, c0, branches (lists of [v, E/8π] in path order), branch_ends (why
+each end stopped: range, bifurcation, neck, points, stalled), missing (branches that
+could not be started, and why), transitions (D^ob, D^sto, D^pear first order, located
+on solved shapes; L^pear, L^sto the kissing spheres: name, v, from, to, order,
+energy_over_8pi), branch_points (the folds M^sto, M^pear, F^pro, F^ob and the
+bifurcations C^sto, M^pro: name, kind, branch, v, energy_over_8pi) and rows (every
+branch solved at each --v). Every row shape, transition (both sides) and branch point
+carries its verdict against cos(m phi), m = 1..6: stable_all_m and
+lowest_nonaxisymmetric {m, eigenvalue}. About half a minute at c0 = 3, 2-3 minutes
+where stomatocytes are traced; with --db the section is stored and a rerun reads it."""
 
 
 def plane_volumes(text: str) -> list[float]:
-    """The --v of a section at c0 <= 0 (VALUE, START:STOP:N or V1,V2,...), each in
-    [0.5, 1); ParameterError naming --v."""
+    """The --v of a section (VALUE, START:STOP:N or V1,V2,...), each in [0.5, 1);
+    ParameterError naming --v."""
     from vesfem.sweeps.grid import parse_values
 
     volumes = parse_values(text, "--v")
     bad = [x for x in volumes if not 0.5 <= x < 1.0]
     if bad:
-        raise ParameterError(f"--v must lie in [0.5, 1) for c0 <= 0, got {bad[0]:g}")
-    return volumes
+        raise ParameterError(f"--v must lie in [0.5, 1), got {bad[0]:g}")
+    return sorted(volumes)
 
 
 def run_section(c0: float, v: str, picture: Path | None, as_json: bool,
@@ -57,27 +45,23 @@ def run_section(c0: float, v: str, picture: Path | None, as_json: bool,
     """Validate, compute and print one section (``vesfem phases --c0``)."""
     if not math.isfinite(c0):
         raise ParameterError(f"c0 must be a finite number, got {c0}")
-    volumes = pear_branch_volumes(v) if c0 > 0.0 else plane_volumes(v)
+    volumes = plane_volumes(v)
     if len(volumes) < 2:
         raise ParameterError("--v needs at least two volumes (START:STOP:N or V1,V2,...)")
     if picture is not None:
         check_output(picture, (".png",), "picture", "--picture")
     results_db(db)
-    with volume_ticks("section", len(volumes)) as tick:
-        if c0 > 0.0:
-            from vesfem.phases.budding.section import fixed_c0_sections
+    from vesfem.phases.plane.diagram import save_section, stored_sections
 
-            out = fixed_c0_sections([c0], volumes, progress=tick, db=db)[c0]
-        else:
-            from vesfem.phases.plane.section import traced_section
+    out = stored_sections(db, volumes).get(c0)
+    if out is None:
+        from vesfem.phases.plane.section import PLANE_BRANCHES, traced_section
 
-            out = traced_section(c0, volumes)
-    if db is not None:   # the section itself, for vesfem explore
-        from vesfem.io.diagram_store import save_diagram
-
-        save_diagram(db, "section", {"c0": c0, "v": volumes}, plain(out),
-                     f"vesfem phases --model sc --c0 {c0:.10g} --v "
-                     + ",".join(f"{x:.10g}" for x in volumes) + " --json")
+        branches = [b for b in PLANE_BRANCHES if b != "pear" or c0 > 0.0]
+        with volume_ticks("section", len(branches), what="branch") as tick:
+            out = traced_section(c0, volumes, progress=tick)
+        if db is not None:   # the section itself, for phase-diagram and vesfem explore
+            save_section(db, plain(out), volumes)
     if picture is not None:
         from vesfem.viz.plots import plot_section
 
@@ -92,6 +76,5 @@ def run_section(c0: float, v: str, picture: Path | None, as_json: bool,
     for b in out["branch_points"]:
         typer.echo(f"  {b['name']:<7} v = {b['v']:.5f}  {b['kind']} of the {b['branch']} "
                    f"branch  E/8π = {b['energy_over_8pi']:.5f}")
-    for o in out.get("nonaxisymmetric_onsets", []):
-        typer.echo(f"  v = {o['v']:.5f}  the {o['branch']} branch {o['kind']} stability to "
-                   f"m = {o['m']} (interpolated between volumes)")
+    for name, reason in out["missing"].items():
+        typer.echo(f"  no {name} branch: {reason}")

@@ -2,8 +2,9 @@
 
 Every table gives diagrams (:func:`gather`): the stored diagram documents
 (:mod:`vesfem.io.diagram_store`) with the shapes of their branches (ADE budding
-diagrams in (v, m0) from the stored ΔA branches, mapped by (4.13)–(4.14); fixed-c0
-sections in (v, E/8π)), the fixed-volume sequences E(Δ) from the stored candidates, the
+diagrams in (v, m0) from the stored ΔA branches, mapped by (4.13)–(4.14); the traced
+fixed-c0 SC sections in (v, E/8π) and, where several share one grid, the (v, c0)
+diagram they make), the fixed-volume sequences E(Δ) from the stored candidates, the
 energy branches G(Δa) that no diagram uses, and the sweeps (E/8π along each chain).
 A diagram is ``lines`` (drawn: lines, transitions, branch points, with hover text) and
 ``branches`` (series of stored shapes: ``x``, ``y``, the slider coordinate ``coord``, a
@@ -64,7 +65,7 @@ def _branch(diagram: dict, name: str, group: str, x, y, coord, shape_ids, text,
             at=None) -> None:
     """Add a branch of shapes; ``at``: its points' places in the main plot when the
     branches are drawn in the diagram's own ``panel``."""
-    order = np.argsort(coord, kind="stable") if diagram["kind"] in ("section", "sweep") \
+    order = np.argsort(coord, kind="stable") if diagram["kind"] == "sweep" \
         else np.arange(len(coord))
     diagram["branches"].append({
         "name": name, "group": group,
@@ -210,7 +211,10 @@ def _budding(page: _Page, stored, branches: _Branches) -> None:
                     at=[[v, x] for x in m0])
 
 
-def _section(page: _Page, stored, branches: _Branches) -> None:
+def _section(page: _Page, stored) -> None:
+    """A traced fixed-c0 SC section (:mod:`vesfem.phases.plane.section`) in (v, E/8π):
+    each branch's path, its transitions and branch points, and the rows' solved shapes
+    with their verdicts (the shapes themselves are not stored: no shape panel)."""
     doc = stored.document
     c0 = doc["c0"]
     d = page.diagram("section", f"SC section at c0 = {c0:g} (R_A = 1)", "reduced volume v",
@@ -218,50 +222,49 @@ def _section(page: _Page, stored, branches: _Branches) -> None:
     for name, pts in doc["branches"].items():
         d["lines"].append(_line(name, pts, [f"{name}<br>v = {p[0]:.5g}<br>E/8π = {p[1]:.7g}"
                                             for p in pts], dash="dot"))
-    for t in [*doc.get("transitions", []), *doc.get("branch_points", [])]:
-        if t.get("v") is None or t.get("energy_over_8pi") is None:
-            continue
-        what = (f"{t['from']} → {t.get('to')}, order {t.get('order')}" if "from" in t else
-                f"{t.get('kind')} of the {t.get('branch')} branch")
+    for t in [*doc["transitions"], *doc["branch_points"]]:
+        what = (f"{t['from']} → {t['to']}, order {t['order']}" if "from" in t else
+                f"{t['kind']} of the {t['branch']} branch")
         d["lines"].append(_line(t["name"], [[t["v"], t["energy_over_8pi"]]],
                                 [f"{t['name']}: {what}<br>v = {t['v']:.5g}<br>E/8π = "
-                                 f"{t['energy_over_8pi']:.7g}{_verdict(t)}"], mode="markers",
+                                 f"{t['energy_over_8pi']:.7g}"
+                                 f"{_verdict(t, '_from' if 'from' in t else '')}"],
+                                mode="markers",
                                 symbol="diamond-open" if "from" in t else "star"))
-    series = defaultdict(lambda: ([], [], []))
-    for row in doc.get("rows", []):
-        v = row["v"]
-        pear = branches.energy_branch("pear", v)
-        for root in row.get("roots", []):
-            if pear is None:
-                break
-            k = int(np.argmin(np.abs(pear.m - root["m"])))
-            e = root["energy_over_8pi"]
-            command = (f"vesfem solve --model sc --v {v:.10g} --c0 {c0:.10g} --branch pear "
-                       "--json")
-            i = page.shape(shape_record(
-                pear.shapes[k], e * EIGHT_PI, "E", command,
-                numbers=[("E/8π", e), ("m of the section's shape", root["m"])],
-                stability=root.get("nonaxisymmetric_lowest"),
-                note=f"the stored ΔA pear-branch shape nearest in m (m = {pear.m[k]:.6g}) to "
-                     f"the section's {root['kind']} shape (m = {root['m']:.6g}); its numbers "
-                     "are that stored shape's"))
-            xs, ys, ids = series[root["kind"]]
-            xs.append(v), ys.append(e), ids.append(i)
-        prolate = branches.energy_branch("prolate", v)
-        if prolate is not None and row.get("prolate") is not None and \
-                prolate.c0_bar.min() <= c0 <= prolate.c0_bar.max():
-            k = int(np.argmin(np.abs(prolate.c0_bar - c0)))
-            e = row["prolate"]
-            i = page.shape(shape_record(
-                prolate.shapes[k], e * EIGHT_PI, "E",
-                f"vesfem solve --model sc --v {v:.10g} --c0 {c0:.10g} --branch prolate --json",
-                numbers=[("E/8π", e)], note=f"the stored prolate shape at c0 = "
-                f"{prolate.c0_bar[k]:.6g}, nearest to {c0:g}"))
-            xs, ys, ids = series["prolate"]
-            xs.append(v), ys.append(e), ids.append(i)
-    for kind, (xs, ys, ids) in series.items():
-        _branch(d, f"{kind} shapes", f"c0 = {c0:g}", xs, ys, xs, ids,
-                [f"{kind}, v = {x:.5g}<br>E/8π = {y:.7g}" for x, y in zip(xs, ys, strict=True)])
+    for name in doc["branches"]:
+        solved = [(r["v"], r[name], r["verdicts"].get(name, {})) for r in doc["rows"]
+                  if r.get(name) is not None]
+        d["lines"].append(_line(f"{name}, solved at the rows", [[v, e] for v, e, _ in solved],
+                                [f"{name} solved at v = {v:.5g}<br>E/8π = {e:.7g}"
+                                 f"{_verdict(verdict)}" for v, e, verdict in solved],
+                                mode="markers", symbol="square-open"))
+
+
+def _plane(page: _Page, sections: list) -> None:
+    """The SC (v, c0) diagram of the stored sections of one grid (the same volumes,
+    branches and settings): their lines joined across c0
+    (:func:`vesfem.phases.plane.diagram.lines_of`) and each row's lowest solved branch."""
+    from vesfem.phases.plane.diagram import lines_of, regions_of
+
+    docs = [s.document for s in sections]
+    c0s = sorted(doc["c0"] for doc in docs)
+    d = page.diagram("plane", f"SC (v, c0) diagram, c0 = {c0s[0]:g} … {c0s[-1]:g} "
+                     f"(R_A = 1)", "reduced volume v", "c0", "v",
+                     sections[-1].command, all(s.current for s in sections))
+    for line in lines_of(docs):
+        d["lines"].append(_line(line["name"], line["points"],
+                                [f"{line['name']} ({line['kind']})<br>v = {v:.5g}, c0 = "
+                                 f"{c:.5g}" for v, c in line["points"]],
+                                dash="solid" if line["kind"] == "first-order" else "dash"))
+    phases = defaultdict(list)
+    for r in regions_of(docs):
+        phases[r["phase"]].append(r)
+    for phase, rows in phases.items():
+        d["lines"].append(_line(f"lowest: {phase}", [[r["v"], r["c0"]] for r in rows],
+                                [f"lowest solved branch: {phase}<br>v = {r['v']:.5g}, c0 = "
+                                 f"{r['c0']:.5g}<br>E/8π = {r['energy_over_8pi']:.7g}"
+                                 f"{_verdict(r)}" for r in rows],
+                                mode="markers", symbol="square"))
 
 
 def _sequence(page: _Page, volume: float, candidates: dict, stored) -> None:
@@ -386,8 +389,16 @@ def gather(path) -> dict:
     for s in stored:
         if s.kind == "budding":
             _budding(page, s, branches)
-        elif s.kind == "section":
-            _section(page, s, branches)
+        elif s.kind == "plane-section":
+            _section(page, s)
+    grids = defaultdict(list)   # the (v, c0) diagrams: sections of one grid, two c0 or more
+    for s in stored:
+        if s.kind == "plane-section":
+            grids[json.dumps({k: x for k, x in s.params.items() if k != "c0"},
+                             sort_keys=True)].append(s)
+    for sections in grids.values():
+        if len({s.params["c0"] for s in sections}) > 1:
+            _plane(page, sections)
     documents = {round(s.params["volume"], 9): s for s in stored if s.kind == "sequence"}
     for (volume, _), candidates in sequences.items():
         _sequence(page, volume, candidates, documents.get(round(volume, 9)))

@@ -1,10 +1,10 @@
 """Computed diagrams in the results database: the document a diagram command prints.
 
 One row of the ``diagrams`` table (:mod:`vesfem.io.database`) per diagram: its ``kind``
-(:data:`KINDS`: ``budding``, the ADE budding diagram of ``vesfem budding``; ``section``,
-a fixed-c0 SC section of ``vesfem phases --c0``; ``sequence``, the fixed-volume phase
-sequence of ``vesfem phases --volume``; ``plane-section``, a traced section of the SC
-(v, c0) diagram, :mod:`vesfem.phases.plane.diagram`), ``params`` (canonical JSON of what was asked
+(:data:`KINDS`: ``budding``, the ADE budding diagram of ``vesfem budding``; ``sequence``,
+the fixed-volume phase sequence of ``vesfem phases --volume``; ``plane-section``, a
+traced fixed-c0 SC section of ``vesfem phases --c0`` and of the (v, c0) diagram,
+:mod:`vesfem.phases.plane.diagram`), ``params`` (canonical JSON of what was asked
 for: α, c0, the volumes, ...), the ``document`` (the command's ``--json`` object as
 zlib-compressed JSON: lines, transitions, branch points, rows), the ``command`` that
 computes it again, ``finished_at``, ``worker``, ``vesfem_version`` and ``code_hash``.
@@ -27,7 +27,7 @@ from vesfem.io.database import current_code, open_db, transaction, worker_name
 
 __all__ = ["KINDS", "StoredDiagram", "save_diagram", "load_diagrams"]
 
-KINDS = ("budding", "section", "sequence", "plane-section")
+KINDS = ("budding", "sequence", "plane-section")
 
 
 @dataclass(frozen=True)

@@ -220,7 +220,7 @@ def plot_budding_diagram(diagram: dict, path, trajectories: dict | None = None) 
 
 def plot_section(section: dict, path) -> str:
     """F(v) = E/8π of every branch of a fixed-c0 SC section
-    (:func:`vesfem.phases.budding.section.fixed_c0_sections`) in a file (:func:`draw_section`)."""
+    (:func:`vesfem.phases.plane.section.traced_section`) in a file (:func:`draw_section`)."""
     fig = Figure(figsize=(6.4, 4.8))
     FigureCanvasAgg(fig)
     draw_section(fig.add_subplot(), section)
@@ -228,10 +228,10 @@ def plot_section(section: dict, path) -> str:
 
 
 def draw_section(ax, section: dict) -> None:
-    """F(v) = E/8π of the prolate, pear and budded (oblate, stomatocyte) branches of a
+    """F(v) = E/8π of the prolate, pear, budded, oblate and stomatocyte branches of a
     fixed-c0 SC section on the matplotlib axes ``ax``, with its transitions (solid
     verticals, stars) and branch points (dotted, circles), as in the classic SC
-    diagrams; the L^pear star is the energy of the two limiting spheres.  Dashed red
+    diagrams; the L^pear and L^sto stars are the energies of the two limiting spheres.  Dashed red
     verticals: where a branch loses or regains stability to an azimuthal number m ≥ 1
     (``nonaxisymmetric_onsets``)."""
     styles = {"prolate": ("C0", "-o"), "pear": ("C2", "--^"), "budded": ("C3", "-s"),

@@ -9,7 +9,6 @@
 * :mod:`~vesfem.phases.budding.tricritical`: the bifurcation C and the tricritical
   points (4.25), (4.42);
 * :mod:`~vesfem.phases.budding.ade_sheets`: the (α, c0, m0) sheets (Fig. 4.5);
-* :mod:`~vesfem.phases.budding.section`: fixed-c0 sections of the SC model;
 * :mod:`~vesfem.phases.budding.verdicts`: the m ≥ 1 verdicts of these diagrams.
 
 R_A = 1 units (``docs/CONVENTIONS.md``).

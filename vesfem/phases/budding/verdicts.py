@@ -8,7 +8,7 @@ from vesfem.core.units import FOUR_PI
 from vesfem.fem.onsets import scan_branch, verdict_fields
 from vesfem.phases.verdicts import branch_scan, interpolated, mapped_onsets, transition_fields
 
-__all__ = ["budding_verdicts", "oblate_verdicts", "section_verdicts"]
+__all__ = ["budding_verdicts", "oblate_verdicts"]
 
 
 def budding_verdicts(row: dict, pear, prolate, alpha: float, c0: float) -> dict:
@@ -55,20 +55,3 @@ def oblate_verdicts(onset) -> dict:
     return {**verdict_fields(verdict(onset.shape)),
             "nonaxisymmetric_onsets": mapped_onsets(
                 scan, lambda s: {"delta_a": s.m / FOUR_PI, "c0_bar": float(s.c0_bar)})}
-
-
-def section_verdicts(point: dict, shapes: dict) -> None:
-    """The verdict of every shape of a :func:`vesfem.phases.budding.section.section_point`:
-    ``shapes`` maps (c0, "prolate") or (c0, root index) to the solved shape; each gets
-    ``stable_all_m``, ``lowest_nonaxisymmetric`` and ``nonaxisymmetric_lowest`` (λ_min
-    of every m, for interpolation in v)."""
-    from vesfem.fem.onsets import verdict
-
-    for (c0, which), shape in shapes.items():
-        v = verdict(shape)
-        fields = dict(verdict_fields(v), nonaxisymmetric_lowest=[list(x) for x in v.lowest])
-        sec = point["sections"][c0]
-        if which == "prolate":
-            sec["prolate_verdict"] = fields
-        else:
-            sec["roots"][which].update(fields)

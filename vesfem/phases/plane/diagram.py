@@ -16,7 +16,8 @@ from pathlib import Path
 
 from vesfem.phases.plane.section import PLANE_BRANCHES, traced_section
 
-__all__ = ["SECTION_KIND", "LINE_KINDS", "plane_diagram", "lines_of", "regions_of"]
+__all__ = ["SECTION_KIND", "LINE_KINDS", "stored_sections", "save_section", "plane_diagram",
+           "lines_of", "regions_of"]
 
 SECTION_KIND = "plane-section"
 #: the kind of a line by the record it joins (a transition's order, a branch point's kind).
@@ -30,16 +31,27 @@ def _params(c0: float, volumes, branches, solve_kwargs: dict) -> dict:
             "settings": {k: solve_kwargs[k] for k in sorted(solve_kwargs)}}
 
 
-def _stored(db, volumes, branches, solve_kwargs) -> dict[float, dict]:
+def stored_sections(db, volumes, branches=PLANE_BRANCHES, solve_kwargs=None) -> dict:
     """The current plane sections of ``db`` with these volumes, branches and settings,
-    by c0."""
+    by c0 ({} without a database)."""
     if db is None or not Path(db).exists():
         return {}
     from vesfem.io.diagram_store import load_diagrams
 
-    key = _params(0.0, volumes, branches, solve_kwargs)
+    key = _params(0.0, volumes, branches, solve_kwargs or {})
     return {d.params["c0"]: d.document for d in load_diagrams(db, SECTION_KIND)
             if d.current and {**d.params, "c0": 0.0} == key}
+
+
+def save_section(db, section: dict, volumes, branches=PLANE_BRANCHES,
+                 solve_kwargs=None) -> None:
+    """Store the traced ``section`` (its own c0) in ``db`` under its key."""
+    from vesfem.io.diagram_store import save_diagram
+
+    c0 = section["c0"]
+    save_diagram(db, SECTION_KIND, _params(c0, volumes, branches, solve_kwargs or {}), section,
+                 f"vesfem phases --model sc --c0 {c0:.10g} --v "
+                 + ",".join(f"{v:.10g}" for v in volumes) + " --json")
 
 
 def _task(c0: float, volumes, branches, solve_kwargs: dict) -> dict:
@@ -94,17 +106,12 @@ def plane_diagram(c0_values, volumes, *, branches=PLANE_BRANCHES, workers: int |
 
     volumes = sorted(float(v) for v in volumes)
     c0_values = sorted(float(c) for c in c0_values)
-    done = _stored(db, volumes, branches, solve_kwargs)
+    done = stored_sections(db, volumes, branches, solve_kwargs)
     todo = [c for c in c0_values if c not in done]
 
     def save(i: int, section: dict) -> None:
         if db is not None:
-            from vesfem.io.diagram_store import save_diagram
-
-            c0 = todo[i]
-            save_diagram(db, SECTION_KIND, _params(c0, volumes, branches, solve_kwargs), section,
-                         f"vesfem phases --model sc --c0 {c0:.10g} --v "
-                         + ",".join(f"{v:.10g}" for v in volumes) + " --json")
+            save_section(db, section, volumes, branches, solve_kwargs)
 
     computed = run_tasks(_task, [(c, volumes, tuple(branches), solve_kwargs) for c in todo],
                          workers=workers,

@@ -17,7 +17,8 @@ the fold is the ``pear`` branch (the saddle), the rest the ``budded`` branch.
   (:func:`vesfem.theory.vesiculation.sc_limit_state`).
 * Every transition carries the verdict against cos(mφ), m = 1..6, of both its shapes
   (``stable_all_m_from``, ``..._to``), every branch point and every row's shape its own
-  (:mod:`vesfem.fem.onsets`).
+  (:mod:`vesfem.fem.onsets`); ``nonaxisymmetric_onsets`` lists where a branch's λ_min(m)
+  changes sign between neighbouring rows (interpolated between them).
 * Branch points: every located fold (``M^sto``, ``M^pear``, the limits of metastability
   of the stomatocytes and budded shapes; ``F^pro``, ``F^ob`` on the symmetric branches,
   such as the prolate's turn near v = √2/2 at large c0; kind ``fold``) and the
@@ -36,8 +37,8 @@ from vesfem.core.model import Model
 from vesfem.core.shape import Shape
 from vesfem.fem.onsets import verdict, verdict_fields
 from vesfem.phases.fixed_volume.crossings import sign_change_bracket
-from vesfem.phases.plane.traced import TracedBranch, trace_sc_branch
-from vesfem.phases.verdicts import transition_fields
+from vesfem.phases.plane.traced import ASYMMETRIC, TracedBranch, trace_sc_branch
+from vesfem.phases.verdicts import onset_rows, transition_fields
 from vesfem.solver.collocation import solve
 from vesfem.theory.vesiculation import sc_limit_state
 
@@ -57,19 +58,24 @@ FOLD_NAMES = {"prolate": "F^pro", "oblate": "F^ob", "stomatocyte": "M^sto",
 BIFURCATION = {"stomatocyte": ("C^sto", "oblate"), "pear": ("M^pro", "prolate")}
 #: v of a solved transition is located to this.
 V_XTOL = 1e-10
+#: The asymmetric branches are traced up to this v, past their folds.
+ASYMMETRIC_V_MAX = 0.99
 
 
 def trace_branches(c0: float, v_min: float, v_max: float, *, branches=PLANE_BRANCHES,
                    progress=None, **solve_kwargs) -> tuple[dict[str, TracedBranch], dict]:
     """Every branch of ``branches`` at ``c0`` traced over [v_min, v_max] (the pear only
     for c0 > 0; ``progress(branch)`` after each), and {branch: reason} for those that
-    could not be started."""
+    could not be started.  The asymmetric branches are traced up to ``ASYMMETRIC_V_MAX``:
+    their second sheet (budded, the lower stomatocytes) comes back into the range from
+    their fold, a maximum of v that may lie above it."""
     traced, missing = {}, {}
     for branch in branches:
         if branch == "pear" and not c0 > 0.0:
             continue
+        top = max(v_max, ASYMMETRIC_V_MAX) if branch in ASYMMETRIC else v_max
         try:
-            traced[branch] = trace_sc_branch(branch, c0, v_min, v_max,
+            traced[branch] = trace_sc_branch(branch, c0, v_min, top,
                                              solve_kwargs=solve_kwargs)
         except ConvergenceError as e:
             missing[branch] = str(e)
@@ -152,7 +158,9 @@ def _solved_on(sheet: list[Shape], v: float, solve_kwargs: dict) -> Shape:
                  junction=near.state.junction, **solve_kwargs)
 
 
-def _transitions(sheets: dict[str, list], solve_kwargs: dict) -> list[dict]:
+def _transitions(sheets: dict[str, list], v_min: float, v_max: float,
+                 solve_kwargs: dict) -> list[dict]:
+    """The first-order transitions of :data:`TRANSITIONS` in [v_min, v_max]."""
     out = []
     for name, a, b in TRANSITIONS:
         if b == "budded" and "budded" not in sheets:
@@ -160,8 +168,8 @@ def _transitions(sheets: dict[str, list], solve_kwargs: dict) -> list[dict]:
         sa, sb = sheets.get(a), sheets.get(b)
         if not sa or not sb:
             continue
-        lo = max(min(s[0].v for s in sa), min(s[0].v for s in sb))
-        hi = min(max(s[-1].v for s in sa), max(s[-1].v for s in sb))
+        lo = max(min(s[0].v for s in sa), min(s[0].v for s in sb), v_min)
+        hi = min(max(s[-1].v for s in sa), max(s[-1].v for s in sb), v_max)
         if not lo < hi:
             continue
         grid = np.linspace(lo, hi, 400)
@@ -229,11 +237,12 @@ def _limits(c0: float, v_min: float, v_max: float) -> list[dict]:
     return out
 
 
-def _rows(sheets: dict[str, list], volumes, solve_kwargs: dict) -> list[dict]:
+def _rows(sheets: dict[str, list], volumes, solve_kwargs: dict) -> tuple[list, list]:
     """Per v of ``volumes``, each branch's lowest shape solved there (E/8π; None where
     the branch has no shape at that v or the solve fails) and, under ``verdicts``, its
-    verdict against the modes cos(mφ), m = 1..6."""
-    rows = []
+    verdict against the modes cos(mφ), m = 1..6; and the onsets where a branch's λ_min(m)
+    changes sign between neighbouring volumes (interpolated, :func:`onset_rows`)."""
+    rows, per_branch = [], {name: [] for name in sheets}
     for v in volumes:
         row, verdicts = {"v": v}, {}
         for name, s in sheets.items():
@@ -243,25 +252,33 @@ def _rows(sheets: dict[str, list], volumes, solve_kwargs: dict) -> list[dict]:
             except ConvergenceError:
                 shape = None
             row[name] = None if shape is None else shape.energy / EIGHT_PI
-            if shape is not None:
-                verdicts[name] = verdict_fields(verdict(shape))
+            found = None if shape is None else verdict(shape)
+            per_branch[name].append(found)
+            if found is not None:
+                verdicts[name] = verdict_fields(found)
         rows.append({**row, "verdicts": verdicts})
-    return rows
+    onsets = [o for name, found in per_branch.items()
+              for o in onset_rows(list(volumes), found, name)]
+    return rows, onsets
 
 
 def traced_section(c0: float, volumes, *, branches=PLANE_BRANCHES, progress=None,
                    **solve_kwargs) -> dict:
     """The SC section at ``c0`` over the range of ``volumes`` from the traced
     ``branches``: the JSON document of ``vesfem phases --c0`` (``branches`` as [v, E/8π]
-    in path order, ``branch_ends``, ``missing``, ``transitions``, ``branch_points`` and
-    ``rows``, each branch solved at every v of ``volumes``)."""
+    in path order, ``branch_ends``, ``missing``, ``transitions``, ``branch_points``,
+    ``rows``, each branch solved at every v of ``volumes``, and
+    ``nonaxisymmetric_onsets``, where a branch changes its stability to an m ≥ 1 between
+    neighbouring rows)."""
     v_min, v_max = min(volumes), max(volumes)
     traced, missing = trace_branches(c0, v_min, v_max, branches=branches, progress=progress,
                                      **solve_kwargs)
-    pieces = {name: _in_range(path, v_min, v_max) for name, path in named_paths(traced).items()}
-    sheets = {name: [s for piece in p for s in _sheets(piece)] for name, p in pieces.items()}
-    transitions = _transitions(sheets, solve_kwargs) + _limits(c0, v_min, v_max)
+    paths = named_paths(traced)
+    pieces = {name: _in_range(path, v_min, v_max) for name, path in paths.items()}
+    sheets = {name: _sheets(path) for name, path in paths.items()}
+    transitions = _transitions(sheets, v_min, v_max, solve_kwargs) + _limits(c0, v_min, v_max)
     points = [b for b in _branch_points(traced) if v_min <= b["v"] <= v_max]
+    rows, onsets = _rows(sheets, volumes, solve_kwargs)
     return {
         "model": "sc", "c0": c0,
         "branches": {name: [[s.v, s.energy / EIGHT_PI] for piece in p for s in piece]
@@ -272,5 +289,6 @@ def traced_section(c0: float, volumes, *, branches=PLANE_BRANCHES, progress=None
         "missing": missing,
         "transitions": sorted(transitions, key=lambda r: -r["v"]),
         "branch_points": sorted(points, key=lambda r: -r["v"]),
-        "rows": _rows(sheets, volumes, solve_kwargs),
+        "rows": rows,
+        "nonaxisymmetric_onsets": onsets,
     }
