@@ -1,25 +1,41 @@
 """Branches traced in v through their folds: the pear branch at c0 = 3 turns at M^pear
 and goes on as the budded shapes (the section used to stop there, or interpolate it)."""
+import math
+
 import numpy as np
 import pytest
 
+from vesfem.core.errors import ConvergenceError
 from vesfem.core.model import Model
-from vesfem.phases.plane.traced import SYMMETRY_TOL, asymmetry, trace_sc_branch
+from vesfem.phases.plane.traced import (
+    SYMMETRY_TOL,
+    asymmetry,
+    start_shape,
+    trace_sc_branch,
+)
+from vesfem.solver.area_difference import pears
+from vesfem.solver.atlas import GRID
 from vesfem.solver.branches import solve_shape
 from vesfem.solver.collocation import solve
+from vesfem.solver.sc_shapes import continued
 
 C0 = 3.0
+EIGHT_PI = 8.0 * math.pi
 
 
 @pytest.fixture(scope="module")
 def pear():
-    """Started at v = 0.85 (where its guess converges), so traced over [0.85, 0.9]."""
+    """Started from the atlas at v = 0.88 (in the range), traced over [0.87, 0.9]."""
     return trace_sc_branch("pear", C0, 0.87, 0.90)
 
 
-def _solve(shape, v):
-    return solve(Model("sc", v=v, c0=C0), shape.state.warm, branch=shape.branch,
+def _solve_at(shape, v, c0):
+    return solve(Model("sc", v=v, c0=c0), shape.state.warm, branch=shape.branch,
                  junction=shape.state.junction)
+
+
+def _solve(shape, v):
+    return _solve_at(shape, v, C0)
 
 
 def test_the_fold_is_located_where_v_is_largest(pear):
@@ -45,7 +61,7 @@ def test_two_sheets_meet_at_the_fold(pear):
     assert after.neck_radius < before.neck_radius
     assert abs(after.m - before.m) > 1e-2
     assert [e.kind for e in pear.ends] == ["range", "range"]
-    assert min(s.v for s in pear.shapes) == pytest.approx(0.85, abs=1e-12)
+    assert min(s.v for s in pear.shapes) == pytest.approx(0.87, abs=1e-12)   # solved at the bound
 
 
 def test_asymmetry_tells_pears_from_oblates(pear):
@@ -66,3 +82,86 @@ def test_the_path_is_named_pear_up_to_the_fold_and_budded_beyond(pear):
     saddle = _solve(min(paths["pear"], key=lambda s: abs(s.v - v)), v)
     budded = _solve(min(paths["budded"], key=lambda s: abs(s.v - v)), v)
     assert budded.energy < saddle.energy and budded.neck_radius < saddle.neck_radius
+
+
+# --- the routes to the pear and stomatocyte branches (issue 23) -----------------------
+@pytest.fixture(scope="module")
+def pear_routes():
+    """The pear path at c0 = 3 traced from its atlas start (a grid v inside the range)
+    and from the old start, the pear solved from its guess at v = 0.85."""
+    new = start_shape("pear", C0, 0.75, 0.9)
+    assert new.v in GRID and new.v != 0.85
+    old = solve_shape(Model("sc", v=0.85, c0=C0), "pear")
+    return (trace_sc_branch("pear", C0, 0.75, 0.9, start=new),
+            trace_sc_branch("pear", C0, 0.75, 0.9, start=old))
+
+
+def _bifurcation(t):
+    (end,) = [e for e in t.ends if e.kind == "bifurcation"]
+    return end
+
+
+def _d_pear(t):
+    """D^pear: the v where the prolate and the budded shape (the sheet after the fold,
+    solved from its nearest traced shape) have equal energies, by Brent's method."""
+    from scipy.optimize import brentq
+
+    k = next(i for i, s in enumerate(t.shapes) if s is t.folds[0].shape)
+    budded = t.shapes[k + 1:]
+    prolate = solve_shape(Model("sc", v=0.82, c0=C0), "prolate")
+
+    def gap(v):
+        near = min(budded, key=lambda s: abs(s.v - v))
+        return _solve(prolate, v).energy - _solve(near, v).energy
+    return brentq(gap, 0.815, 0.835, xtol=1e-10)
+
+
+def test_the_atlas_route_gives_the_old_routes_pear_path(pear_routes):
+    """Started from the atlas at another v, the path has the same fold M^pear, the same
+    pitchfork M^pro with the prolates and the same D^pear as from the old start: one
+    branch, whichever solved point it is entered at (v to 1e-6, energies to 1e-6 of the
+    collocation on two meshes)."""
+    new, old = pear_routes
+    (fold_new,), (fold_old,) = new.folds, old.folds
+    assert fold_new.value == pytest.approx(fold_old.value, abs=1e-6)
+    assert fold_new.shape.energy == pytest.approx(fold_old.shape.energy, rel=1e-6)
+    b_new, b_old = _bifurcation(new), _bifurcation(old)
+    assert b_new.v == pytest.approx(b_old.v, abs=1e-6)
+    assert b_new.shape.energy == pytest.approx(b_old.shape.energy, rel=1e-6)
+    assert asymmetry(b_new.shape) < SYMMETRY_TOL
+    assert _d_pear(new) == pytest.approx(_d_pear(old), abs=1e-6)
+
+
+def test_the_pear_at_c0_2_5_is_found_and_is_a_fresh_solve():
+    """c0 = 2.5: the old route (in c0 from (0.85, 3)) turned back at c0 = 2.66; from the
+    atlas the pear is found, and its shape at a sampled v is the pear solved afresh
+    there from the atlas (the root of c̄0 = c0 of the same m) to 1e-8 in E/8π."""
+    t = trace_sc_branch("pear", 2.5, 0.74, 0.76)
+    assert min(asymmetry(s) for s in t.shapes) > 100 * SYMMETRY_TOL
+    v = 0.7515
+    mine = _solve_at(min(t.shapes, key=lambda s: abs(s.v - v)), v, 2.5)
+    fresh = min(pears(Model("sc", v=v, c0=2.5)), key=lambda s: abs(s.m - mine.m))
+    assert mine.energy / EIGHT_PI == pytest.approx(fresh.energy / EIGHT_PI, abs=1e-8)
+    assert mine.m == pytest.approx(fresh.m, rel=1e-6)
+
+
+def test_below_the_atlas_the_pear_route_says_where_it_ended():
+    """c0 = 1: the pear near the atlas's lowest c̄0 followed down in v and then in c0
+    turns back above c0 = 2: the reason names both legs and where they ended."""
+    with pytest.raises(ConvergenceError) as e:
+        start_shape("pear", 1.0, 0.72, 0.95)
+    message = str(e.value)
+    assert "followed down in v, it turned back at v = " in message
+    assert "followed in c0 from" in message and "it turned back at c0 = 2." in message
+
+
+def test_the_stomatocyte_at_c0_0_3_is_a_fresh_solve():
+    """c0 = 0.3, beyond where the path in c0 at v = 0.64 turns back: reached at v = 0.5
+    and equal to the stomatocyte solved afresh from its guess at (0.5, 0), carried in c0
+    by natural continuation (another path), to 1e-8 in E/8π."""
+    shape = start_shape("stomatocyte", 0.3, 0.55, 0.7)
+    assert shape.v == pytest.approx(0.5) and shape.c0 == pytest.approx(0.3)
+    fresh = continued(solve_shape(Model("sc", v=0.5, c0=0.0), "stomatocyte"),
+                      Model("sc", v=0.5, c0=0.0), "c0", 0.3, {})
+    assert shape.energy / EIGHT_PI == pytest.approx(fresh.energy / EIGHT_PI, abs=1e-8)
+    assert shape.neck_radius == pytest.approx(fresh.neck_radius, rel=1e-5)

@@ -1,12 +1,22 @@
 """The axisymmetric SC branches at fixed c0, each followed in v by pseudo-arclength
 through its folds (R_A = 1 units).
 
-A branch is started where its guess converges (``prolate`` and ``oblate`` from the
-spheroids, :func:`vesfem.solver.branches.solve_shape`; the ``stomatocyte`` at
-(0.64, c0 = 0) and the ``pear`` at (0.85, 3), each followed to the section's c0 by
-pseudo-arclength in c0 at fixed v, :func:`start_shape`) and then traced in v both ways
-(:func:`vesfem.solver.arclength.arclength_path`) until it leaves the section's v range
-or ends:
+A branch is started where its route reaches the section's c0 (:func:`start_shape`) and
+then traced in v both ways (:func:`vesfem.solver.arclength.arclength_path`) until it
+leaves the section's v range or ends.  The routes:
+
+* ``prolate`` and ``oblate``: their spheroid guesses at the range's largest v
+  (:func:`vesfem.solver.branches.solve_shape`);
+* ``pear``: solved from the pear atlas (:func:`vesfem.solver.area_difference.pears`, the
+  roots of c̄0(m) = c0 (4.3) on the ΔA pear branch) at the atlas volume whose branch
+  spans c0, the one nearest the section's range; below the atlas's c̄0 the pear near its
+  lowest c̄0 is followed down in v and then in c0 (:data:`PEAR_LEG`);
+* ``stomatocyte``: its guess at c0 = 0 followed by legs in c0 and v
+  (:data:`STOMATOCYTE_ROUTES`), each a pseudo-arclength path in one parameter; a leg
+  that turns back (a fold) or whose neck closes does not arrive, and the next route is
+  tried.
+
+The trace in v:
 
 * at a **fold** (dv/ds = 0, a limit of metastability) the path turns and goes on: the
   fold is located where it is (solved, not interpolated) and kept;
@@ -21,35 +31,50 @@ or ends:
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from vesfem.core.defaults import DEFAULT_TOL
 from vesfem.core.errors import ConvergenceError
 from vesfem.core.model import Model
 from vesfem.core.shape import Shape
+from vesfem.solver import atlas as pear_atlas
 from vesfem.solver.arclength import arclength_path
+from vesfem.solver.area_difference import pears
 from vesfem.solver.branches import solve_shape
 from vesfem.solver.collocation import solve
-from vesfem.solver.sc_shapes import PEAR_START
+from vesfem.solver.sc_shapes import lean
 
-__all__ = ["NECK_END", "SYMMETRY_TOL", "START_V", "TracedBranch", "BranchEnd", "asymmetry",
-           "start_shape", "trace_sc_branch"]
+__all__ = ["NECK_END", "SYMMETRY_TOL", "STOMATOCYTE_ROUTES", "PEAR_LEG", "TracedBranch",
+           "BranchEnd", "asymmetry", "start_shape", "trace_sc_branch"]
 
 #: A traced branch ends where its neck radius (R_A units) falls below this.
 NECK_END = 0.02
 #: A fold whose shape's :func:`asymmetry` is below this is a symmetric bifurcation.
 SYMMETRY_TOL = 1e-3
-#: Where the trace of a branch starts by default (the stomatocyte at c0 = 0, then
-#: followed in c0; the pear where its guess converges); the symmetric branches start at
-#: the range's largest v, nearest the sphere, where their spheroid guesses hold.
-START_V = {"stomatocyte": 0.64, "pear": PEAR_START[0]}
-#: The c0 at which a branch's guess converges, from where it is followed in c0.
-ROUTE_C0 = {"stomatocyte": 0.0, "pear": PEAR_START[1]}
 #: The branches solved on the whole contour, up/down asymmetric.
 ASYMMETRIC = ("stomatocyte", "pear")
-#: The most points of the stomatocyte's path in c0 to the section's c0.
-START_POINTS = 80
+#: The stomatocyte's routes for c0 > 0 (+1) and c0 < 0 (−1), tried in turn: the v where
+#: its guess at c0 = 0 is solved and the corners (c0_k, v_k) of a staircase from there
+#: (a leg in c0 to c0_k, then one in v to v_k), those short of the section's c0; the
+#: last leg is in c0 to it.  At v = 0.64 the path in c0 turns back (its fold M^sto) at
+#: c0 ≈ 0.063 and at v = 0.5 at c0 ≈ 0.48; towards c0 < 0 its neck closes (at
+#: c0 ≈ −0.72 for v = 0.64) sooner the smaller v, so the staircase climbs in v below
+#: M^sto (v ≈ 0.79 at c0 = −0.5, 0.87 at c0 = −1).
+STOMATOCYTE_ROUTES = {1: ((0.64, ()), (0.5, ())),
+                      -1: ((0.64, ((-0.5, 0.78), (-1.0, 0.85), (-1.5, 0.9))),)}
+#: Below the pear atlas's c̄0: the pear at its smallest volume, at this fraction of the
+#: way from the lowest c̄0 of its branch to the largest, is followed down in v as far as
+#: it goes, and from halfway down in c0.
+PEAR_LEG = 0.1
+#: The lowest v a route goes to (that of the sections' range).
+V_LOW = 0.5
+#: The pseudo-arclength step of a leg of a route, per parameter.
+LEG_DS = {"c0": 0.1, "v": 0.02}
+#: The most points of a leg.
+LEG_POINTS = 80
 
 
 @dataclass(frozen=True)
@@ -92,39 +117,140 @@ def asymmetry(shape: Shape) -> float:
     return float(np.max(np.abs(psi + psi[::-1] - math.pi)))
 
 
-def start_shape(branch: str, c0: float, v: float, solve_kwargs: dict | None = None) -> Shape:
-    """A converged shape of ``branch`` at (v, c0) to trace from (raises ConvergenceError).
-
-    The stomatocyte and the pear are solved where their guesses converge (c0 = 0 and
-    c0 = 3, :data:`ROUTE_C0`) and followed from there to c0 by pseudo-arclength in c0 at
-    fixed v; where the branch turns back in c0 (a fold) or its neck closes before c0 is
-    reached, it does not exist at (v, c0) on that route.  The last point before c0 is
-    solved at c0."""
-    solve_kwargs = solve_kwargs or {}
-    origin = ROUTE_C0.get(branch, c0)
-    model = Model("sc", v=v, c0=origin)
-    last = solve_shape(model, branch, **solve_kwargs)
-    if origin == c0:
-        return last
-    reached = origin
-    for point in arclength_path(last, model, "c0", ds=0.1, direction=1 if c0 > origin else -1,
-                                max_points=START_POINTS,
-                                bounds=(min(c0, origin), max(c0, origin)),
+def _follow(shape: Shape, parameter: str, target: float,
+            solve_kwargs: dict) -> tuple[Shape, str]:
+    """``shape`` followed in ``parameter`` (v or c0, the other fixed) towards ``target``
+    by pseudo-arclength: (the shape solved at ``target``, "") or (the farthest shape
+    reached, why it stopped there: the path turned back, its neck closed, it reached a
+    symmetric shape (an asymmetric branch) or it stalled)."""
+    here = getattr(shape, parameter)
+    if here == target:
+        return shape, ""
+    last, reached, why = shape, here, "it stalled"
+    for point in arclength_path(shape, Model("sc", v=shape.v, c0=shape.c0), parameter,
+                                ds=LEG_DS[parameter], direction=1 if target > here else -1,
+                                max_points=LEG_POINTS,
+                                bounds=(min(target, here), max(target, here)),
                                 locate_folds=False, on_failure="stop",
                                 solve_kwargs=solve_kwargs):
         neck = point.shape.neck_radius
-        if neck is not None and neck < NECK_END or abs(point.value - c0) > abs(reached - c0):
-            break   # the neck closes, or the branch turns back in c0 before reaching it
+        if neck is not None and neck < NECK_END:
+            why = f"its neck closed below {NECK_END:g}"
+            break
+        if abs(point.value - target) > abs(reached - target):
+            why = "it turned back"
+            break
+        if not shape.symmetric and asymmetry(point.shape) < SYMMETRY_TOL:
+            why = "it reached an up/down symmetric shape"
+            break
         last, reached = point.shape, point.value
-    try:
-        if abs(reached - c0) < 0.2:
-            return solve(Model("sc", v=v, c0=c0), last.state.warm, branch=branch,
-                         junction=last.state.junction, **solve_kwargs)
-    except ConvergenceError:
-        pass
-    raise ConvergenceError(f"the {branch} branch could not be followed from c0 = {origin:g} "
-                           f"to c0 = {c0:g} at v = {v:g}: it turned back or its neck closed "
-                           f"at c0 = {reached:.6g}")
+    else:
+        why = "" if abs(reached - target) < 2.0 * LEG_DS[parameter] else why
+    if not why:
+        try:
+            at = Model("sc", **{"v": last.v, "c0": last.c0, parameter: target})
+            return solve(at, last.state.warm, branch=last.branch,
+                         junction=last.state.junction, **solve_kwargs), ""
+        except ConvergenceError:
+            why = f"the solve at {parameter} = {target:g} did not converge"
+    return last, f"{why} at {parameter} = {reached:.6g}"
+
+
+def _leg(shape: Shape, parameter: str, target: float, solve_kwargs: dict) -> Shape:
+    """:func:`_follow` to ``target``; ConvergenceError saying where it ended otherwise."""
+    at, why = _follow(shape, parameter, target, solve_kwargs)
+    if why:
+        raise ConvergenceError(f"followed in {parameter} from (v, c0) = ({shape.v:.6g}, "
+                               f"{shape.c0:.6g}) towards {target:g}, {why}")
+    return at
+
+
+def _stomatocyte(c0: float, solve_kwargs: dict) -> Shape:
+    """The stomatocyte at c0 by the first of :data:`STOMATOCYTE_ROUTES` that arrives."""
+    side = 1 if c0 > 0.0 else -1
+    tried = []
+    for v, corners in STOMATOCYTE_ROUTES[side]:
+        model = Model("sc", v=v, c0=0.0)
+        try:
+            shape = lean(solve_shape(model, "stomatocyte", **solve_kwargs), model, solve_kwargs)
+            for c0_k, v_k in corners:
+                if side * (c0 - c0_k) <= 0.0:
+                    break
+                shape = _leg(_leg(shape, "c0", c0_k, solve_kwargs), "v", v_k, solve_kwargs)
+                shape = lean(shape, Model("sc", v=shape.v, c0=shape.c0), solve_kwargs)
+            return _leg(shape, "c0", c0, solve_kwargs)
+        except ConvergenceError as e:
+            tried.append(f"from (v, c0) = ({v:g}, 0): {e}")
+    raise ConvergenceError(f"no stomatocyte route reached c0 = {c0:g}: " + "; ".join(tried))
+
+
+def _widest(shapes: list[Shape]) -> Shape:
+    """The pear of widest neck (furthest from its limit shape)."""
+    return max(shapes, key=lambda s: math.inf if s.neck_radius is None else s.neck_radius)
+
+
+def _atlas_pear(v: float, c0: float, strict: bool, solve_kwargs: dict) -> Shape:
+    """The widest-necked pear at (v, c0) by :func:`pears`; with ``strict`` an
+    AtlasFallback (the atlas could not answer: the branch would be followed, slowly) is
+    raised instead."""
+    with warnings.catch_warnings():
+        if strict:
+            warnings.simplefilter("error", pear_atlas.AtlasFallback)
+        return _widest(pears(Model("sc", v=v, c0=c0), **solve_kwargs))
+
+
+def _pear(c0: float, v_min: float, v_max: float, solve_kwargs: dict) -> Shape:
+    """The pear at c0 from the atlas (:func:`vesfem.solver.area_difference.pears`) at a
+    grid volume whose branch spans c0: the nearest [v_min, v_max], c0 farthest from the
+    ends of its span first; below the atlas's c̄0 by the legs of :data:`PEAR_LEG`."""
+    book = pear_atlas.load(solve_kwargs.get("tol", DEFAULT_TOL))
+    spans = {g: (min(c), max(c)) for g in pear_atlas.GRID
+             if (c := [p.c0_bar for p in book.branch(g)])}
+    inside = sorted((g for g, (lo, hi) in spans.items() if lo < c0 < hi),
+                    key=lambda g: (max(v_min - g, g - v_max, 0.0),
+                                   -min(c0 - spans[g][0], spans[g][1] - c0)))
+    tried = []
+    for g in inside[:3]:
+        try:
+            return _atlas_pear(g, c0, True, solve_kwargs)
+        except pear_atlas.AtlasFallback as e:
+            tried.append(f"at v = {g:g}: {e}")
+        except ConvergenceError as e:
+            tried.append(f"at v = {g:g}: {e}")
+    if inside:   # the atlas could not answer: the branch followed at the first volume
+        try:
+            return _atlas_pear(inside[0], c0, False, solve_kwargs)
+        except ConvergenceError as e:
+            tried.append(f"followed at v = {inside[0]:g}: {e}")
+    lowest = min(lo for lo, _ in spans.values())
+    where = (f"the pear atlas spans c̄0 in [{lowest:.4g}, "
+             f"{max(hi for _, hi in spans.values()):.4g}] over v = "
+             f"{min(spans):g}..{max(spans):g}")
+    if tried or c0 > lowest:
+        raise ConvergenceError(f"no pear at c0 = {c0:g}: {where}; " + "; ".join(tried))
+    g = min(spans)
+    lo, hi = spans[g]
+    c_leg = lo + PEAR_LEG * (hi - lo)
+    pear = _atlas_pear(g, c_leg, False, solve_kwargs)
+    turn, why = _follow(pear, "v", V_LOW, solve_kwargs)
+    try:   # in c0 from halfway down: at the turn the pear is all but symmetric
+        return _leg(_leg(pear, "v", 0.5 * (g + turn.v), solve_kwargs), "c0", c0, solve_kwargs)
+    except ConvergenceError as e:
+        raise ConvergenceError(f"no pear at c0 = {c0:g}: {where}; the pear at (v, c0) = "
+                               f"({g:g}, {c_leg:.4g}) followed down in v, {why}; {e}") from None
+
+
+def start_shape(branch: str, c0: float, v_min: float, v_max: float,
+                solve_kwargs: dict | None = None) -> Shape:
+    """A converged shape of ``branch`` at c0 to trace [v_min, v_max] from, by its route
+    (the module's docstring); ConvergenceError, saying what was tried and where it
+    ended, where the route does not reach c0."""
+    solve_kwargs = solve_kwargs or {}
+    if branch == "pear":
+        return _pear(c0, v_min, v_max, solve_kwargs)
+    if branch == "stomatocyte":
+        return _stomatocyte(c0, solve_kwargs)
+    return solve_shape(Model("sc", v=v_max, c0=c0), branch, **solve_kwargs)
 
 
 def _half_path(shape: Shape, c0: float, direction: int, bounds, ds: float, max_points: int,
@@ -165,8 +291,9 @@ def _half_path(shape: Shape, c0: float, direction: int, bounds, ds: float, max_p
         end = BranchEnd("points", shapes[-1].v, shapes[-1],
                         f"the path reached max_points = {max_points}")
     if end is None:   # the path left the range: its last step solved at the bound
-        last = shapes[-1] if shapes else shape
-        bound = min(bounds, key=lambda b: abs(b - last.v))
+        last = shapes[-1] if shapes else shape   # the bound it left by (ahead at first)
+        bound = (min(bounds, key=lambda b: abs(b - last.v)) if shapes
+                 else bounds[1] if direction > 0 else bounds[0])
         try:
             if last.v == bound:
                 raise ConvergenceError("already at the bound")
@@ -180,23 +307,27 @@ def _half_path(shape: Shape, c0: float, direction: int, bounds, ds: float, max_p
 
 
 def trace_sc_branch(branch: str, c0: float, v_min: float, v_max: float, *,
-                    v_start: float | None = None, ds: float = 0.02, max_points: int = 120,
+                    start: Shape | None = None, ds: float = 0.02, max_points: int = 120,
                     solve_kwargs: dict | None = None) -> TracedBranch:
     """``branch`` (prolate, oblate, stomatocyte or pear) at c0 traced in v over
-    [v_min, v_max] from ``v_start``, ``max_points`` at most each way.  A branch that
-    starts at a fixed v (:data:`START_V`) outside that range is traced over the range
-    widened to it."""
+    [v_min, v_max] from ``start`` (a converged shape of it at c0; default its route's,
+    :func:`start_shape`), ``max_points`` at most each way.  A start outside that range
+    widens it; ConvergenceError where no traced shape lies in the range."""
     solve_kwargs = solve_kwargs or {}
-    if v_start is None:
-        v_start = START_V.get(branch, v_max)
-    if branch not in START_V:
-        v_start = min(max(v_start, v_min), v_max)
-    start = start_shape(branch, c0, v_start, solve_kwargs)
+    if start is None:
+        start = start_shape(branch, c0, v_min, v_max, solve_kwargs)
     if branch in ASYMMETRIC and asymmetry(start) < SYMMETRY_TOL:
-        raise ConvergenceError(f"the {branch} route to (v, c0) = ({v_start:g}, {c0:g}) ends "
+        raise ConvergenceError(f"the {branch} route to (v, c0) = ({start.v:g}, {c0:g}) ends "
                                "on an up/down symmetric shape: no such branch there")
-    bounds = (min(v_min, v_start), max(v_max, v_start))
+    bounds = (min(v_min, start.v), max(v_max, start.v))
     down, folds_down, end_down = _half_path(start, c0, -1, bounds, ds, max_points, solve_kwargs)
     up, folds_up, end_up = _half_path(start, c0, 1, bounds, ds, max_points, solve_kwargs)
-    return TracedBranch(branch, c0, [*reversed(down), start, *up],
-                        [*reversed(folds_down), *folds_up], [end_down, end_up])
+    shapes = [*reversed(down), start, *up]
+    if not any(v_min - 1e-12 <= s.v <= v_max + 1e-12 for s in shapes):
+        raise ConvergenceError(
+            f"the {branch} branch at c0 = {c0:g} traced from v = {start.v:.6g} lies at "
+            f"v in [{min(s.v for s in shapes):.6g}, {max(s.v for s in shapes):.6g}], outside "
+            f"[{v_min:g}, {v_max:g}] (its ends: {end_down.kind} at {end_down.v:.6g}, "
+            f"{end_up.kind} at {end_up.v:.6g})")
+    return TracedBranch(branch, c0, shapes, [*reversed(folds_down), *folds_up],
+                        [end_down, end_up])
