@@ -2,7 +2,9 @@
 
 Every script takes ``--quick`` (small resolution, for CI: tests/test_examples.py),
 ``--out DIR`` (where the PNG goes, default ``examples/figures``) and
-``--meshes DIR`` (where meshes go, default ``meshes``), and prints the paths it wrote.
+``--meshes DIR`` (where meshes go, default ``meshes``) and ``--db FILE`` (a results
+database that the scripts computing ΔA energy branches read them from and store them in,
+:mod:`vesfem.phases.budding.branch_store`; default none), and prints the paths it wrote.
 """
 from __future__ import annotations
 
@@ -27,6 +29,10 @@ def parse_args(doc: str, argv=None) -> argparse.Namespace:
                     help=f"figure directory (default {FIGURES})")
     ap.add_argument("--meshes", type=Path, default=MESHES,
                     help=f"mesh directory (default {MESHES})")
+    ap.add_argument("--db", type=Path, default=None,
+                    help="results database of the energy branches (pear, symmetric): read "
+                         "when it holds them for this code, stored when computed "
+                         "(default: none)")
     args = ap.parse_args(argv)
     # floating-point warnings of failed continuation steps (retried with smaller
     # steps) are noise here: the result is a converged shape or an exception

@@ -14,6 +14,7 @@ prints T and, per v, how far the computed L^pear lies from (4.26).
 
     python examples/fig_4_2_ade_budding.py
     python examples/fig_4_2_ade_budding.py --quick
+    python examples/fig_4_2_ade_budding.py --db branches.sqlite   # branches kept for a rerun
 """
 from __future__ import annotations
 
@@ -27,15 +28,16 @@ from vesfem.viz.plots import plot_budding_diagram
 ALPHA = 4.0
 
 
-def compute(quick: bool) -> dict:
-    """The diagram at α = 4 (two volumes in the quick form)."""
+def compute(quick: bool, db=None) -> dict:
+    """The diagram at α = 4 (two volumes in the quick form); its ΔA branches from, or
+    to, the results database ``db``."""
     volumes = [0.8, 0.85] if quick else list(np.linspace(0.76, 0.92, 9))
-    return budding_diagram(volumes, ALPHA)
+    return budding_diagram(volumes, ALPHA, db=db)
 
 
 def main(argv=None):
     args = parse_args(__doc__, argv)
-    diagram = compute(args.quick)
+    diagram = compute(args.quick, args.db)
     for r in diagram["rows"]:
         print(f"v = {r['v']:.4f}  lower end: {r['lower_end']}  G_a''(m_C) = {r['g2_C']:.4f}  "
               f"L computed − (4.26) = {r['L_computed'] - r['L']:.2e}")

@@ -13,6 +13,7 @@ point P, (m_s,D + m_a,D)/2 (4.31), linearly in α.  The script prints the table.
 
     python examples/fig_4_5_ade_sheets.py
     python examples/fig_4_5_ade_sheets.py --quick
+    python examples/fig_4_5_ade_sheets.py --db branches.sqlite   # branches kept for a rerun
 """
 from __future__ import annotations
 
@@ -26,11 +27,12 @@ V = 0.8
 WINDOW = (10.0, 30.0)   # the m0 range drawn in the left panel
 
 
-def compute(quick: bool) -> dict:
-    """The sheets at v = 0.8 (four α in the quick form)."""
+def compute(quick: bool, db=None) -> dict:
+    """The sheets at v = 0.8 (four α in the quick form); the ΔA branches from, or to,
+    the results database ``db``."""
     alphas = ([0.25, 0.5, 2.0, 10.0] if quick else
               [0.0625, 0.125, 0.25, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 6.0, 10.0, 20.0, 50.0])
-    return budding_sheets(V, alphas)
+    return budding_sheets(V, alphas, db=db)
 
 
 def _sheet(ax, alpha, m0, c0, colour):
@@ -44,7 +46,7 @@ def _sheet(ax, alpha, m0, c0, colour):
 
 def main(argv=None):
     args = parse_args(__doc__, argv)
-    out = compute(args.quick)
+    out = compute(args.quick, args.db)
     sc = out["sc"]
     print(f"v = {V}: α_T = {out['alpha_T']:.4f}, m_C = {out['m_C']:.5f}, "
           f"m_L = {out['m_L']:.5f}, c̄0_L = {out['c0_bar_L']:.5f}")

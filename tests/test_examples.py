@@ -28,6 +28,11 @@ TIMEOUT = 300
 # The V = 272 phase sweep is computed once, by this script, and its results database
 # (phases.sqlite in its --meshes directory) is read by the scripts that draw the same sweep.
 SWEEP_PRODUCER = "fig_3_7_energy_v272.py"
+# The ΔA pear branches at v = 0.8 and 0.85 (and the symmetric ones) are computed once, by
+# this script, into the run's branch database (tests/conftest.py ``branch_db``, which the
+# budding tests share), and read from it by the other scripts that take ``--db``
+# (fig_4_5: the pear branch at v = 0.8), started when it is done.
+BRANCH_PRODUCER = "fig_4_2_ade_budding.py"
 
 
 def _uses_sweep(name: str) -> bool:
@@ -35,12 +40,19 @@ def _uses_sweep(name: str) -> bool:
     return "phases.sqlite" in text or f"from {SWEEP_PRODUCER[:-3]} import" in text
 
 
+def _uses_branch_db(name: str) -> bool:
+    return "args.db" in (EXAMPLES / name).read_text()
+
+
 SWEEP_USERS = sorted(n for n in SCRIPTS if n != SWEEP_PRODUCER and _uses_sweep(n))
+BRANCH_USERS = sorted(n for n in SCRIPTS if n != BRANCH_PRODUCER and _uses_branch_db(n))
 
 
-def _start(name, d, meshes, env):
+def _start(name, d, meshes, env, db=None):
     cmd = [sys.executable, str(EXAMPLES / name), "--quick", "--out", str(d / "figures"),
            "--meshes", str(meshes)]
+    if db is not None and _uses_branch_db(name):
+        cmd += ["--db", str(db)]
     return subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             cwd=d, env=env)
 
@@ -55,18 +67,26 @@ def _finish(p):
 
 
 @pytest.fixture(scope="module")
-def runs(tmp_path_factory):
-    # one BLAS thread each: the scripts run side by side
+def runs(tmp_path_factory, branch_db):
+    # one BLAS thread each: the scripts run side by side; a script that reads what
+    # another computes (the sweep, the pear branches) starts when that one is done
     env = dict(os.environ, OMP_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1", MKL_NUM_THREADS="1")
     dirs = {name: tmp_path_factory.mktemp(name[:-3]) for name in SCRIPTS}
     shared = dirs.get(SWEEP_PRODUCER, tmp_path_factory.mktemp("sweep")) / "meshes"
-    first = {name: _start(name, d, shared if name == SWEEP_PRODUCER else d / "meshes", env)
-             for name, d in dirs.items() if name not in SWEEP_USERS}
+    producers = {SWEEP_PRODUCER: SWEEP_USERS, BRANCH_PRODUCER: BRANCH_USERS}
+    later = {n for users in producers.values() for n in users}
+
+    def start(name):
+        meshes = shared if name == SWEEP_PRODUCER or name in SWEEP_USERS else dirs[name] / "meshes"
+        return _start(name, dirs[name], meshes, env, branch_db)
+
+    running = {name: start(name) for name in dirs if name not in later}
     out = {}
-    if SWEEP_PRODUCER in first:
-        out[SWEEP_PRODUCER] = (dirs[SWEEP_PRODUCER], *_finish(first.pop(SWEEP_PRODUCER)))
-    later = {name: _start(name, dirs[name], shared, env) for name in SWEEP_USERS}
-    for name, p in {**first, **later}.items():
+    for producer, users in producers.items():
+        if producer in running:
+            out[producer] = (dirs[producer], *_finish(running.pop(producer)))
+        running.update({name: start(name) for name in users})
+    for name, p in running.items():
         out[name] = (dirs[name], *_finish(p))
     return out
 

@@ -31,13 +31,15 @@ def test_phase_diagram_model_ade_is_budding_with_its_checks(args, name):
 
 @pytest.mark.slow
 def test_json_has_every_line_of_the_diagram(branch_db):
-    r = run("budding", "--alpha", "2", "--v", "0.78", "--db", branch_db, "--json")
+    # v = 0.8: the pear branch there is the one the budding tests and examples read from
+    # the run's branch database (computed once)
+    r = run("budding", "--alpha", "2", "--v", "0.8", "--db", branch_db, "--json")
     assert r.exit_code == 0, r.stderr
     out = json.loads(r.stdout)
     for key in ("C_pear", "M_pro", "D_pear", "M_pear", "L_pear", "L_pear_computed", "E"):
         assert key in out
     row, = out["rows"]
-    # α = 2 < α_T(0.78): the budding at v = 0.78 is discontinuous, C^pear is the spinodal
+    # α = 2 < α_T(0.8): the budding at v = 0.8 is discontinuous, C^pear is the spinodal
     assert row["lower_end"] == "bifurcation" and row["g2_C"] < -2.0
     assert out["M_pro"] and not out["C_pear"] and out["D_pear"]
     assert abs(row["L_computed"] - row["L"]) < 1e-3 * row["L"]

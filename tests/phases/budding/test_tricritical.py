@@ -17,6 +17,20 @@ from vesfem.phases.budding.tricritical import (
 from vesfem.theory.vesiculation import end_point
 
 
+@pytest.fixture(scope="module")
+def bifurcation_at():
+    """:func:`bifurcation` at v, solved once per v for the module (v = 0.87 is on two
+    lines below)."""
+    solved = {}
+
+    def at(v):
+        if v not in solved:
+            solved[v] = bifurcation(v)
+        return solved[v]
+
+    return at
+
+
 def test_tricritical_point_interpolates_alpha_t_in_v():
     line = [{"v": 0.8, "alpha_T": 2.0, "m_C": 14.0, "c0_bar_C": 4.0},
             {"v": 0.9, "alpha_T": 6.0, "m_C": 13.0, "c0_bar_C": 6.0},
@@ -27,11 +41,11 @@ def test_tricritical_point_interpolates_alpha_t_in_v():
 
 
 @pytest.mark.slow
-def test_branch_switching_finds_the_end_of_the_vesiculating_pear_branch():
+def test_branch_switching_finds_the_end_of_the_vesiculating_pear_branch(bifurcation_at):
     # two independent routes to C at v = 0.82: the pear branch of the vesiculation limit
     # followed down to its (up/down-symmetric) end, and the FEM loss of stability of the
     # symmetric branch with a pear seeded past it
-    end, switched = lower_end(0.82), bifurcation(0.82)
+    end, switched = lower_end(0.82), bifurcation_at(0.82)
     assert end["kind"] == "bifurcation"
     assert switched["m_C"] == pytest.approx(end["m_C"], rel=1e-6)
     assert switched["c0_bar_C"] == pytest.approx(end["c0_bar_C"], rel=1e-5)
@@ -39,10 +53,10 @@ def test_branch_switching_finds_the_end_of_the_vesiculating_pear_branch():
 
 
 @pytest.mark.slow
-def test_alpha_t_grows_with_v_beyond_the_thesis_range():
+def test_alpha_t_grows_with_v_beyond_the_thesis_range(bifurcation_at):
     # property (iii) of Sec. 4.2.1: |G_a''(m_C)| grows with v; the pear found by branch
     # switching bifurcates at the FEM instability (same c̄0 to 1e-5)
-    line = [bifurcation(v) for v in (0.8, 0.87, 0.93)]
+    line = [bifurcation_at(v) for v in (0.8, 0.87, 0.93)]
     for r in line:
         assert r["c0_bar_C_branch"] == pytest.approx(r["c0_bar_C"], rel=1e-5)
     alphas = [r["alpha_T"] for r in line]
@@ -82,9 +96,9 @@ def test_scenarios_follow_the_order_of_the_t_and_e_trajectories():
 
 
 @pytest.mark.slow
-def test_alpha_2_lies_beyond_the_thesis_bound():
+def test_alpha_2_lies_beyond_the_thesis_bound(bifurcation_at):
     # the thesis could follow T only to α = 6.5 and concluded 6.5 < α2 < ∞ (Fig. 4.7)
-    line = [bifurcation(v) for v in (0.85, 0.87, 0.9)]
+    line = [bifurcation_at(v) for v in (0.85, 0.87, 0.9)]
     a2 = alpha_2(line)
     assert a2 is not None and 6.5 < a2 < line[-1]["alpha_T"]
     t, e = (special_trajectories(a2, line)[k] for k in ("T", "E"))
