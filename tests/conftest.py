@@ -26,14 +26,27 @@ def fuzz_examples(request) -> int:
 
 
 @pytest.fixture(scope="session")
-def branch_db(tmp_path_factory, worker_id) -> Path:
+def run_dir(tmp_path_factory, worker_id) -> Path:
+    """A directory shared by the xdist workers of this run (the base temporary directory
+    of a run without xdist)."""
+    root = tmp_path_factory.getbasetemp()
+    return root if worker_id == "master" else root.parent
+
+
+@pytest.fixture(scope="session")
+def branch_db(run_dir) -> Path:
     """One results database for the ΔA/SC energy branches of the whole run, shared by
     the xdist workers (vesfem.phases.budding.branch_store): a branch that several test files
     need is computed once, by whichever test comes first, and read by the others.
     tests/phases/budding/test_branch_store.py checks that what it gives back is what computing
     gives."""
-    root = tmp_path_factory.getbasetemp()
-    return (root if worker_id == "master" else root.parent) / "branches.sqlite"
+    return run_dir / "branches.sqlite"
+
+
+#: Where :func:`sweep272` leaves a copy of its finished database for the run (in
+#: ``run_dir``): examples/fig_3_7_energy_v272.py --quick sweeps V = 272 with the same
+#: settings and resumes from it (tests/test_examples.py) instead of solving it again.
+SWEEP272_COPY = "sweep272.sqlite"
 
 
 @pytest.fixture(scope="session")
@@ -47,8 +60,13 @@ def oblate08():
 
 
 @pytest.fixture(scope="session")
-def sweep272(tmp_path_factory):
-    """The V = 272 phase sequence up to Δ = 0.35 at small resolution, with its results database."""
+def sweep272(tmp_path_factory, run_dir):
+    """The V = 272 phase sequence up to Δ = 0.35 at small resolution, with its results
+    database (its own: the result is computed here, with its shapes); a copy of the
+    finished database goes to ``run_dir`` (:data:`SWEEP272_COPY`)."""
+    import os
+    import sqlite3
+
     import numpy as np
 
     from vesfem.phases.fixed_volume.sequence import fixed_volume_sequence
@@ -56,4 +74,12 @@ def sweep272(tmp_path_factory):
     path = tmp_path_factory.mktemp("sweep") / "phases.sqlite"
     result = fixed_volume_sequence(272.0, 0.35, step=0.01, necks=np.geomspace(0.3, 1e-3, 8),
                                    db=path)
+    partial = path.with_name(f"{SWEEP272_COPY}.{os.getpid()}")
+    source, copy = sqlite3.connect(path), sqlite3.connect(partial)
+    try:
+        source.backup(copy)
+    finally:
+        source.close()
+        copy.close()
+    os.replace(partial, run_dir / SWEEP272_COPY)     # whole, or not there
     return result, path

@@ -8,12 +8,14 @@ touched.  Meshes the scripts write are read back with vesfem.io.files.
 from __future__ import annotations
 
 import os
+import shutil
 import subprocess
 import sys
 from pathlib import Path
 
 import pytest
 
+from tests.conftest import SWEEP272_COPY
 from tests.viz.pixels import rgb, stats
 from vesfem.io import files as mesh
 
@@ -27,6 +29,8 @@ TIMEOUT = 300
 
 # The V = 272 phase sweep is computed once, by this script, and its results database
 # (phases.sqlite in its --meshes directory) is read by the scripts that draw the same sweep.
+# Where the run's sweep272 fixture (tests/conftest.py: the same volume, Δ_max, step and
+# necks) has finished first, the script starts from a copy of its database and resumes.
 SWEEP_PRODUCER = "fig_3_7_energy_v272.py"
 # The ΔA pear branches at v = 0.8 and 0.85 (and the symmetric ones) are computed once, by
 # this script, into the run's branch database (tests/conftest.py ``branch_db``, which the
@@ -67,12 +71,16 @@ def _finish(p):
 
 
 @pytest.fixture(scope="module")
-def runs(tmp_path_factory, branch_db):
+def runs(tmp_path_factory, branch_db, run_dir):
     # one BLAS thread each: the scripts run side by side; a script that reads what
     # another computes (the sweep, the pear branches) starts when that one is done
     env = dict(os.environ, OMP_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1", MKL_NUM_THREADS="1")
     dirs = {name: tmp_path_factory.mktemp(name[:-3]) for name in SCRIPTS}
     shared = dirs.get(SWEEP_PRODUCER, tmp_path_factory.mktemp("sweep")) / "meshes"
+    stored = run_dir / SWEEP272_COPY
+    if stored.exists():
+        shared.mkdir(parents=True, exist_ok=True)
+        shutil.copyfile(stored, shared / "phases.sqlite")
     producers = {SWEEP_PRODUCER: SWEEP_USERS, BRANCH_PRODUCER: BRANCH_USERS}
     later = {n for users in producers.values() for n in users}
 
