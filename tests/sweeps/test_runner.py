@@ -109,8 +109,8 @@ def test_a_rerun_computes_only_missing_and_stale_points(tmp_path):
 def test_load_results_columns_and_filters(tmp_path):
     db = tmp_path / "r.sqlite"
     sweep("sc", "prolate", GRID, db=db, workers=1)
-    # prolate shapes at c0 = 2 do not converge from the guess at v = 0.7
-    sweep("sc", "prolate", {"c0": 2.0, "v": 0.7}, db=db, workers=1)
+    # no stomatocyte converges at c0 = 4 from the guess at v = 0.5
+    sweep("sc", "stomatocyte", {"c0": 4.0, "v": 0.5}, db=db, workers=1)
     df = load_results(db)
     assert isinstance(df, pd.DataFrame) and len(df) == 9
     for c in ("key", "model", "branch", "units", "v", "c0", "m", "m0", "alpha", "volume",
@@ -122,9 +122,10 @@ def test_load_results_columns_and_filters(tmp_path):
         assert c in df.columns, c
     assert "contour" not in df.columns and "summary" not in df.columns
     assert len(load_results(db, c0=1.5)) == 4
-    assert len(load_results(db, c0=[0.0, 2.0], v=[0.95, 0.7])) == 2
+    assert len(load_results(db, c0=[0.0, 4.0], v=[0.95, 0.5])) == 2
     (failed,) = load_results(db, status="failed").itertuples()
-    assert failed.v == 0.7 and failed.message.startswith("ConvergenceError: solve_bvp")
+    assert failed.v == 0.5 and failed.branch == "stomatocyte"
+    assert failed.message.startswith("ConvergenceError: solve_bvp")
     assert len(load_results(db, model="da")) == 0 and len(load_results(db, m=None)) == 9
     assert len(load_results(db, current=True)) == 9
     assert load_results(db, c0=0.0)["volume"].isna().all()              # C0 = 1 needs c0 > 0

@@ -40,7 +40,7 @@ from vesfem.core.shape import Shape
 from vesfem.core.units import FOUR_PI
 from vesfem.solver.arclength import ArclengthPoint, arclength_path
 from vesfem.solver.collocation import solve
-from vesfem.solver.sc_shapes import continued, sc_shape
+from vesfem.solver.sc_shapes import continued, from_guess
 
 __all__ = ["ANCHOR_C0", "CARRIED", "DS", "UP", "MAX_POINTS", "C0_BAR_MAX", "PATH_C0_BAR_MAX",
            "RunAway", "bounded", "prolate_anchors", "prolate_path", "da_prolate"]
@@ -82,12 +82,12 @@ def prolate_anchors(v: float, solve_kwargs: dict, near: float | None = None) -> 
     v0, c0 = CARRIED
 
     def carried():
-        start = sc_shape(Model("sc", v=v0, c0=c0), "prolate", solve_kwargs)
+        start = from_guess(Model("sc", v=v0, c0=c0), "prolate", solve_kwargs)
         return continued(start, Model("sc", v=v0, c0=c0), "v", v, solve_kwargs)
 
     carried_out = _as_da(v, [carried], solve_kwargs)
-    rest = _as_da(v, [lambda c0=c0: sc_shape(Model("sc", v=v, c0=c0), "prolate",
-                                             solve_kwargs) for c0 in ANCHOR_C0],
+    rest = _as_da(v, [lambda c0=c0: from_guess(Model("sc", v=v, c0=c0), "prolate",
+                                               solve_kwargs) for c0 in ANCHOR_C0],
                   solve_kwargs)
     if near is not None:
         rest.sort(key=lambda s: abs(s.m - near))

@@ -35,14 +35,19 @@ from vesfem.solver.guesses import (
 )
 from vesfem.solver.mesh_adaptation import FINE_NODES_PER_RADIAN, adapted
 
-__all__ = ["SYMMETRIC", "DIRECT_V", "PEAR_START", "initial_guess", "sc_shape", "lean",
-           "continued"]
+__all__ = ["SYMMETRIC", "DIRECT_V", "NEAR_SPHERE", "PEAR_START", "initial_guess", "sc_shape",
+           "from_guess", "lean", "continued"]
 
 # up/down-symmetric branches (solved on half the contour)
 SYMMETRIC = {b: b in ("prolate", "oblate", "sphere") for b in BRANCHES}
 # Reduced volume from which each guess is known to converge for moderate c0;
 # lower v are reached by continuation in v.
 DIRECT_V = {"prolate": 0.7, "oblate": 0.7, "stomatocyte": 0.5, "sphere": 1.0}
+#: At c0 ≠ 0 the symmetric branches start this near the sphere instead, where their
+#: guesses land on the branch connected to the sphere, and are followed down in v:
+#: further from it, at large c0, the guess can converge to another symmetric solution
+#: (at v = 0.74, c0 = 3 a necked shape with E/8π = 0.530 instead of the prolate's 0.195).
+NEAR_SPHERE = {"prolate": 0.9, "oblate": 0.9}
 PEAR_START = (0.85, 3.0)   # (v, c0) where the budded guess converges to a pear
 
 
@@ -63,7 +68,8 @@ def initial_guess(branch: str, v: float, c0: float) -> Guess:
 
 
 def sc_shape(model: Model, branch: str, solve_kwargs: dict) -> Shape:
-    """The SC shape of ``branch`` at (v, c0) from the branch's guess, by continuation."""
+    """The SC shape of ``branch`` at (v, c0) from the branch's guess, by continuation (at
+    c0 ≠ 0 the symmetric ones from near the sphere, :data:`NEAR_SPHERE`)."""
     if branch == "pear":
         start = Model("sc", v=PEAR_START[0], c0=PEAR_START[1])
         shape = solve(start, initial_guess("pear", *PEAR_START), branch="pear", junction="neck",
@@ -71,7 +77,17 @@ def sc_shape(model: Model, branch: str, solve_kwargs: dict) -> Shape:
         shape = continued(shape, start, "c0", model.c0, solve_kwargs)
         shape = continued(shape, replace(start, c0=model.c0), "v", model.v, solve_kwargs)
         return lean(shape, model, solve_kwargs)
-    direct = DIRECT_V[branch]
+    if model.c0 != 0.0 and branch in NEAR_SPHERE:
+        return from_guess(model, branch, solve_kwargs, NEAR_SPHERE[branch])
+    return from_guess(model, branch, solve_kwargs)
+
+
+def from_guess(model: Model, branch: str, solve_kwargs: dict,
+               direct: float | None = None) -> Shape:
+    """The SC shape of the symmetric or stomatocyte ``branch`` solved from its guess at
+    v0 = max(v, ``direct``) (min for the stomatocyte; default :data:`DIRECT_V`) and
+    continued in v to the model's v."""
+    direct = DIRECT_V[branch] if direct is None else direct
     v0 = min(model.v, direct) if branch == "stomatocyte" else max(model.v, direct)
     start = replace(model, v=v0)
     shape = solve(start, initial_guess(branch, v0, model.c0), branch=branch, **solve_kwargs)

@@ -1,14 +1,19 @@
-"""The traced SC sections at c0 <= 0: the nested-sphere limit L^sto against the kissing
-condition, D^ob as a solved energy crossing, every row a solved shape."""
+"""The traced SC sections: the kissing spheres L^pear and L^sto against the kissing
+condition, D^ob and D^pear as solved energy crossings, every row a solved shape, the
+budded and pear rows the pears of an independent route, M^pro where the prolates lose
+stability (FEM)."""
 import math
 
 import pytest
 
 from vesfem.core.model import Model
 from vesfem.fem.onsets import verdict, verdict_fields
+from vesfem.fem.stability import lowest_eigenvalue
 from vesfem.phases.plane.section import traced_section
+from vesfem.phases.plane.traced import trace_sc_branch
+from vesfem.solver.area_difference import pears
 from vesfem.solver.branches import solve_shape
-from vesfem.theory.vesiculation import sc_limit_state
+from vesfem.theory.vesiculation import limit_multiplier, limit_volume, sc_limit_state
 
 EIGHT_PI = 8.0 * math.pi
 
@@ -76,3 +81,72 @@ def test_rows_are_solved_shapes_with_their_verdicts(symmetric_section):
     assert symmetric_section["missing"] == {}
     assert {e["kind"] for ends in symmetric_section["branch_ends"].values()
             for e in ends} == {"range"}
+
+
+# --- c0 = 3: the classic SC budding section ----------------------------------------
+C0 = 3.0
+VOLUMES = (0.74, 0.80, 0.86)
+
+
+@pytest.fixture(scope="module")
+def budding_section():
+    return traced_section(C0, VOLUMES, branches=("prolate", "pear"))
+
+
+def _named(items, name):
+    found = [x for x in items if x["name"] == name]
+    assert len(found) == 1, items
+    return found[0]
+
+
+def _rows(section):
+    return {r["v"]: r for r in section["rows"]}
+
+
+def test_budding_is_first_order_where_the_energies_swap(budding_section):
+    """D^pear: above it the prolate is the lowest shape, below it the budded one (the SC
+    budding point of the α → 0 limit at v = 0.8 is c̄0_D = 2.78 < 3); at its v the
+    lowest pear of an independent route (:func:`pears`, from the atlas of the ΔA pear
+    branch) has the transition's energy."""
+    d = _named(budding_section["transitions"], "D^pear")
+    assert 0.80 < d["v"] < 0.86 and d["order"] == 1
+    assert (d["from"], d["to"]) == ("prolate", "budded")
+    rows = _rows(budding_section)
+    assert rows[0.86]["budded"] > rows[0.86]["prolate"]
+    assert rows[0.80]["budded"] < rows[0.80]["prolate"]
+    lowest = pears(Model("sc", v=d["v"], c0=C0))[0]
+    assert lowest.energy / EIGHT_PI == pytest.approx(d["energy_over_8pi"], abs=1e-8)
+
+
+@pytest.mark.parametrize("v", [0.80, 0.86])
+def test_budded_and_pear_rows_are_the_pears_of_a_direct_solve(budding_section, v):
+    """Each row's budded and pear (saddle) energies are the two pears that :func:`pears`
+    finds at (v, c0) along its own path, to 1e-8."""
+    row = _rows(budding_section)[v]
+    direct = sorted(p.energy / EIGHT_PI for p in pears(Model("sc", v=v, c0=C0)))
+    assert [row["budded"], row["pear"]] == pytest.approx(direct, rel=1e-8)
+
+
+def test_vesiculation_where_the_kissing_multiplier_is_c0(budding_section):
+    """L^pear at c̄0_L(v) = c0 (4.26), (E.4): below it no budded shape is left (v = 0.74),
+    and the budded branch ends with its neck closing above it."""
+    ell = _named(budding_section["transitions"], "L^pear")
+    delta_a = (1 + math.sqrt(1 + C0**2)) / C0
+    assert float(limit_multiplier(delta_a)) == pytest.approx(C0, rel=1e-12)
+    assert ell["v"] == pytest.approx(float(limit_volume(delta_a)), rel=1e-12)
+    assert 0.74 < ell["v"] < 0.80
+    assert _rows(budding_section)[0.74]["budded"] is None
+    (neck,) = [e for e in budding_section["branch_ends"]["pear"] if e["kind"] == "neck"]
+    assert ell["v"] < neck["v"] < 0.80
+
+
+def test_the_prolates_lose_stability_where_the_pear_branch_leaves_them(budding_section):
+    """M^pro, where the traced pear path meets the prolates in a pitchfork, is where the
+    prolate's lowest up/down-antisymmetric m = 0 eigenvalue (FEM) changes sign: negative
+    on the traced prolate just below it, positive just above."""
+    m = _named(budding_section["branch_points"], "M^pro")
+    assert m["kind"] == "bifurcation" and m["branch"] == "prolate" and 0.74 < m["v"] < 0.80
+    prolate = trace_sc_branch("prolate", C0, 0.74, 0.80)
+    below = max((s for s in prolate.shapes if s.v < m["v"]), key=lambda s: s.v)
+    above = min((s for s in prolate.shapes if s.v > m["v"]), key=lambda s: s.v)
+    assert lowest_eigenvalue(below, -1) < 0.0 < lowest_eigenvalue(above, -1)

@@ -165,3 +165,18 @@ def test_the_stomatocyte_at_c0_0_3_is_a_fresh_solve():
                       Model("sc", v=0.5, c0=0.0), "c0", 0.3, {})
     assert shape.energy / EIGHT_PI == pytest.approx(fresh.energy / EIGHT_PI, abs=1e-8)
     assert shape.neck_radius == pytest.approx(fresh.neck_radius, rel=1e-5)
+
+
+def test_a_step_over_the_pitchfork_is_retraced_to_it():
+    """c0 = 2.5 over [0.72, 0.76]: a step down lands on the symmetric prolate, past the
+    pitchfork M^pro; retraced with shorter steps the path turns there, so the bifurcation
+    is located inside the range on a symmetric shape, where the prolate's lowest
+    up/down-antisymmetric m = 0 eigenvalue (FEM) changes sign."""
+    from vesfem.fem.stability import lowest_eigenvalue
+
+    t = trace_sc_branch("pear", 2.5, 0.72, 0.76)
+    (end,) = [e for e in t.ends if e.kind == "bifurcation"]
+    assert 0.72 < end.v < 0.76 and asymmetry(end.shape) < SYMMETRY_TOL
+    below, above = (solve_shape(Model("sc", v=end.v + dv, c0=2.5), "prolate")
+                    for dv in (-0.003, 0.003))
+    assert lowest_eigenvalue(below, -1) < 0.0 < lowest_eigenvalue(above, -1)

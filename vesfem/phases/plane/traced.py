@@ -45,13 +45,15 @@ from vesfem.solver.arclength import arclength_path
 from vesfem.solver.area_difference import pears
 from vesfem.solver.branches import solve_shape
 from vesfem.solver.collocation import solve
+from vesfem.solver.pear_path import MIN_NECK
 from vesfem.solver.sc_shapes import lean
 
 __all__ = ["NECK_END", "SYMMETRY_TOL", "STOMATOCYTE_ROUTES", "PEAR_LEG", "TracedBranch",
            "BranchEnd", "asymmetry", "start_shape", "trace_sc_branch"]
 
-#: A traced branch ends where its neck radius (R_A units) falls below this.
-NECK_END = 0.02
+#: A traced branch ends where its neck radius (R_A units) falls below this: where the
+#: ΔA pear path of the atlas ends too (:data:`vesfem.solver.pear_path.MIN_NECK`).
+NECK_END = MIN_NECK
 #: A fold whose shape's :func:`asymmetry` is below this is a symmetric bifurcation.
 SYMMETRY_TOL = 1e-3
 #: The branches solved on the whole contour, up/down asymmetric.
@@ -254,14 +256,20 @@ def start_shape(branch: str, c0: float, v_min: float, v_max: float,
 
 
 def _half_path(shape: Shape, c0: float, direction: int, bounds, ds: float, max_points: int,
-               solve_kwargs: dict):
-    """The points of one direction of the trace after ``shape``, its folds and its end."""
+               solve_kwargs: dict, previous: Shape | None = None, refinements: int = 2):
+    """The points of one direction of the trace after ``shape`` (``previous``: the
+    shape before it, for the first tangent), its folds and its end.  A step of an
+    asymmetric branch that lands on the symmetric one has jumped over the pitchfork:
+    the path is retraced from the last asymmetric shape with steps 8× shorter (at most
+    ``refinements`` times), so that the bifurcation is located where the path turns."""
     model = Model("sc", v=shape.v, c0=c0)
     shapes, folds = [], []
     end = None
     try:
         for point in arclength_path(shape, model, "v", ds=ds, direction=direction,
                                     max_points=max_points, bounds=bounds,
+                                    previous=None if previous is None else
+                                    (previous, previous.v),
                                     on_failure="raise", solve_kwargs=solve_kwargs):
             if point.index == 0:
                 continue
@@ -276,6 +284,16 @@ def _half_path(shape: Shape, c0: float, direction: int, bounds, ds: float, max_p
                 shapes.append(point.fold.shape)   # the fold itself is a point of the path
             if not shape.symmetric and asymmetry(point.shape) < SYMMETRY_TOL:
                 # the path crossed onto the symmetric branch at the pitchfork
+                if refinements > 0:
+                    here = shapes[-1] if shapes else shape
+                    before = shapes[-2] if len(shapes) > 1 else previous
+                    more, more_folds, end = _half_path(
+                        here, c0, 1 if point.value > here.v else -1, bounds, ds / 8.0,
+                        max_points, solve_kwargs, previous=before,
+                        refinements=refinements - 1)
+                    shapes += more
+                    folds += more_folds
+                    break
                 end = BranchEnd("bifurcation", point.value, point.shape)
                 shapes.append(point.shape)
                 break
