@@ -58,6 +58,9 @@ FOLD_NAMES = {"prolate": "F^pro", "oblate": "F^ob", "stomatocyte": "M^sto",
 BIFURCATION = {"stomatocyte": ("C^sto", "oblate"), "pear": ("M^pro", "prolate")}
 #: v of a solved transition is located to this.
 V_XTOL = 1e-10
+#: A root of an energy difference this near (in v) to where the two branches meet in a
+#: bifurcation is that meeting, not a transition.
+MEETING_TOL = 1e-4
 #: The asymmetric branches are traced up to this v, past their folds.
 ASYMMETRIC_V_MAX = 0.99
 
@@ -158,9 +161,11 @@ def _solved_on(sheet: list[Shape], v: float, solve_kwargs: dict) -> Shape:
                  junction=near.state.junction, **solve_kwargs)
 
 
-def _transitions(sheets: dict[str, list], v_min: float, v_max: float,
+def _transitions(sheets: dict[str, list], v_min: float, v_max: float, meetings,
                  solve_kwargs: dict) -> list[dict]:
-    """The first-order transitions of :data:`TRANSITIONS` in [v_min, v_max]."""
+    """The first-order transitions of :data:`TRANSITIONS` in [v_min, v_max]; a root of
+    the energy difference where the two branches meet (``meetings``: (the pair of
+    branch names, v) of each bifurcation) is their common shape, not a transition."""
     out = []
     for name, a, b in TRANSITIONS:
         if b == "budded" and "budded" not in sheets:
@@ -199,6 +204,8 @@ def _transitions(sheets: dict[str, list], v_min: float, v_max: float,
             shapes = dict(zip((a, b), solved[v_t], strict=True))
             if any(r["name"] == name and abs(r["v"] - v_t) < 1e-6 for r in out):
                 continue   # the same root from the neighbouring grid interval
+            if any(pair == {a, b} and abs(v_m - v_t) < MEETING_TOL for pair, v_m in meetings):
+                continue   # the bifurcation where the two branches are one shape
             upper = a if diff[k + 1] < 0.0 else b   # lowest at the larger v
             lower = b if upper == a else a
             out.append({"name": name, "v": float(v_t), "from": upper, "to": lower,
@@ -276,8 +283,12 @@ def traced_section(c0: float, volumes, *, branches=PLANE_BRANCHES, progress=None
     paths = named_paths(traced)
     pieces = {name: _in_range(path, v_min, v_max) for name, path in paths.items()}
     sheets = {name: _sheets(path) for name, path in paths.items()}
-    transitions = _transitions(sheets, v_min, v_max, solve_kwargs) + _limits(c0, v_min, v_max)
-    points = [b for b in _branch_points(traced) if v_min <= b["v"] <= v_max]
+    points = _branch_points(traced)
+    meetings = [({b["branch"], b["from_branch"]}, b["v"]) for b in points
+                if b["kind"] == "bifurcation"]
+    transitions = (_transitions(sheets, v_min, v_max, meetings, solve_kwargs)
+                   + _limits(c0, v_min, v_max))
+    points = [b for b in points if v_min <= b["v"] <= v_max]
     rows, onsets = _rows(sheets, volumes, solve_kwargs)
     return {
         "model": "sc", "c0": c0,
