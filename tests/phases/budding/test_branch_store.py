@@ -76,6 +76,42 @@ def test_an_unreadable_row_is_ignored_with_a_warning(stored):
         assert load_branch(db, "prolate", V, {"c0_range": list(C0_RANGE), "step": 0.5}) is None
 
 
+def _slowly_computed(db, calls, started):
+    """A pool task: the prolate branch of this file through stored_branch, whose compute
+    step records its process, says it started and takes a while."""
+    import os
+    import time
+
+    from vesfem.core.model import Model
+    from vesfem.solver.branches import solve_shape
+
+    def compute():
+        with open(calls, "a") as f:
+            f.write(f"{os.getpid()}\n")
+        open(started, "w").close()
+        time.sleep(1.0)
+        return [solve_shape(Model("sc", v=V, c0=0.0), "prolate")]
+    return stored_branch(db, "prolate", V, {"test": "race"}, compute)[0].energy
+
+
+def test_two_processes_needing_one_branch_compute_it_once(tmp_path):
+    """The second process waits on the branch's lock while the first computes it and
+    then reads the stored branch: one computation, the same shape for both."""
+    import multiprocessing
+    import time
+
+    db, calls, started = tmp_path / "b.sqlite", tmp_path / "calls", tmp_path / "started"
+    ctx = multiprocessing.get_context("spawn")
+    with ctx.Pool(2) as pool:
+        first = pool.apply_async(_slowly_computed, (db, calls, started))
+        while not started.exists():
+            time.sleep(0.02)
+        second = pool.apply_async(_slowly_computed, (db, calls, started))
+        energies = first.get(timeout=120), second.get(timeout=120)
+    assert len(calls.read_text().split()) == 1
+    assert energies[0] == energies[1]
+
+
 def test_an_unknown_kind_is_refused(tmp_path):
     with pytest.raises(ValueError, match="kind must be one of pear, prolate"):
         load_branch(tmp_path / "b.sqlite", "oblate", V, {})
