@@ -150,3 +150,28 @@ def test_the_prolates_lose_stability_where_the_pear_branch_leaves_them(budding_s
     below = max((s for s in prolate.shapes if s.v < m["v"]), key=lambda s: s.v)
     above = min((s for s in prolate.shapes if s.v > m["v"]), key=lambda s: s.v)
     assert lowest_eigenvalue(below, -1) < 0.0 < lowest_eigenvalue(above, -1)
+
+
+def test_the_sections_tend_to_the_c0_0_section(symmetric_section):
+    """c0 → 0: the sections at c0 = ±ε over the same volumes have D^ob on either side of
+    the c0 = 0 one, their mean within O(ε²) of it (D^ob(c0) is smooth through c0 = 0),
+    and each row's energies change at the rate dE/dc0 = −∮(2H − c0) dA = −2M + c0 A
+    (the c0-derivative of (3.1) at fixed A and V), so d(E/8π)/dc0 = −Δa of the c0 = 0
+    shape (R_A = 1), to O(ε²)."""
+    eps = 1e-3
+    sections = {c0: traced_section(c0, [0.6, 0.65, 0.7], branches=("prolate", "oblate"))
+                for c0 in (-eps, eps)}
+
+    def d_ob(section):
+        (t,) = [t for t in section["transitions"] if t["name"] == "D^ob"]
+        return t["v"]
+    at_0, plus, minus = d_ob(symmetric_section), d_ob(sections[eps]), d_ob(sections[-eps])
+    assert (plus - at_0) * (minus - at_0) < 0.0
+    assert abs(0.5 * (plus + minus) - at_0) < 1e-3 * abs(plus - at_0)
+    rows = zip(sections[-eps]["rows"], symmetric_section["rows"], sections[eps]["rows"],
+               strict=True)
+    for below, zero, above in rows:
+        for branch in ("prolate", "oblate"):
+            delta_a = solve_shape(Model("sc", v=zero["v"], c0=0.0), branch).m / (4 * math.pi)
+            slope = (above[branch] - below[branch]) / (2 * eps)
+            assert slope == pytest.approx(-delta_a, rel=1e-6)
