@@ -93,3 +93,26 @@ def test_a_budding_diagram_with_db_stores_what_it_prints(monkeypatch, tmp_path):
     assert stored.document == json.loads(r.stdout) == out
     assert stored.params == {"alpha": 4.0, "c0": 0.0, "v": [0.85]}
     assert stored.command == "vesfem budding --alpha 4 --c0 0 --v 0.85 --json"
+
+
+def test_a_stored_document_is_computed_once_per_params_and_code(tmp_path, monkeypatch):
+    """stored_document: computed and saved the first time, read back the second (the
+    same document), computed again for other params or for a row of other code, and
+    just computed without a database."""
+    from vesfem.io import diagram_store
+    from vesfem.io.diagram_store import stored_document
+
+    calls = []
+
+    def compute(x):
+        return lambda: calls.append(x) or {"x": x, "pair": [x, None]}
+
+    db = tmp_path / "r.sqlite"
+    first = stored_document(db, "bifurcation", {"v": 0.8}, compute(1.5), "cmd")
+    again = stored_document(db, "bifurcation", {"v": 0.8}, compute(9.0), "cmd")
+    assert first == again == {"x": 1.5, "pair": [1.5, None]} and calls == [1.5]
+    assert stored_document(db, "bifurcation", {"v": 0.9}, compute(2.5), "cmd")["x"] == 2.5
+    monkeypatch.setattr(diagram_store, "current_code", lambda: ("0", "other"))
+    assert stored_document(db, "bifurcation", {"v": 0.8}, compute(3.5), "cmd")["x"] == 3.5
+    assert stored_document(None, "bifurcation", {"v": 0.8}, compute(4.5), "cmd")["x"] == 4.5
+    assert calls == [1.5, 2.5, 3.5, 4.5]

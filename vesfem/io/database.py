@@ -32,6 +32,8 @@ import time
 from contextlib import contextmanager
 from pathlib import Path
 
+from filelock import FileLock
+
 from vesfem.core.errors import ParameterError
 
 __all__ = ["SCHEMA", "POINT_COLUMNS", "RESULT_COLUMNS", "open_db", "transaction",
@@ -177,3 +179,10 @@ def transaction(conn: sqlite3.Connection):
         conn.execute("ROLLBACK")
         raise
     conn.execute("COMMIT")
+
+
+def key_lock(path, key: str) -> FileLock:
+    """The lock of one stored result ``key`` of the database ``path`` (a file beside
+    it): held while the result is computed, so that another process that needs it waits
+    for it and reads it instead of computing it too."""
+    return FileLock(f"{path}.{hashlib.sha1(key.encode()).hexdigest()[:16]}.lock")

@@ -4,10 +4,14 @@ One row of the ``diagrams`` table (:mod:`vesfem.io.database`) per diagram: its `
 (:data:`KINDS`: ``budding``, the ADE budding diagram of ``vesfem budding``; ``sequence``,
 the fixed-volume phase sequence of ``vesfem phases --volume``; ``plane-section``, a
 traced fixed-c0 SC section of ``vesfem phases --c0`` and of the (v, c0) diagram,
-:mod:`vesfem.phases.plane.diagram`), ``params`` (canonical JSON of what was asked
-for: α, c0, the volumes, ...), the ``document`` (the command's ``--json`` object as
-zlib-compressed JSON: lines, transitions, branch points, rows), the ``command`` that
-computes it again, ``finished_at``, ``worker``, ``vesfem_version`` and ``code_hash``.
+:mod:`vesfem.phases.plane.diagram`; ``bifurcation``, the bifurcation C of the ΔA pear
+branch at one v that the chapter-4 diagrams share,
+:func:`vesfem.phases.budding.tricritical.bifurcation_or_end`), ``params`` (canonical
+JSON of what was asked for: α, c0, the volumes, ...), the ``document`` (the command's
+``--json`` object as zlib-compressed JSON: lines, transitions, branch points, rows),
+the ``command`` that computes it again, ``finished_at``, ``worker``,
+``vesfem_version`` and ``code_hash``.  :func:`stored_document` reads a document or
+computes and stores it, once.
 A later save of the same kind and params replaces the row.
 
 The shapes behind a diagram are not repeated here: they are the rows of the
@@ -23,11 +27,11 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
-from vesfem.io.database import current_code, open_db, transaction, worker_name
+from vesfem.io.database import current_code, key_lock, open_db, transaction, worker_name
 
-__all__ = ["KINDS", "StoredDiagram", "save_diagram", "load_diagrams"]
+__all__ = ["KINDS", "StoredDiagram", "save_diagram", "load_diagrams", "stored_document"]
 
-KINDS = ("budding", "sequence", "plane-section")
+KINDS = ("budding", "sequence", "plane-section", "bifurcation")
 
 
 @dataclass(frozen=True)
@@ -95,3 +99,29 @@ def load_diagrams(path, kind: str | None = None) -> list[StoredDiagram]:
         out.append(StoredDiagram(k, json.loads(params), document, command, finished,
                                  version, code, (version, code) == here))
     return out
+
+
+def stored_document(path, kind: str, params: Mapping, compute, command: str) -> dict:
+    """The document of ``kind`` and ``params`` from the results database ``path`` when
+    this code stored it, else ``compute()``, saved there (just ``compute()`` without a
+    database); a process that finds it being computed by another waits for it and
+    reads it (:func:`~vesfem.io.database.key_lock`)."""
+    if path is None:
+        return compute()
+    key = _params_text(kind, params)
+    wanted = json.loads(key)
+
+    def stored():
+        if not Path(path).exists():
+            return None
+        return next((d.document for d in load_diagrams(path, kind)
+                     if d.current and d.params == wanted), None)
+
+    document = stored()
+    if document is None:
+        with key_lock(path, kind + key):
+            document = stored()
+            if document is None:
+                document = compute()
+                save_diagram(path, kind, params, document, command)
+    return document

@@ -103,3 +103,18 @@ def test_alpha_2_lies_beyond_the_thesis_bound(bifurcation_at):
     assert a2 is not None and 6.5 < a2 < line[-1]["alpha_T"]
     t, e = (special_trajectories(a2, line)[k] for k in ("T", "E"))
     assert math.isclose(t, e, rel_tol=2e-3)
+
+
+def test_the_bifurcation_is_read_back_from_the_database(tmp_path, monkeypatch):
+    """bifurcation_or_end with a results database stores C at v and a second call reads
+    it without branch switching: the same document as computing it."""
+    from vesfem.phases.budding import tricritical
+
+    db = tmp_path / "r.sqlite"
+    computed = tricritical.bifurcation_or_end(0.85, db=db)
+
+    def no_switching(*args, **kwargs):
+        raise AssertionError("the stored bifurcation was computed again")
+    monkeypatch.setattr(tricritical, "bifurcation", no_switching)
+    assert tricritical.bifurcation_or_end(0.85, db=db) == computed
+    assert computed["kind"] == "bifurcation" and computed["v"] == 0.85

@@ -71,7 +71,7 @@ def budding_row(v: float, alpha: float, c0: float, solve_kwargs: dict, db=None) 
     pear = pear_energy_branch(v, db=db, **solve_kwargs)
     point = budding_point(v, alpha, c0, pear=pear, db=db, **solve_kwargs)
     end = end_of(pear)
-    c = bifurcation_or_end(v, pear, **solve_kwargs)
+    c = bifurcation_or_end(v, pear, db=db, **solve_kwargs)
     row = {"v": v, "lower_end": end["kind"], "m_C": c["m_C"], "c0_bar_C": c["c0_bar_C"],
            "g2_C": c["g2_C"], "m0_C": c["m_C"] + (2.0 * c["c0_bar_C"] - 2.0 * c0) / alpha,
            "D": point.m0_discontinuous, "M_pear": point.m0_pear_spinodal,

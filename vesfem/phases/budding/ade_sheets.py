@@ -75,7 +75,7 @@ def budding_sheets(v: float, alphas, *, db=None, **solve_kwargs) -> dict:
     if not alphas or alphas[0] <= 0.0:
         raise ParameterError(f"every alpha must be > 0, got {alphas}")
     pear = pear_energy_branch(v, db=db, **solve_kwargs)
-    c = bifurcation_or_end(v, pear, **solve_kwargs)
+    c = bifurcation_or_end(v, pear, db=db, **solve_kwargs)
     alpha_t = -c["g2_C"] if c["g2_C"] < 0 else 0.0
     discontinuous = [a for a in alphas if a < alpha_t]
     needed = [symmetric_c0_needed(pear, a) for a in discontinuous] or [(0.0, 0.0)]

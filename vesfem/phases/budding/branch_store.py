@@ -17,21 +17,18 @@ other code is ignored with a :class:`~vesfem.core.errors.CheckpointWarning` and 
 """
 from __future__ import annotations
 
-import hashlib
 import json
 import time
 import warnings
 from collections.abc import Callable, Mapping
 from pathlib import Path
 
-from filelock import FileLock
-
 from vesfem.core.errors import CheckpointWarning
 from vesfem.core.shape import Shape
-from vesfem.io.database import current_code, open_db, transaction, worker_name
+from vesfem.io.database import current_code, key_lock, open_db, transaction, worker_name
 from vesfem.io.shape_codec import decode_shapes, encode_shapes
 
-__all__ = ["KINDS", "load_branch", "save_branch", "branch_lock", "stored_branch"]
+__all__ = ["KINDS", "load_branch", "save_branch", "stored_branch"]
 
 KINDS = ("pear", "prolate")
 
@@ -92,25 +89,18 @@ def save_branch(path, kind: str, v: float, settings: Mapping, shapes: list[Shape
         conn.close()
 
 
-def branch_lock(db, kind: str, v: float, settings: Mapping) -> FileLock:
-    """The lock of one branch key of ``db`` (a file beside it): held while the branch is
-    computed, so another process that needs it waits and reads it."""
-    digest = hashlib.sha1(repr(_key(kind, v, settings)).encode()).hexdigest()[:16]
-    return FileLock(f"{db}.{digest}.lock")
-
-
 def stored_branch(db, kind: str, v: float, settings: Mapping,
                   compute: Callable[[], list[Shape]]) -> list[Shape]:
     """The shapes of the ``kind`` branch at ``v``: from the database ``db`` when it holds
     them for ``settings`` and this code, else ``compute()``, saved to ``db`` (no
     database when ``db`` is None: just ``compute()``).  A process that finds the branch
-    being computed by another (:func:`branch_lock`) waits for it and reads it."""
+    being computed by another (:func:`~vesfem.io.database.key_lock`) waits for it and reads it."""
     if db is None:
         return compute()
     shapes = load_branch(db, kind, v, settings)
     if shapes is not None:
         return shapes
-    with branch_lock(db, kind, v, settings):
+    with key_lock(db, repr(_key(kind, v, settings))):
         with warnings.catch_warnings():   # a row of other code was reported above
             warnings.simplefilter("ignore", CheckpointWarning)
             shapes = load_branch(db, kind, v, settings)

@@ -101,17 +101,26 @@ def _line_point(v: float, solve_kwargs: dict) -> dict:
     return bifurcation_or_end(v, **solve_kwargs)
 
 
-def bifurcation_or_end(v: float, pear: EnergyBranch | None = None, **solve_kwargs) -> dict:
+def bifurcation_or_end(v: float, pear: EnergyBranch | None = None, db=None,
+                       **solve_kwargs) -> dict:
     """:func:`bifurcation` at ``v``, or where no seed converges the lower end of the pear
     branch (``pear``, else :func:`lower_end`) when that end is the bifurcation;
-    ConvergenceError when it is a fold."""
-    try:
-        return bifurcation(v, **solve_kwargs)
-    except ConvergenceError:
-        end = lower_end(v, **solve_kwargs) if pear is None else end_of(pear)
-        if end["kind"] != "bifurcation":
-            raise
-        return end
+    ConvergenceError when it is a fold.  Read from, or saved to, the results database
+    ``db`` (kind ``bifurcation``, keyed by v and the solve options), computed once."""
+    from vesfem.io.diagram_store import stored_document
+
+    def compute() -> dict:
+        try:
+            return bifurcation(v, **solve_kwargs)
+        except ConvergenceError:
+            end = lower_end(v, **solve_kwargs) if pear is None else end_of(pear)
+            if end["kind"] != "bifurcation":
+                raise
+            return end
+    params = {"v": float(v), "settings": {k: solve_kwargs[k] for k in sorted(solve_kwargs)}}
+    return stored_document(db, "bifurcation", params, compute,
+                           "python -c 'from vesfem.phases.budding.tricritical import "
+                           f"bifurcation_or_end; print(bifurcation_or_end({float(v)!r}))'")
 
 
 def tricritical_point(alpha: float, line: list[dict]) -> tuple[float, float] | None:
