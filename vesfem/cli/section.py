@@ -21,7 +21,7 @@ each end stopped: range, bifurcation, neck, points, stalled), missing (branches 
 could not be started, and why), transitions (D^ob, D^sto, D^pear first order, located
 on solved shapes; L^pear, L^sto the kissing spheres: name, v, from, to, order,
 energy_over_8pi), branch_points (the folds M^sto, M^pear, F^pro, F^ob and the
-bifurcations C^sto, M^pro: name, kind, branch, v, energy_over_8pi) and rows (every
+bifurcations C^sto, M^pro, C^dumbbell: name, kind, branch, v, energy_over_8pi) and rows (every
 branch solved at each --v). Every row shape, transition (both sides) and branch point
 carries its verdict against cos(m phi), m = 1..6: stable_all_m and
 lowest_nonaxisymmetric {m, eigenvalue}. About half a minute at c0 = 3, 2-3 minutes

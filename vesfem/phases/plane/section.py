@@ -23,7 +23,8 @@ the fold is the ``pear`` branch (the saddle), the rest the ``budded`` branch.
   of the stomatocytes and budded shapes; ``F^pro``, ``F^ob`` on the symmetric branches,
   such as the prolate's turn near v = √2/2 at large c0; kind ``fold``) and the
   symmetric folds where the stomatocyte leaves the oblate branch (``C^sto``) and the
-  pear the prolate (``M^pro``), kind ``bifurcation``.
+  pear the prolate (``M^pro``), and, below c0 = 2√2, where the budded sheet turns into
+  the symmetric necked dumbbell (``C^dumbbell``), kind ``bifurcation``.
 """
 from __future__ import annotations
 
@@ -52,10 +53,13 @@ TRANSITIONS = (("D^ob", "prolate", "oblate"), ("D^sto", "oblate", "stomatocyte")
                ("D^pear", "prolate", "budded"))
 #: the branch point names: the folds (M^sto and M^pear the limits of metastability of the
 #: stomatocytes and budded shapes, F^… a fold of a symmetric branch), and each
-#: bifurcation's name and the symmetric branch it sits on.
+#: bifurcation's name and the symmetric branch it sits on (C^dumbbell: below c0 = 2√2,
+#: where no kissing spheres end it, the budded sheet turns into the symmetric necked
+#: dumbbell near v = 1/√2).
 FOLD_NAMES = {"prolate": "F^pro", "oblate": "F^ob", "stomatocyte": "M^sto",
               "pear": "M^pear", "budded": "M^pear"}
-BIFURCATION = {"stomatocyte": ("C^sto", "oblate"), "pear": ("M^pro", "prolate")}
+BIFURCATION = {"stomatocyte": ("C^sto", "oblate"), "pear": ("M^pro", "prolate"),
+               "budded": ("C^dumbbell", "prolate")}
 #: v of a solved transition is located to this.
 V_XTOL = 1e-10
 #: A root of an energy difference this near (in v) to where the two branches meet in a
@@ -214,8 +218,9 @@ def _transitions(sheets: dict[str, list], v_min: float, v_max: float, meetings,
     return out
 
 
-def _branch_points(traced: dict[str, TracedBranch]) -> list[dict]:
+def _branch_points(traced: dict[str, TracedBranch], paths: dict[str, list]) -> list[dict]:
     out = []
+    budded = {id(s) for s in paths.get("budded", [])}
     for name, t in traced.items():
         for k, fold in enumerate(t.folds):
             kind = "budded" if name == "pear" and k == 0 else name
@@ -225,9 +230,10 @@ def _branch_points(traced: dict[str, TracedBranch]) -> list[dict]:
                         **verdict_fields(verdict(fold.shape))})
         for end in t.ends:
             if end.kind == "bifurcation":
-                label, on = BIFURCATION[name]
+                sheet = "budded" if id(end.shape) in budded else name
+                label, on = BIFURCATION[sheet]
                 out.append({"name": label, "kind": "bifurcation", "branch": on,
-                            "from_branch": name, "v": float(end.v),
+                            "from_branch": sheet, "v": float(end.v),
                             "energy_over_8pi": end.shape.energy / EIGHT_PI,
                             **verdict_fields(verdict(end.shape))})
     return out
@@ -283,7 +289,7 @@ def traced_section(c0: float, volumes, *, branches=PLANE_BRANCHES, progress=None
     paths = named_paths(traced)
     pieces = {name: _in_range(path, v_min, v_max) for name, path in paths.items()}
     sheets = {name: _sheets(path) for name, path in paths.items()}
-    points = _branch_points(traced)
+    points = _branch_points(traced, paths)
     meetings = [({b["branch"], b["from_branch"]}, b["v"]) for b in points
                 if b["kind"] == "bifurcation"]
     transitions = (_transitions(sheets, v_min, v_max, meetings, solve_kwargs)

@@ -54,8 +54,11 @@ __all__ = ["NECK_END", "SYMMETRY_TOL", "STOMATOCYTE_ROUTES", "PEAR_LEG", "Traced
 #: A traced branch ends where its neck radius (R_A units) falls below this: where the
 #: ΔA pear path of the atlas ends too (:data:`vesfem.solver.pear_path.MIN_NECK`).
 NECK_END = MIN_NECK
-#: A fold whose shape's :func:`asymmetry` is below this is a symmetric bifurcation.
-SYMMETRY_TOL = 1e-3
+#: A fold whose shape's :func:`asymmetry` is below this is a symmetric bifurcation
+#: (pears have asymmetries of order 1; at a narrow neck the measure's interpolation
+#: error is of order 1e-3: the symmetric dumbbell where the budded path of c0 = 2.5
+#: turns measures 1.1e-3).
+SYMMETRY_TOL = 1e-2
 #: The branches solved on the whole contour, up/down asymmetric.
 ASYMMETRIC = ("stomatocyte", "pear")
 #: The stomatocyte's routes for c0 > 0 (+1) and c0 < 0 (−1), tried in turn: the v where
