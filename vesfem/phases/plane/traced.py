@@ -48,17 +48,19 @@ from vesfem.solver.collocation import solve
 from vesfem.solver.pear_path import MIN_NECK
 from vesfem.solver.sc_shapes import lean
 
-__all__ = ["NECK_END", "SYMMETRY_TOL", "STOMATOCYTE_ROUTES", "PEAR_LEG", "TracedBranch",
-           "BranchEnd", "asymmetry", "start_shape", "trace_sc_branch"]
+__all__ = ["NECK_END", "SYMMETRY_TOL", "FOLD_SYMMETRY_TOL", "STOMATOCYTE_ROUTES", "PEAR_LEG",
+           "TracedBranch", "BranchEnd", "asymmetry", "start_shape", "trace_sc_branch"]
 
 #: A traced branch ends where its neck radius (R_A units) falls below this: where the
 #: ΔA pear path of the atlas ends too (:data:`vesfem.solver.pear_path.MIN_NECK`).
 NECK_END = MIN_NECK
-#: A fold whose shape's :func:`asymmetry` is below this is a symmetric bifurcation
-#: (pears have asymmetries of order 1; at a narrow neck the measure's interpolation
-#: error is of order 1e-3: the symmetric dumbbell where the budded path of c0 = 2.5
-#: turns measures 1.1e-3).
-SYMMETRY_TOL = 1e-2
+#: A shape of an asymmetric branch whose :func:`asymmetry` is below this is symmetric:
+#: the path stepped onto the symmetric branch (pears have asymmetries of order 1).
+SYMMETRY_TOL = 1e-3
+#: A located fold whose shape's :func:`asymmetry` is below this is a symmetric
+#: bifurcation: at a narrow neck the measure's interpolation error is of order 1e-3
+#: (the symmetric dumbbell where the budded path of c0 = 2.5 turns measures 1.1e-3).
+FOLD_SYMMETRY_TOL = 1e-2
 #: The branches solved on the whole contour, up/down asymmetric.
 ASYMMETRIC = ("stomatocyte", "pear")
 #: The stomatocyte's routes for c0 > 0 (+1) and c0 < 0 (−1), tried in turn: the v where
@@ -279,7 +281,7 @@ def _half_path(shape: Shape, c0: float, direction: int, bounds, ds: float, max_p
             if not bounds[0] <= point.value <= bounds[1]:
                 break   # the first (natural) step is not held to the bounds
             if point.fold is not None:
-                if not shape.symmetric and asymmetry(point.fold.shape) < SYMMETRY_TOL:
+                if not shape.symmetric and asymmetry(point.fold.shape) < FOLD_SYMMETRY_TOL:
                     end = BranchEnd("bifurcation", point.fold.value, point.fold.shape)
                     shapes.append(point.fold.shape)
                     break
