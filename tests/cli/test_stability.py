@@ -86,16 +86,19 @@ def test_solve_stability_adds_every_m(prolate_spectrum):
 
 
 def test_an_unstable_verdict_is_a_result():
+    """The prolate at (0.74, c0 = 3) lies between its fold F^pro (v = 0.707) and M^pro
+    (0.7526), where the pear branch leaves it: unstable to exactly one mode, the m = 0
+    one towards the pears."""
     r = run("stability", *UNSTABLE, "--m", "0:2", "--k", "3", "--json")
     assert r.exit_code == 0, r.stderr
     d = json.loads(r.stdout)
     assert d["stable"] is False
     negative = sorted((i["m"], x) for i in d["modes"] for x in i["eigenvalues"] if x <= 0)
     assert sorted((u["m"], u["eigenvalue"]) for u in d["unstable_modes"]) == negative
-    assert [u["m"] for u in d["unstable_modes"]] == [0, 0]
+    assert [u["m"] for u in d["unstable_modes"]] == [0]
     text = run("stability", *UNSTABLE, "--m", "0:2", "--k", "3")
     assert text.exit_code == 0 and "verdict: unstable to m = 0" in text.stdout
-    assert text.stdout.count("*") >= 3          # two marked eigenvalues and the legend
+    assert text.stdout.count("*") >= 2          # the marked eigenvalue and the legend
 
 
 def test_m_list_k_and_mode_shapes():
