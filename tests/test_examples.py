@@ -32,11 +32,10 @@ TIMEOUT = 300
 # Where the run's sweep272 fixture (tests/conftest.py: the same volume, Δ_max, step and
 # necks) has finished first, the script starts from a copy of its database and resumes.
 SWEEP_PRODUCER = "fig_3_7_energy_v272.py"
-# The ΔA pear branches at v = 0.8 and 0.85 (and the symmetric ones) are computed once, by
-# this script, into the run's branch database (tests/conftest.py ``branch_db``, which the
-# budding tests share), and read from it by the other scripts that take ``--db``
-# (fig_4_5: the pear branch at v = 0.8), started when it is done.
-BRANCH_PRODUCER = "fig_4_2_ade_budding.py"
+# The scripts that take ``--db`` get the run's branch database (tests/conftest.py
+# ``branch_db``, which the budding tests share): each ΔA branch is computed once, by
+# whichever process needs it first, while the others wait for it (the branch store's
+# lock per branch) and read it.
 
 
 def _uses_sweep(name: str) -> bool:
@@ -49,7 +48,6 @@ def _uses_branch_db(name: str) -> bool:
 
 
 SWEEP_USERS = sorted(n for n in SCRIPTS if n != SWEEP_PRODUCER and _uses_sweep(n))
-BRANCH_USERS = sorted(n for n in SCRIPTS if n != BRANCH_PRODUCER and _uses_branch_db(n))
 
 
 def _start(name, d, meshes, env, db=None):
@@ -72,8 +70,8 @@ def _finish(p):
 
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory, branch_db, run_dir):
-    # one BLAS thread each: the scripts run side by side; a script that reads what
-    # another computes (the sweep, the pear branches) starts when that one is done
+    # one BLAS thread each: the scripts run side by side; those that draw the sweep
+    # start when its producer is done
     env = dict(os.environ, OMP_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1", MKL_NUM_THREADS="1")
     dirs = {name: tmp_path_factory.mktemp(name[:-3]) for name in SCRIPTS}
     shared = dirs.get(SWEEP_PRODUCER, tmp_path_factory.mktemp("sweep")) / "meshes"
@@ -81,19 +79,16 @@ def runs(tmp_path_factory, branch_db, run_dir):
     if stored.exists():
         shared.mkdir(parents=True, exist_ok=True)
         shutil.copyfile(stored, shared / "phases.sqlite")
-    producers = {SWEEP_PRODUCER: SWEEP_USERS, BRANCH_PRODUCER: BRANCH_USERS}
-    later = {n for users in producers.values() for n in users}
 
     def start(name):
         meshes = shared if name == SWEEP_PRODUCER or name in SWEEP_USERS else dirs[name] / "meshes"
         return _start(name, dirs[name], meshes, env, branch_db)
 
-    running = {name: start(name) for name in dirs if name not in later}
+    running = {name: start(name) for name in dirs if name not in SWEEP_USERS}
     out = {}
-    for producer, users in producers.items():
-        if producer in running:
-            out[producer] = (dirs[producer], *_finish(running.pop(producer)))
-        running.update({name: start(name) for name in users})
+    if SWEEP_PRODUCER in running:
+        out[SWEEP_PRODUCER] = (dirs[SWEEP_PRODUCER], *_finish(running.pop(SWEEP_PRODUCER)))
+    running.update({name: start(name) for name in SWEEP_USERS})
     for name, p in running.items():
         out[name] = (dirs[name], *_finish(p))
     return out

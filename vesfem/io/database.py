@@ -29,12 +29,13 @@ import os
 import socket
 import sqlite3
 import time
+import warnings
 from contextlib import contextmanager
 from pathlib import Path
 
 from filelock import FileLock
 
-from vesfem.core.errors import ParameterError
+from vesfem.core.errors import CheckpointWarning, ParameterError
 
 __all__ = ["SCHEMA", "POINT_COLUMNS", "RESULT_COLUMNS", "open_db", "transaction",
            "code_hash", "current_code", "worker_name"]
@@ -186,3 +187,21 @@ def key_lock(path, key: str) -> FileLock:
     it): held while the result is computed, so that another process that needs it waits
     for it and reads it instead of computing it too."""
     return FileLock(f"{path}.{hashlib.sha1(key.encode()).hexdigest()[:16]}.lock")
+
+
+def computed_once(path, key: str, load, compute, save):
+    """``load()`` when it finds the stored result (not None), else, holding
+    :func:`key_lock` of ``key``, ``load()`` again (another process may have stored it
+    while this one waited; a CheckpointWarning of that second look was given by the
+    first), else ``compute()``, passed to ``save`` and returned."""
+    found = load()
+    if found is not None:
+        return found
+    with key_lock(path, key):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", CheckpointWarning)
+            found = load()
+        if found is None:
+            found = compute()
+            save(found)
+    return found

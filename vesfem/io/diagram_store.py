@@ -27,7 +27,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
-from vesfem.io.database import current_code, key_lock, open_db, transaction, worker_name
+from vesfem.io.database import computed_once, current_code, open_db, transaction, worker_name
 
 __all__ = ["KINDS", "StoredDiagram", "save_diagram", "load_diagrams", "stored_document"]
 
@@ -105,7 +105,7 @@ def stored_document(path, kind: str, params: Mapping, compute, command: str) -> 
     """The document of ``kind`` and ``params`` from the results database ``path`` when
     this code stored it, else ``compute()``, saved there (just ``compute()`` without a
     database); a process that finds it being computed by another waits for it and
-    reads it (:func:`~vesfem.io.database.key_lock`)."""
+    reads it (:func:`~vesfem.io.database.computed_once`)."""
     if path is None:
         return compute()
     key = _params_text(kind, params)
@@ -117,11 +117,5 @@ def stored_document(path, kind: str, params: Mapping, compute, command: str) -> 
         return next((d.document for d in load_diagrams(path, kind)
                      if d.current and d.params == wanted), None)
 
-    document = stored()
-    if document is None:
-        with key_lock(path, kind + key):
-            document = stored()
-            if document is None:
-                document = compute()
-                save_diagram(path, kind, params, document, command)
-    return document
+    return computed_once(path, kind + key, stored, compute,
+                         lambda document: save_diagram(path, kind, params, document, command))

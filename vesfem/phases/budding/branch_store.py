@@ -25,7 +25,7 @@ from pathlib import Path
 
 from vesfem.core.errors import CheckpointWarning
 from vesfem.core.shape import Shape
-from vesfem.io.database import current_code, key_lock, open_db, transaction, worker_name
+from vesfem.io.database import computed_once, current_code, open_db, transaction, worker_name
 from vesfem.io.shape_codec import decode_shapes, encode_shapes
 
 __all__ = ["KINDS", "load_branch", "save_branch", "stored_branch"]
@@ -94,17 +94,10 @@ def stored_branch(db, kind: str, v: float, settings: Mapping,
     """The shapes of the ``kind`` branch at ``v``: from the database ``db`` when it holds
     them for ``settings`` and this code, else ``compute()``, saved to ``db`` (no
     database when ``db`` is None: just ``compute()``).  A process that finds the branch
-    being computed by another (:func:`~vesfem.io.database.key_lock`) waits for it and reads it."""
+    being computed by another waits for it and reads it
+    (:func:`~vesfem.io.database.computed_once`)."""
     if db is None:
         return compute()
-    shapes = load_branch(db, kind, v, settings)
-    if shapes is not None:
-        return shapes
-    with key_lock(db, repr(_key(kind, v, settings))):
-        with warnings.catch_warnings():   # a row of other code was reported above
-            warnings.simplefilter("ignore", CheckpointWarning)
-            shapes = load_branch(db, kind, v, settings)
-        if shapes is None:
-            shapes = compute()
-            save_branch(db, kind, v, settings, shapes)
-    return shapes
+    return computed_once(db, repr(_key(kind, v, settings)),
+                         lambda: load_branch(db, kind, v, settings), compute,
+                         lambda shapes: save_branch(db, kind, v, settings, shapes))

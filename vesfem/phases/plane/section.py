@@ -218,24 +218,24 @@ def _transitions(sheets: dict[str, list], v_min: float, v_max: float, meetings,
     return out
 
 
-def _branch_points(traced: dict[str, TracedBranch], paths: dict[str, list]) -> list[dict]:
+def _branch_points(traced: dict[str, TracedBranch],
+                   paths: dict[str, list]) -> list[tuple[dict, Shape]]:
+    """Every located fold and bifurcation of the traced paths: (its record, its shape)."""
     out = []
     budded = {id(s) for s in paths.get("budded", [])}
     for name, t in traced.items():
         for k, fold in enumerate(t.folds):
             kind = "budded" if name == "pear" and k == 0 else name
-            out.append({"name": FOLD_NAMES[kind], "kind": "fold", "branch": kind,
-                        "v": float(fold.value),
-                        "energy_over_8pi": fold.shape.energy / EIGHT_PI,
-                        **verdict_fields(verdict(fold.shape))})
+            out.append(({"name": FOLD_NAMES[kind], "kind": "fold", "branch": kind,
+                         "v": float(fold.value),
+                         "energy_over_8pi": fold.shape.energy / EIGHT_PI}, fold.shape))
         for end in t.ends:
             if end.kind == "bifurcation":
                 sheet = "budded" if id(end.shape) in budded else name
                 label, on = BIFURCATION[sheet]
-                out.append({"name": label, "kind": "bifurcation", "branch": on,
-                            "from_branch": sheet, "v": float(end.v),
-                            "energy_over_8pi": end.shape.energy / EIGHT_PI,
-                            **verdict_fields(verdict(end.shape))})
+                out.append(({"name": label, "kind": "bifurcation", "branch": on,
+                             "from_branch": sheet, "v": float(end.v),
+                             "energy_over_8pi": end.shape.energy / EIGHT_PI}, end.shape))
     return out
 
 
@@ -289,12 +289,14 @@ def traced_section(c0: float, volumes, *, branches=PLANE_BRANCHES, progress=None
     paths = named_paths(traced)
     pieces = {name: _in_range(path, v_min, v_max) for name, path in paths.items()}
     sheets = {name: _sheets(path) for name, path in paths.items()}
-    points = _branch_points(traced, paths)
-    meetings = [({b["branch"], b["from_branch"]}, b["v"]) for b in points
+    located = _branch_points(traced, paths)
+    meetings = [({b["branch"], b["from_branch"]}, b["v"]) for b, _ in located
                 if b["kind"] == "bifurcation"]
     transitions = (_transitions(sheets, v_min, v_max, meetings, solve_kwargs)
                    + _limits(c0, v_min, v_max))
-    points = [b for b in points if v_min <= b["v"] <= v_max]
+    # the verdicts of those in the range only (the asymmetric paths reach beyond it)
+    points = [{**b, **verdict_fields(verdict(shape))} for b, shape in located
+              if v_min <= b["v"] <= v_max]
     rows, onsets = _rows(sheets, volumes, solve_kwargs)
     return {
         "model": "sc", "c0": c0,

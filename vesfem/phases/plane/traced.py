@@ -220,9 +220,7 @@ def _pear(c0: float, v_min: float, v_max: float, solve_kwargs: dict) -> Shape:
     for g in inside[:3]:
         try:
             return _atlas_pear(g, c0, True, solve_kwargs)
-        except pear_atlas.AtlasFallback as e:
-            tried.append(f"at v = {g:g}: {e}")
-        except ConvergenceError as e:
+        except (pear_atlas.AtlasFallback, ConvergenceError) as e:
             tried.append(f"at v = {g:g}: {e}")
     if inside:   # the atlas could not answer: the branch followed at the first volume
         try:
