@@ -275,17 +275,44 @@ def _rows(sheets: dict[str, list], volumes, solve_kwargs: dict) -> tuple[list, l
     return rows, onsets
 
 
+def _checked_traced(given, c0: float, branches) -> tuple[dict, dict]:
+    """``given`` as the (traced, missing) pair of :func:`trace_branches` at ``c0`` for
+    ``branches``; ValueError naming ``traced`` where it is not."""
+    try:
+        traced, missing = given
+    except (TypeError, ValueError):
+        raise ValueError("traced must be the (traced, missing) pair of trace_branches, "
+                         f"got {type(given).__name__}") from None
+    if not isinstance(traced, dict) or not isinstance(missing, dict):
+        raise ValueError("traced must be the (traced, missing) pair of trace_branches "
+                         "(two dicts)")
+    expected = {b for b in branches if b != "pear" or c0 > 0.0}
+    if set(traced) | set(missing) != expected or set(traced) & set(missing):
+        raise ValueError(f"traced covers branches {sorted(set(traced) | set(missing))}, "
+                         f"the section asks for {sorted(expected)}")
+    for name, t in traced.items():
+        if not isinstance(t, TracedBranch) or t.branch != name or t.c0 != c0:
+            raise ValueError(f"traced[{name!r}] is not the {name} branch traced at "
+                             f"c0 = {c0}")
+    return traced, missing
+
+
 def traced_section(c0: float, volumes, *, branches=PLANE_BRANCHES, progress=None,
-                   **solve_kwargs) -> dict:
+                   traced=None, **solve_kwargs) -> dict:
     """The SC section at ``c0`` over the range of ``volumes`` from the traced
     ``branches``: the JSON document of ``vesfem phases --c0`` (``branches`` as [v, E/8π]
     in path order, ``branch_ends``, ``missing``, ``transitions``, ``branch_points``,
     ``rows``, each branch solved at every v of ``volumes``, and
     ``nonaxisymmetric_onsets``, where a branch changes its stability to an m ≥ 1 between
-    neighbouring rows)."""
+    neighbouring rows).  ``traced``: the (traced, missing) pair of :func:`trace_branches`
+    at this ``c0``, over the range of ``volumes``, with these ``branches`` and
+    ``solve_kwargs``, already computed (traced here when None)."""
     v_min, v_max = min(volumes), max(volumes)
-    traced, missing = trace_branches(c0, v_min, v_max, branches=branches, progress=progress,
-                                     **solve_kwargs)
+    if traced is None:
+        traced, missing = trace_branches(c0, v_min, v_max, branches=branches,
+                                         progress=progress, **solve_kwargs)
+    else:
+        traced, missing = _checked_traced(traced, c0, branches)
     paths = named_paths(traced)
     pieces = {name: _in_range(path, v_min, v_max) for name, path in paths.items()}
     sheets = {name: _sheets(path) for name, path in paths.items()}
