@@ -1,0 +1,243 @@
+"""SC branches at fixed v followed in c0: the ΔA families G(m) of one v (Sec. 4.1).
+
+An SC shape at (v, c0) is the ΔA shape at its own m with c̄0 = c0 (4.3), so an SC
+branch at fixed v followed in c0 by pseudo-arclength (through its folds in c0,
+:func:`vesfem.solver.arclength.arclength_path`) is a ΔA branch in m: G(m) is its bending
+energy (the energy at c0 = 0) and G'(m) = 2c̄0 (4.4), which :func:`legendre_error`
+checks by differences along the branch.  The families (:data:`FAMILIES`):
+
+* ``prolate``: from the SC prolate at c0 = 0 (m hardly moves along it);
+* ``oblate``: from the SC oblate at c0 = 0; towards c0 < 0 it turns at a fold in c0
+  and runs on through discocytes to symmetric shapes whose neck closes;
+* ``stomatocyte``: from the route of :func:`stomatocyte_start`; one end is the
+  pitchfork C^sto on the oblates (a fold in c0 whose shape is up/down symmetric), the
+  other its neck closing towards L^sto (two nested spheres).
+
+A path ends where c0 leaves the range, the neck falls below ``neck_end``, at a
+bifurcation, or after ``max_points``; a stalled step is retried with shorter steps
+before the path is given up.  Each family is stored in the results database
+(``branches`` table, kind ``c0-<family>``; :func:`stored_family`), computed once.
+"""
+from __future__ import annotations
+
+import json
+import math
+import time
+import warnings
+from collections.abc import Callable, Mapping
+from pathlib import Path
+
+import numpy as np
+
+from vesfem.core.errors import CheckpointWarning, ConvergenceError
+from vesfem.core.model import Model
+from vesfem.core.shape import Shape
+from vesfem.io.database import computed_once, current_code, open_db, transaction, worker_name
+from vesfem.io.shape_codec import decode_shapes, encode_shapes
+from vesfem.phases.budding.point import EnergyBranch
+from vesfem.phases.plane.traced import (
+    FOLD_SYMMETRY_TOL,
+    NECK_END,
+    SYMMETRY_TOL,
+    _leg,
+    asymmetry,
+    start_shape,
+)
+from vesfem.solver.arclength import arclength_path
+from vesfem.solver.branches import solve_shape
+from vesfem.solver.sc_shapes import lean
+
+__all__ = ["FAMILIES", "C0_RANGE", "family_ends", "legendre_error", "stomatocyte_start",
+           "c0_family", "stored_family"]
+
+FAMILIES = ("prolate", "oblate", "stomatocyte")
+#: The c0 range the families are followed over (m0 = m + 2c0/α (4.13) then spans
+#: ±2·10/α about m: ±14 at α = 1.4).
+C0_RANGE = (-10.0, 10.0)
+#: The first pseudo-arclength step per family (θ-metric), and the most points per side.
+DS = {"prolate": 0.5, "oblate": 0.3, "stomatocyte": 0.1}
+MAX_POINTS = 80
+#: The stomatocyte's start per volume: (largest v, c0 of the route of
+#: :func:`vesfem.phases.plane.traced.start_shape`), which arrives at (v_k, c0) below
+#: the fold M^sto, and is followed in v at that c0 to v.
+STOMATOCYTE_START = ((0.66, 0.0), (0.77, -0.5), (0.85, -1.0), (0.9, -1.5), (1.0, -2.0))
+ASYMMETRIC = ("stomatocyte",)
+
+
+def stomatocyte_start(v: float, solve_kwargs: dict) -> Shape:
+    """A stomatocyte at v: at v ≤ 0.66 from its guess at (0.64, 0) followed in v; above,
+    by the route to the c0 of :data:`STOMATOCYTE_START` and then in v."""
+    c0 = next(c for v_max, c in STOMATOCYTE_START if v <= v_max)
+    if c0 == 0.0:
+        model = Model("sc", v=0.64, c0=0.0)
+        shape = lean(solve_shape(model, "stomatocyte", **solve_kwargs), model, solve_kwargs)
+    else:
+        shape = start_shape("stomatocyte", c0, v, v, solve_kwargs)
+    shape = _leg(shape, "v", v, solve_kwargs)
+    return lean(shape, Model("sc", v=v, c0=shape.c0), solve_kwargs)
+
+
+def _half(start: Shape, name: str, direction: int, c0_range, neck_end: float,
+          max_points: int, ds: float, solve_kwargs: dict, previous: Shape | None = None,
+          retries: int = 2) -> tuple[list[Shape], str]:
+    """The shapes after ``start`` in the sense ``direction`` of c0 and why the path
+    ended: a step of the stomatocyte that lands on the symmetric oblate has jumped over
+    the pitchfork, and a stall is not the end: both are retraced from the last good
+    shape with steps 8× shorter (``retries`` times)."""
+    model = Model("sc", v=start.v, c0=start.c0)
+    asym = name in ASYMMETRIC
+    shapes: list[Shape] = []
+    arcs: list[float] = []   # the path's s of each shape: a fold goes where it lies
+    why = "range"
+    try:
+        for point in arclength_path(start, model, "c0", ds=ds, direction=direction,
+                                    max_points=max_points, bounds=c0_range,
+                                    previous=None if previous is None else
+                                    (previous, previous.c0),
+                                    on_failure="raise", solve_kwargs=solve_kwargs):
+            if point.index == 0:
+                continue
+            if not c0_range[0] <= point.value <= c0_range[1]:
+                break
+            if point.fold is not None:
+                k = int(np.searchsorted(arcs, point.fold.s))
+                shapes.insert(k, point.fold.shape)
+                arcs.insert(k, point.fold.s)
+                if asym and asymmetry(point.fold.shape) < FOLD_SYMMETRY_TOL:
+                    return shapes, "bifurcation"
+            if asym and asymmetry(point.shape) < SYMMETRY_TOL:
+                why = "jumped"
+                break
+            shapes.append(point.shape)
+            arcs.append(point.s)
+            neck = point.shape.neck_radius
+            if neck is not None and neck < neck_end:
+                return shapes, "neck"
+        else:
+            why = "points" if len(shapes) >= max_points - 2 else why
+    except ConvergenceError:
+        why = "stalled"
+    if why in ("jumped", "stalled") and retries > 0:
+        here = shapes[-1] if shapes else start
+        before = shapes[-2] if len(shapes) > 1 else previous
+        sense = direction if before is None else (1 if here.c0 >= before.c0 else -1)
+        more, why = _half(here, name, sense, c0_range, neck_end, max_points, ds / 8.0,
+                          solve_kwargs, previous=before, retries=retries - 1)
+        return shapes + more, why
+    return shapes, why
+
+
+def c0_family(v: float, name: str, *, c0_range=C0_RANGE, neck_end: float = NECK_END,
+              max_points: int = MAX_POINTS, db=None, **solve_kwargs) -> EnergyBranch:
+    """The ``name`` family (:data:`FAMILIES`) at ``v`` followed in c0 both ways from its
+    start over ``c0_range``, as an EnergyBranch (its shapes in path order, m, G, c̄0 = c0);
+    from the results database ``db`` when it holds it, else computed and stored there."""
+    if name not in FAMILIES:
+        raise ValueError(f"family must be one of {', '.join(FAMILIES)}, got {name!r}")
+    c0_range = (float(c0_range[0]), float(c0_range[1]))
+
+    def compute():
+        if name == "stomatocyte":
+            start = stomatocyte_start(v, solve_kwargs)
+        else:
+            start = solve_shape(Model("sc", v=v, c0=0.0), name, **solve_kwargs)
+        sides = [_half(start, name, d, c0_range, neck_end, max_points, DS[name], solve_kwargs)
+                 for d in (-1, 1)]
+        return [*reversed(sides[0][0]), start, *sides[1][0]]
+
+    settings = {"c0_range": list(c0_range), "neck_end": float(neck_end),
+                "max_points": int(max_points), **solve_kwargs}
+    return EnergyBranch.of(v, name, stored_family(db, name, v, settings, compute))
+
+
+def family_ends(branch: EnergyBranch, neck_end: float = NECK_END) -> list[str]:
+    """Why each end of a family stopped: ``bifurcation`` (an up/down symmetric end of
+    the stomatocyte), ``neck`` (its neck below ``neck_end``) or ``open`` (the c0 range,
+    the points)."""
+    out = []
+    for shape in (branch.shapes[0], branch.shapes[-1]):
+        neck = shape.neck_radius
+        if branch.name in ASYMMETRIC and asymmetry(shape) < FOLD_SYMMETRY_TOL:
+            out.append("bifurcation")
+        elif neck is not None and neck < 1.0001 * neck_end:
+            out.append("neck")
+        else:
+            out.append("open")
+    return out
+
+
+def legendre_error(branch: EnergyBranch) -> float:
+    """G'(m) = 2c̄0 (4.4) checked along the branch in its dual form: with
+    F = G − 2c̄0 m + 2πc̄0² (4.11), dF/dc̄0 = −2m + 4πc̄0 holds exactly when G' = 2c̄0 (the
+    G' terms cancel), and F(c̄0) is smooth where G(m) is steep (the prolates: m hardly
+    moves).  Returns the largest |ΔF − trapezoid of dF/dc̄0| / (|Δc̄0| (1 + |dF/dc̄0|))
+    over the steps (O(Δc̄0²))."""
+    c, f = branch.c0_bar, branch.sc_energy
+    slope = -2.0 * branch.m + 4.0 * math.pi * c
+    dc = np.diff(c)
+    ok = dc != 0.0
+    if not ok.any():
+        return math.nan
+    err = np.abs(np.diff(f) - 0.5 * (slope[1:] + slope[:-1]) * dc) / (
+        np.abs(dc) * (1.0 + np.maximum(np.abs(slope[1:]), np.abs(slope[:-1]))))
+    return float(err[ok].max())
+
+
+# ----------------------------------------------------------------------------- storage
+def _key(name: str, v: float, settings: Mapping) -> tuple[str, float, str]:
+    return f"c0-{name}", float(v), json.dumps(dict(settings), sort_keys=True, allow_nan=False)
+
+
+def _load(path, key) -> list[Shape] | None:
+    if not Path(path).exists():
+        return None
+    conn = open_db(Path(path))
+    try:
+        row = conn.execute("SELECT shapes, vesfem_version, code_hash FROM branches "
+                           "WHERE kind = ? AND v = ? AND settings = ?", key).fetchone()
+    finally:
+        conn.close()
+    if row is None:
+        return None
+    if tuple(row[1:]) != current_code():
+        warnings.warn(f"ignoring the stored {key[0]} family at v = {key[1]:g} in {path}: "
+                      "other code; it is computed again", CheckpointWarning, stacklevel=3)
+        return None
+    try:
+        return decode_shapes(row[0])
+    except ValueError as e:
+        warnings.warn(f"ignoring the stored {key[0]} family at v = {key[1]:g}: {e}",
+                      CheckpointWarning, stacklevel=3)
+        return None
+
+
+def _save(path, key, shapes: list[Shape]) -> None:
+    version, code = current_code()
+    conn = open_db(path)
+    try:
+        with transaction(conn):
+            conn.execute(
+                "INSERT INTO branches (kind, v, settings, shapes, count, finished_at, worker, "
+                "vesfem_version, code_hash) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?) "
+                "ON CONFLICT (kind, v, settings) DO UPDATE SET shapes = excluded.shapes, "
+                "count = excluded.count, finished_at = excluded.finished_at, "
+                "worker = excluded.worker, vesfem_version = excluded.vesfem_version, "
+                "code_hash = excluded.code_hash",
+                (*key, encode_shapes(shapes), len(shapes), time.time(), worker_name(),
+                 version, code))
+    finally:
+        conn.close()
+
+
+def stored_family(db, name: str, v: float, settings: Mapping,
+                  compute: Callable[[], list[Shape]]) -> list[Shape]:
+    """The shapes of the ``name`` family at ``v``: stored in ``db`` for these settings by
+    this code, else ``compute()``, saved (once, under a lock per key:
+    :func:`vesfem.io.database.computed_once`); just ``compute()`` without ``db``.
+    (The ``branches`` rows of :mod:`vesfem.phases.budding.branch_store`, with kinds of
+    their own.)"""
+    if db is None:
+        return compute()
+    key = _key(name, v, settings)
+    return computed_once(db, repr(key), lambda: _load(db, key), compute,
+                         lambda shapes: _save(db, key, shapes))
