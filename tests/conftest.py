@@ -49,6 +49,45 @@ def branch_db(run_dir) -> Path:
 SWEEP272_COPY = "sweep272.sqlite"
 
 
+def once_per_run(run_dir: Path, name: str, compute):
+    """``compute()`` once for the whole run: the first xdist worker that asks computes it
+    and leaves it pickled in ``run_dir`` (under a lock: the others wait, then read it).
+    Only this run, of this checkout, reads it."""
+    import fcntl
+    import pickle
+
+    path = run_dir / f"{name}.pickle"
+    with open(run_dir / f"{name}.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        if path.exists():
+            return pickle.loads(path.read_bytes())
+        value = compute()
+        partial = path.with_suffix(".partial")
+        partial.write_bytes(pickle.dumps(value, protocol=pickle.HIGHEST_PROTOCOL))
+        partial.replace(path)
+        return value
+
+
+#: The classic SC budding section of tests/phases/plane/test_section.py: c0, its volumes
+#: and branches.
+SC_BUDDING = (3.0, (0.74, 0.80, 0.86), ("prolate", "pear"))
+
+
+@pytest.fixture(scope="session")
+def sc_budding_traced(run_dir):
+    """The branches of the c0 = 3 section :data:`SC_BUDDING`, traced as
+    ``traced_section`` traces them (``trace_branches(3, 0.74, 0.86)``: the prolates over
+    the range, the pear path from its atlas start up to ``ASYMMETRIC_V_MAX``), once for
+    the run: tests/phases/plane/test_section.py makes the section from them
+    (``traced=``), test_traced.py compares the pear path with the old route's."""
+    from vesfem.phases.plane.section import trace_branches
+
+    c0, volumes, branches = SC_BUDDING
+    return once_per_run(run_dir, "sc_budding_traced",
+                        lambda: trace_branches(c0, min(volumes), max(volumes),
+                                               branches=branches))
+
+
 @pytest.fixture(scope="session")
 def prolate08():
     return solve_shape(Model("sc", v=0.8, c0=0.0), "prolate")

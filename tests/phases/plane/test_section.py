@@ -6,11 +6,11 @@ import math
 
 import pytest
 
+from tests.conftest import SC_BUDDING
 from vesfem.core.model import Model
 from vesfem.fem.onsets import verdict, verdict_fields
 from vesfem.fem.stability import lowest_eigenvalue
 from vesfem.phases.plane.section import traced_section
-from vesfem.phases.plane.traced import trace_sc_branch
 from vesfem.solver.area_difference import pears
 from vesfem.solver.branches import solve_shape
 from vesfem.theory.vesiculation import limit_multiplier, limit_volume, sc_limit_state
@@ -83,14 +83,36 @@ def test_rows_are_solved_shapes_with_their_verdicts(symmetric_section):
             for e in ends} == {"range"}
 
 
+def test_a_section_from_its_traced_branches_is_the_section(symmetric_section):
+    """traced_section(traced=) from the pair trace_branches gives is the section it traces
+    itself (the same JSON document); a trace of another c0 or of other branches is
+    refused, naming ``traced``."""
+    import json
+
+    from vesfem.phases.plane.section import trace_branches
+
+    traced = trace_branches(0.0, 0.6, 0.7, branches=("prolate", "oblate"))
+    again = traced_section(0.0, [0.6, 0.65, 0.7], branches=("prolate", "oblate"),
+                           traced=traced)
+    assert json.dumps(again, sort_keys=True) == json.dumps(symmetric_section, sort_keys=True)
+    with pytest.raises(ValueError, match=r"traced\['prolate'\] is not the prolate branch "
+                                         r"traced at c0 = 0.5"):
+        traced_section(0.5, [0.6, 0.7], branches=("prolate", "oblate"), traced=traced)
+    with pytest.raises(ValueError, match="traced covers branches"):
+        traced_section(0.0, [0.6, 0.7], branches=("prolate",), traced=traced)
+    with pytest.raises(ValueError, match="traced must be the"):
+        traced_section(0.0, [0.6, 0.7], branches=("prolate",), traced=traced[0]["prolate"])
+
+
 # --- c0 = 3: the classic SC budding section ----------------------------------------
-C0 = 3.0
-VOLUMES = (0.74, 0.80, 0.86)
+C0, VOLUMES, BRANCHES = SC_BUDDING
 
 
 @pytest.fixture(scope="module")
-def budding_section():
-    return traced_section(C0, VOLUMES, branches=("prolate", "pear"))
+def budding_section(sc_budding_traced):
+    """The section from the run's trace of its branches (tests/conftest.py: the trace
+    ``traced_section`` would make itself, shared with test_traced.py)."""
+    return traced_section(C0, VOLUMES, branches=BRANCHES, traced=sc_budding_traced)
 
 
 def _named(items, name):
@@ -140,13 +162,14 @@ def test_vesiculation_where_the_kissing_multiplier_is_c0(budding_section):
     assert ell["v"] < neck["v"] < 0.80
 
 
-def test_the_prolates_lose_stability_where_the_pear_branch_leaves_them(budding_section):
+def test_the_prolates_lose_stability_where_the_pear_branch_leaves_them(budding_section,
+                                                                      sc_budding_traced):
     """M^pro, where the traced pear path meets the prolates in a pitchfork, is where the
     prolate's lowest up/down-antisymmetric m = 0 eigenvalue (FEM) changes sign: negative
     on the traced prolate just below it, positive just above."""
     m = _named(budding_section["branch_points"], "M^pro")
     assert m["kind"] == "bifurcation" and m["branch"] == "prolate" and 0.74 < m["v"] < 0.80
-    prolate = trace_sc_branch("prolate", C0, 0.74, 0.80)
+    prolate = sc_budding_traced[0]["prolate"]   # the section's traced prolates
     below = max((s for s in prolate.shapes if s.v < m["v"]), key=lambda s: s.v)
     above = min((s for s in prolate.shapes if s.v > m["v"]), key=lambda s: s.v)
     assert lowest_eigenvalue(below, -1) < 0.0 < lowest_eigenvalue(above, -1)

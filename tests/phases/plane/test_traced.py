@@ -5,6 +5,7 @@ import math
 import numpy as np
 import pytest
 
+from tests.conftest import SC_BUDDING
 from vesfem.core.errors import ConvergenceError
 from vesfem.core.model import Model
 from vesfem.phases.plane.traced import (
@@ -19,7 +20,7 @@ from vesfem.solver.branches import solve_shape
 from vesfem.solver.collocation import solve
 from vesfem.solver.sc_shapes import continued
 
-C0 = 3.0
+C0 = SC_BUDDING[0]
 EIGHT_PI = 8.0 * math.pi
 
 
@@ -86,14 +87,20 @@ def test_the_path_is_named_pear_up_to_the_fold_and_budded_beyond(pear):
 
 # --- the routes to the pear and stomatocyte branches (issue 23) -----------------------
 @pytest.fixture(scope="module")
-def pear_routes():
-    """The pear path at c0 = 3 traced from its atlas start (a grid v inside the range)
-    and from the old start, the pear solved from its guess at v = 0.85."""
-    new = start_shape("pear", C0, 0.75, 0.9)
-    assert new.v in GRID and new.v != 0.85
+def pear_routes(sc_budding_traced):
+    """The pear path at c0 = 3 traced from its atlas start (a grid v inside the range:
+    the path of the c0 = 3 section, over v = 0.74 up to ASYMMETRIC_V_MAX, which the run
+    traces once, tests/conftest.py) and from the old start, the pear solved from its
+    guess at v = 0.85, over the same range."""
+    from vesfem.phases.plane.section import ASYMMETRIC_V_MAX
+
+    new = sc_budding_traced[0]["pear"]
+    v_min = min(SC_BUDDING[1])
+    start = start_shape("pear", C0, v_min, ASYMMETRIC_V_MAX)
+    assert start.v in GRID and start.v != 0.85
+    assert any(s.v == start.v and s.energy == start.energy for s in new.shapes)  # from it
     old = solve_shape(Model("sc", v=0.85, c0=C0), "pear")
-    return (trace_sc_branch("pear", C0, 0.75, 0.9, start=new),
-            trace_sc_branch("pear", C0, 0.75, 0.9, start=old))
+    return new, trace_sc_branch("pear", C0, v_min, ASYMMETRIC_V_MAX, start=old)
 
 
 def _bifurcation(t):
