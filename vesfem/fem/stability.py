@@ -180,19 +180,43 @@ def _solve_at(shape: Shape, model: Model, parameter: str, value: float,
                        solve_kwargs=solve_kwargs))[-1]
 
 
+def _parity_eigenvalue(parity: int, n_elements: int | None):
+    """The lowest eigenvalue of ``parity`` of a classified point."""
+    def lowest(st: PointStability) -> float:
+        l = st.lowest_antisymmetric if parity == -1 else st.lowest_symmetric
+        return lowest_eigenvalue(st.shape, parity, n_elements=n_elements) if l is None else l
+    return lowest
+
+
+def _classified(shapes, parameter: str, n_elements, lowest, first_change: bool):
+    """:func:`analyse_point` (6 modes) of the ``shapes`` in order: all of them, or with
+    ``first_change`` up to the first where ``lowest`` changes sign."""
+    out, signs = [], []
+    for shape in shapes:
+        out.append(analyse_point(shape, parameter, n_modes=6, n_elements=n_elements))
+        if first_change:
+            signs.append(np.sign(lowest(out[-1])))
+            if len(signs) > 1 and signs[-1] != signs[-2]:
+                break
+    return out
+
+
 def locate_instability(shapes: Sequence[Shape], parameter: str = "c0", *,
                        model: Model | None = None, parity: int = -1,
                        xtol: float = 1e-7, n_elements: int | None = None,
                        classified: Sequence[PointStability] | None = None,
-                       solve_kwargs: dict | None = None) -> Instability:
+                       solve_kwargs: dict | None = None,
+                       first_change: bool = False) -> Instability:
     """Zero crossing of the lowest eigenvalue of ``parity`` along a symmetric branch.
 
-    The eigenvalue is evaluated on every point of ``shapes`` (ordered along
+    The eigenvalue is evaluated on the points of ``shapes`` (ordered along
     ``parameter``), the first sign change brackets the crossing, and Brent's
     method refines it to ``xtol``: each evaluation solves the branch shape at
     the intermediate parameter value by continuation (:func:`follow`) from the
     nearest bracketing shape and computes the eigenvalue on one fixed mesh
     (graded on the first bracketing shape), so λ(parameter) is a smooth function.
+    Every point is classified (``branch`` of the result), or with ``first_change``
+    only those up to the first sign change (the same bracket and root, for less work).
     Raises ValueError when the eigenvalue does not change sign on the branch.
     """
     shapes = list(shapes)
@@ -201,13 +225,9 @@ def locate_instability(shapes: Sequence[Shape], parameter: str = "c0", *,
     if model is None:
         model = shapes[0].model
     if classified is None:
-        classified = classify_branch(shapes, parameter, n_modes=6, n_elements=n_elements)
-    lam = []
-    for st in classified:
-        l = st.lowest_antisymmetric if parity == -1 else st.lowest_symmetric
-        if l is None:
-            l = lowest_eigenvalue(st.shape, parity, n_elements=n_elements)
-        lam.append(l)
+        classified = _classified(shapes, parameter, n_elements,
+                                 _parity_eigenvalue(parity, n_elements), first_change)
+    lam = [_parity_eigenvalue(parity, n_elements)(st) for st in classified]
     vals = [st.value for st in classified]
     k = next((i for i in range(len(lam) - 1) if np.sign(lam[i]) != np.sign(lam[i + 1])), None)
     if k is None:
@@ -409,28 +429,34 @@ def symmetric_branch(v: float, c0_values: Iterable[float], branch: str = "prolat
 
 
 def _antisymmetric_onset(v: float, c0_values, branch: str, on_failure: str,
-                         n_elements: int | None, xtol: float) -> Instability:
+                         n_elements: int | None, xtol: float,
+                         first_change: bool) -> Instability:
     shapes = symmetric_branch(v, c0_values, branch, on_failure=on_failure)
     return locate_instability(shapes, "c0", model=Model("sc", v=v, c0=shapes[0].c0),
-                              parity=-1, xtol=xtol, n_elements=n_elements)
+                              parity=-1, xtol=xtol, n_elements=n_elements,
+                              first_change=first_change)
 
 
 def pear_instability(v: float, c0_values: Iterable[float], *,
                      n_elements: int | None = None, xtol: float = 1e-7
                      ) -> Instability:
     """C^pear of the SC model at fixed ``v``: the c0 where the prolate branch
-    (computed on ``c0_values``) loses stability to an up/down-antisymmetric mode."""
-    return _antisymmetric_onset(v, c0_values, "prolate", "raise", n_elements, xtol)
+    (computed on ``c0_values``) loses stability to an up/down-antisymmetric mode (its
+    points classified up to that sign change only: ``branch`` of the result)."""
+    return _antisymmetric_onset(v, c0_values, "prolate", "raise", n_elements, xtol, True)
 
 
 def stomatocyte_instability(v: float, c0_values: Iterable[float] = np.arange(0.0, -20.01, -0.5),
-                            *, n_elements: int | None = None, xtol: float = 1e-7
-                            ) -> Instability:
+                            *, n_elements: int | None = None, xtol: float = 1e-7,
+                            whole_branch: bool = True) -> Instability:
     """C^sto at fixed ``v``: the c0 < 0 where the oblate branch (followed on the
     decreasing ``c0_values`` as far as it goes) loses stability to an
     up/down-antisymmetric mode, the stomatocyte (Fig. 4.1); its m/4π is Δa on C^sto of
-    the ΔA model (an SC shape at c0 is the ΔA shape at its own m with c̄0 = c0)."""
-    return _antisymmetric_onset(v, c0_values, "oblate", "stop", n_elements, xtol)
+    the ΔA model (an SC shape at c0 is the ΔA shape at its own m with c̄0 = c0).
+    ``branch`` of the result: every point of the oblates classified, or without
+    ``whole_branch`` those up to the sign change (the same C^sto, for less work)."""
+    return _antisymmetric_onset(v, c0_values, "oblate", "stop", n_elements, xtol,
+                                not whole_branch)
 
 
 def pear_seed(v: float, c0: float, l3_ratio: float = 0.6, **solve_kwargs) -> Shape:

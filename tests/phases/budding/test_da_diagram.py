@@ -15,7 +15,8 @@ pytestmark = pytest.mark.slow
 
 @pytest.fixture(scope="module")
 def onset():
-    return stomatocyte_instability(0.8)
+    """C^sto at v = 0.8 (the oblates classified up to the sign change: the same C^sto)."""
+    return stomatocyte_instability(0.8, whole_branch=False)
 
 
 def test_c_sto_lies_below_the_oblates_and_above_l_sto(onset):
@@ -35,6 +36,6 @@ def test_c_sto_closes_in_on_the_sphere_as_v_goes_to_1(onset):
     v = 0.95 is nearer to Δa = 1 than at v = 0.8, and lies below C^pear there."""
     from vesfem.phases.budding.tricritical import bifurcation
 
-    near = stomatocyte_instability(0.95).shape.m / (4 * math.pi)
+    near = stomatocyte_instability(0.95, whole_branch=False).shape.m / (4 * math.pi)
     assert abs(near - 1.0) < abs(onset.shape.m / (4 * math.pi) - 1.0)
     assert near < bifurcation(0.95)["m_C"] / (4 * math.pi)
