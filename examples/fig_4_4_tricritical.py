@@ -15,6 +15,7 @@ scenarios of Sec. 4.4.1; they cross at α2 (the thesis: 6.5 < α2 < ∞).  (C^pe
 
     python examples/fig_4_4_tricritical.py
     python examples/fig_4_4_tricritical.py --quick
+    python examples/fig_4_4_tricritical.py --db results.sqlite   # C kept for a rerun
 """
 from __future__ import annotations
 
@@ -27,19 +28,20 @@ from vesfem.phases.budding.tricritical import alpha_2, tricritical_line, tricrit
 ALPHAS = (1.0, 2.0, 4.0, 10.0, 50.0)
 
 
-def compute(quick: bool) -> dict:
-    """The tricritical line and the points of :data:`ALPHAS` on it."""
+def compute(quick: bool, db=None) -> dict:
+    """The tricritical line and the points of :data:`ALPHAS` on it; each bifurcation C
+    from, or to, the results database ``db``."""
     volumes = [0.76, 0.82, 0.87] if quick else [0.72, 0.74, 0.76, 0.78, 0.80, 0.82, 0.84,
                                                 0.86, 0.88, 0.90, 0.92, 0.94, 0.96, 0.97, 0.971,
                                                 0.972]
-    line = tricritical_line(volumes)
+    line = tricritical_line(volumes, db=db)
     return {"line": line, "points": {a: tricritical_point(a, line) for a in ALPHAS},
             "alpha_2": alpha_2(line)}
 
 
 def main(argv=None):
     args = parse_args(__doc__, argv)
-    out = compute(args.quick)
+    out = compute(args.quick, args.db)
     print("v        m_C        c̄0_C      α_T       m0_T")
     for r in out["line"]:
         tail = "" if r["alpha_T"] is None else f"{r['alpha_T']:8.4f}  {r['m0_T']:9.5f}"

@@ -8,6 +8,7 @@ import pytest
 from vesfem.phases.budding.tricritical import (
     alpha_2,
     bifurcation,
+    bifurcation_or_end,
     lower_end,
     scenario,
     special_trajectories,
@@ -18,14 +19,19 @@ from vesfem.theory.vesiculation import end_point
 
 
 @pytest.fixture(scope="module")
-def bifurcation_at():
-    """:func:`bifurcation` at v, solved once per v for the module (v = 0.87 is on two
-    lines below)."""
+def bifurcation_at(branch_db):
+    """:func:`bifurcation` at v, once per v for the run (v = 0.87 is on two lines below):
+    read through the run's results database (``bifurcation_or_end`` with ``db``, which
+    the budding diagrams of test_ade_diagram.py and test_branch_store.py and
+    examples/fig_4_4_tricritical.py --quick store: the document of :func:`bifurcation`
+    at v for this code); computed here by :func:`bifurcation` itself where the stored
+    document is not one of branch switching (``c0_bar_C_branch`` missing)."""
     solved = {}
 
     def at(v):
         if v not in solved:
-            solved[v] = bifurcation(v)
+            doc = bifurcation_or_end(v, db=branch_db)
+            solved[v] = doc if "c0_bar_C_branch" in doc else bifurcation(v)
         return solved[v]
 
     return at

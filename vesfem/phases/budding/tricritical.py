@@ -86,19 +86,21 @@ def bifurcation(v: float, c0_values=None, offsets=(0.005, 0.01, 0.015, 0.02),
     return out
 
 
-def tricritical_line(volumes, *, workers: int | None = None, **solve_kwargs) -> list[dict]:
+def tricritical_line(volumes, *, workers: int | None = None, db=None,
+                     **solve_kwargs) -> list[dict]:
     """:func:`bifurcation_or_end` at every v: α_T(v), the α at which v is the tricritical
     point (4.25), and m0_T (Fig. 4.4, c0 = 0).  The volumes run in parallel on
-    ``workers`` processes (default one per core; :func:`vesfem.sweeps.pool.run_tasks`)."""
+    ``workers`` processes (default one per core; :func:`vesfem.sweeps.pool.run_tasks`);
+    each point read from, or saved to, the results database ``db``."""
     from vesfem.sweeps.pool import run_tasks
 
-    return run_tasks(_line_point, [(float(v), solve_kwargs) for v in volumes],
+    return run_tasks(_line_point, [(float(v), solve_kwargs, db) for v in volumes],
                      workers=workers, preload=("vesfem.phases.budding.tricritical",))
 
 
-def _line_point(v: float, solve_kwargs: dict) -> dict:
+def _line_point(v: float, solve_kwargs: dict, db=None) -> dict:
     """One point of :func:`tricritical_line` (a pool task)."""
-    return bifurcation_or_end(v, **solve_kwargs)
+    return bifurcation_or_end(v, db=db, **solve_kwargs)
 
 
 def bifurcation_or_end(v: float, pear: EnergyBranch | None = None, db=None,
