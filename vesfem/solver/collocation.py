@@ -59,6 +59,10 @@ from vesfem.solver import jacobians as jac
 from vesfem.solver.mesh_adaptation import collocate, run_solve_bvp
 
 DEFAULT_MAX_NODES = 20000
+#: The junctions placed at a waist, by the tangent angle ψ there (north frame): a
+#: ``"neck"`` between two bodies side by side (a pear, a dumbbell, a multiplet) and an
+#: ``"inner neck"``, where a stomatocyte's contour turns into its invagination.
+NECK_JUNCTIONS = {"neck": np.pi / 2, "inner neck": -np.pi / 2}
 
 
 class _BoundaryValueProblem:
@@ -201,8 +205,8 @@ class _BoundaryValueProblem:
             res += [s[at[PSI]], s[at[R]], s[at[DIFF]]] + [s[i] for i in integrals]
             res += [nb[at[R]] - sb[at[R]], nb[at[PSI]] + sb[at[PSI]] - np.pi,
                     nb[at[J]] - sb[at[J]], nb[at[GAMMA]] + sb[at[GAMMA]]]
-            if self.junction == "neck":
-                res += [nb[at[PSI]] - np.pi / 2]
+            if self.junction in NECK_JUNCTIONS:
+                res += [nb[at[PSI]] - NECK_JUNCTIONS[self.junction]]
             else:
                 res += [lengths[0] - self.junction * (lengths[0] + lengths[1])]
             total = nb + sb
@@ -245,7 +249,7 @@ class _BoundaryValueProblem:
             for row, sign in ((R, -1.0), (PSI, 1.0), (J, -1.0), (GAMMA, 1.0)):
                 dyb[i, at[row]], dyb[i, nr + at[row]] = 1.0, sign
                 i += 1
-            if self.junction == "neck":
+            if self.junction in NECK_JUNCTIONS:
                 dyb[i, at[PSI]] = 1.0
             else:
                 dp[i, :2] = 1.0 - self.junction, -self.junction
@@ -354,8 +358,9 @@ def solve(model: Model, guess: Guess, *, branch: str = "", ensemble: Ensemble = 
     The solve runs in the model's units (``model.units``): the guess, the ensemble's
     targets and multipliers are in those units, and the returned Shape is in R_A = 1
     units with ``shape.state`` recording the solve.  ``junction`` is where the two
-    segments meet on a full contour: a fraction of the total arclength, or ``"neck"``
-    for the point where ψ = π/2 that the guess places there (an equator or a neck).
+    segments meet on a full contour: a fraction of the total arclength, or a key of
+    :data:`NECK_JUNCTIONS` for the point where ψ = ±π/2 that the guess places there (an
+    equator, a neck or a stomatocyte's inner neck).
     By default solve_bvp starts on the guess's mesh and inserts nodes where its residual
     exceeds tol.  With ``remesh`` the meshes are residual-equidistributed
     (:func:`~vesfem.solver.mesh_adaptation.collocate`): fewer nodes and one Newton

@@ -17,6 +17,7 @@ reached by continuation from a state where the guess converges.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import replace
 
 from vesfem.core.defaults import BRANCHES
@@ -24,10 +25,11 @@ from vesfem.core.errors import ConvergenceError, ParameterError
 from vesfem.core.model import Model
 from vesfem.core.shape import Shape
 from vesfem.core.state import Guess
-from vesfem.solver.collocation import solve
+from vesfem.solver.collocation import NECK_JUNCTIONS, solve
 from vesfem.solver.continuation import follow
 from vesfem.solver.guesses import (
     budded_contour,
+    contour_nodes,
     guess_from_contour,
     sphere_guess,
     spheroid_with_volume,
@@ -36,7 +38,7 @@ from vesfem.solver.guesses import (
 from vesfem.solver.mesh_adaptation import FINE_NODES_PER_RADIAN, adapted
 
 __all__ = ["SYMMETRIC", "DIRECT_V", "NEAR_SPHERE", "PEAR_START", "initial_guess", "sc_shape",
-           "from_guess", "lean", "continued"]
+           "from_guess", "lean", "continued", "waist_junction", "rejoined"]
 
 # up/down-symmetric branches (solved on half the contour)
 SYMMETRIC = {b: b in ("prolate", "oblate", "sphere") for b in BRANCHES}
@@ -116,3 +118,36 @@ def continued(shape: Shape, model: Model, parameter: str, target: float, solve_k
         return shape
     return list(follow(shape, model, parameter, [target], on_failure="raise",
                        solve_kwargs=solve_kwargs, check=check))[-1]
+
+
+def waist_junction(shape: Shape) -> str | None:
+    """The key of :data:`vesfem.solver.collocation.NECK_JUNCTIONS` for the narrowest
+    waist of a full contour (its tangent angle there, ±π/2), None without a waist."""
+    k = shape.neck_index
+    if k is None:
+        return None
+    for name, angle in NECK_JUNCTIONS.items():
+        if abs(math.remainder(shape.psi[k] - angle, 2.0 * math.pi)) < 0.1:
+            return name
+    return None
+
+
+def rejoined(shape: Shape, junction: float | str, solve_kwargs) -> Shape:
+    """``shape`` (a full contour) re-solved with its two segments meeting at
+    ``junction``: a fraction of the arclength, or the key of its waist
+    (:func:`waist_junction`), where the mesh then concentrates as the neck narrows (a
+    junction at a fixed fraction lets the neck drift inside a segment, whose mesh
+    solve_bvp refines until it runs out of nodes).  ConvergenceError when the re-solve
+    fails or the shape has no such waist."""
+    if isinstance(junction, str):
+        if waist_junction(shape) != junction:
+            raise ConvergenceError(f"the {shape.branch or 'shape'} has no {junction} "
+                                   "to put the junction at")
+    contour = shape.contour.scaled(1.0 / shape.state.scale)   # in solver units
+    split = (float(contour.s[shape.neck_index]) if isinstance(junction, str)
+             else junction * contour.length)
+    warm = shape.state.warm
+    guess = guess_from_contour(contour, symmetric=False, q=warm.q, sigma_hat=warm.sigma_hat,
+                               p=warm.p, junction_s=split, t=contour_nodes(contour, split))
+    return solve(shape.model, adapted(guess, FINE_NODES_PER_RADIAN), branch=shape.branch,
+                 junction=junction, ensemble=shape.state.ensemble, **solve_kwargs)

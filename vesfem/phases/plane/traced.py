@@ -14,7 +14,8 @@ leaves the section's v range or ends.  The routes:
 * ``stomatocyte``: its guess at c0 = 0 followed by legs in c0 and v
   (:data:`STOMATOCYTE_ROUTES`), each a pseudo-arclength path in one parameter; a leg
   that turns back (a fold) or whose neck closes does not arrive, and the next route is
-  tried.
+  tried.  Towards c0 < 0 the two segments of the contour meet at the stomatocyte's
+  inner neck (:func:`vesfem.solver.sc_shapes.rejoined`), where the mesh follows it.
 
 The trace in v:
 
@@ -25,8 +26,11 @@ The trace in v:
   the oblate branch, the pear the prolate): beyond it the path is the mirror image of
   what was traced, so it ends there, a **bifurcation** (and where a step lands on the
   symmetric branch itself, it ends at that symmetric shape);
-* where the neck radius falls below ``NECK_END`` the branch runs into its limit shape
-  (L^sto: two nested spheres, :mod:`vesfem.theory.vesiculation`), a **neck** end.
+* where the neck radius falls below ``NECK_END`` (``INNER_NECK_END`` for a junction at
+  a stomatocyte's inner neck) the branch runs into its limit shape
+  (L^sto: two nested spheres, :mod:`vesfem.theory.vesiculation`), a **neck** end;
+* a stomatocyte's junction moves to its inner neck where the neck narrows, and back to a
+  fraction of the arclength where it widens (:data:`INNER_NECK_JUNCTION`).
 """
 from __future__ import annotations
 
@@ -46,14 +50,19 @@ from vesfem.solver.area_difference import pears
 from vesfem.solver.branches import solve_shape
 from vesfem.solver.collocation import solve
 from vesfem.solver.pear_path import MIN_NECK
-from vesfem.solver.sc_shapes import lean
+from vesfem.solver.sc_shapes import lean, rejoined, waist_junction
 
-__all__ = ["NECK_END", "SYMMETRY_TOL", "FOLD_SYMMETRY_TOL", "STOMATOCYTE_ROUTES", "PEAR_LEG",
+__all__ = ["NECK_END", "INNER_NECK_END", "INNER_NECK_JUNCTION", "SYMMETRY_TOL",
+           "FOLD_SYMMETRY_TOL", "STOMATOCYTE_ROUTES", "PEAR_LEG",
            "TracedBranch", "BranchEnd", "asymmetry", "start_shape", "trace_sc_branch"]
 
 #: A traced branch ends where its neck radius (R_A units) falls below this: where the
 #: ΔA pear path of the atlas ends too (:data:`vesfem.solver.pear_path.MIN_NECK`).
 NECK_END = MIN_NECK
+#: A stomatocyte's trace, its junction at the inner neck, ends at this neck instead: the
+#: narrow-necked sheet then reaches closer to L^sto (at c0 = −1, v = 0.600 against
+#: 0.634 at ``NECK_END``; L^sto is at 0.586), where it is the lowest branch.
+INNER_NECK_END = 1e-3
 #: A shape of an asymmetric branch whose :func:`asymmetry` is below this is symmetric:
 #: the path stepped onto the symmetric branch (pears have asymmetries of order 1).
 SYMMETRY_TOL = 1e-3
@@ -82,6 +91,13 @@ V_LOW = 0.5
 LEG_DS = {"c0": 0.1, "v": 0.02}
 #: The most points of a leg.
 LEG_POINTS = 80
+#: A stomatocyte's junction moves to its inner neck once the neck is narrower than the
+#: first (R_A units), and back to a fixed fraction of the arclength once it is wider
+#: than the second: at a fixed fraction a narrowing neck drifts inside a segment whose
+#: mesh solve_bvp refines until it runs out of nodes (the trace at c0 = −1 stalled at
+#: neck 0.028), and a junction held at a waist cannot follow the neck where it opens
+#: out into the invagination (the waist vanishes).
+INNER_NECK_JUNCTION = (0.08, 0.12)
 
 
 @dataclass(frozen=True)
@@ -180,6 +196,8 @@ def _stomatocyte(c0: float, solve_kwargs: dict) -> Shape:
         model = Model("sc", v=v, c0=0.0)
         try:
             shape = lean(solve_shape(model, "stomatocyte", **solve_kwargs), model, solve_kwargs)
+            if side < 0:   # towards c0 < 0 its neck narrows: the junction goes there
+                shape = rejoined(shape, "inner neck", solve_kwargs)
             for c0_k, v_k in corners:
                 if side * (c0 - c0_k) <= 0.0:
                     break
@@ -258,16 +276,50 @@ def start_shape(branch: str, c0: float, v_min: float, v_max: float,
     return solve_shape(Model("sc", v=v_max, c0=c0), branch, **solve_kwargs)
 
 
+def _wanted_junction(shape: Shape) -> float | str | None:
+    """Where a stomatocyte's junction should move, None where it stays: to its inner
+    neck once the neck is narrower than ``INNER_NECK_JUNCTION[0]``, back to the same
+    point as a fraction of the arclength once it is wider than ``[1]`` or is no waist."""
+    if shape.branch != "stomatocyte":
+        return None
+    neck, at = shape.neck_radius, shape.state.junction
+    if at == "inner neck":
+        if waist_junction(shape) == "inner neck" and neck <= INNER_NECK_JUNCTION[1]:
+            return None
+        north, south = shape.state.warm.lengths
+        return north / (north + south)
+    if waist_junction(shape) == "inner neck" and neck < INNER_NECK_JUNCTION[0]:
+        return "inner neck"
+    return None
+
+
+def _moved_junction(pair: list, solve_kwargs: dict) -> tuple[Shape, Shape] | None:
+    """The last two shapes of a stomatocyte path (``pair``, the earlier first) re-solved
+    with the junction where :func:`_wanted_junction` of the last wants it (each at its
+    own neck, or at the fraction of the last); None where it stays or a re-solve fails."""
+    wanted = None if None in pair else _wanted_junction(pair[-1])
+    if wanted is None:
+        return None
+    try:
+        return tuple(rejoined(s, wanted, solve_kwargs) for s in pair)
+    except ConvergenceError:
+        return None
+
+
 def _half_path(shape: Shape, c0: float, direction: int, bounds, ds: float, max_points: int,
-               solve_kwargs: dict, previous: Shape | None = None, refinements: int = 2):
+               solve_kwargs: dict, previous: Shape | None = None, refinements: int = 2,
+               switches: int = 2):
     """The points of one direction of the trace after ``shape`` (``previous``: the
     shape before it, for the first tangent), its folds and its end.  A step of an
     asymmetric branch that lands on the symmetric one has jumped over the pitchfork:
     the path is retraced from the last asymmetric shape with steps 8× shorter (at most
-    ``refinements`` times), so that the bifurcation is located where the path turns."""
+    ``refinements`` times), so that the bifurcation is located where the path turns.
+    Where a stomatocyte's neck narrows or widens past :data:`INNER_NECK_JUNCTION` its
+    last two shapes are re-solved with the junction moved (:func:`_moved_junction`, at
+    most ``switches`` times) and the path goes on from them."""
     model = Model("sc", v=shape.v, c0=c0)
     shapes, folds = [], []
-    end = None
+    end = moved = None
     try:
         for point in arclength_path(shape, model, "v", ds=ds, direction=direction,
                                     max_points=max_points, bounds=bounds,
@@ -276,9 +328,8 @@ def _half_path(shape: Shape, c0: float, direction: int, bounds, ds: float, max_p
                                     on_failure="raise", solve_kwargs=solve_kwargs):
             if point.index == 0:
                 continue
-            if not bounds[0] <= point.value <= bounds[1]:
-                break   # the first (natural) step is not held to the bounds
-            if point.fold is not None:
+            outside = not bounds[0] <= point.value <= bounds[1]   # (a step past a bound)
+            if point.fold is not None and not outside:
                 if not shape.symmetric and asymmetry(point.fold.shape) < FOLD_SYMMETRY_TOL:
                     end = BranchEnd("bifurcation", point.fold.value, point.fold.shape)
                     shapes.append(point.fold.shape)
@@ -293,21 +344,33 @@ def _half_path(shape: Shape, c0: float, direction: int, bounds, ds: float, max_p
                     more, more_folds, end = _half_path(
                         here, c0, 1 if point.value > here.v else -1, bounds, ds / 8.0,
                         max_points, solve_kwargs, previous=before,
-                        refinements=refinements - 1)
+                        refinements=refinements - 1, switches=switches)
                     shapes += more
                     folds += more_folds
                     break
                 end = BranchEnd("bifurcation", point.value, point.shape)
                 shapes.append(point.shape)
                 break
+            if outside:
+                break
             neck = point.shape.neck_radius
             shapes.append(point.shape)
-            if neck is not None and neck < NECK_END:
+            if neck is not None and neck < (INNER_NECK_END if point.shape.state.junction
+                                            == "inner neck" else NECK_END):
                 end = BranchEnd("neck", point.value, point.shape)
+                break
+            if switches > 0 and (moved := _moved_junction(shapes[-2:], solve_kwargs)):
                 break
     except ConvergenceError as e:
         last = shapes[-1] if shapes else shape
         end = BranchEnd("stalled", last.v, last, str(e))
+    if moved is not None:   # on from the last two shapes with their junction moved
+        before, here = moved
+        more, more_folds, end = _half_path(
+            here, c0, 1 if here.v > before.v else -1, bounds, ds, max_points - len(shapes),
+            solve_kwargs, previous=before, refinements=refinements, switches=switches - 1)
+        shapes[-1:] = [here, *more]   # the last shape re-solved, and the rest
+        folds += more_folds
     if end is None and len(shapes) >= max_points - 1:
         end = BranchEnd("points", shapes[-1].v, shapes[-1],
                         f"the path reached max_points = {max_points}")
@@ -340,6 +403,8 @@ def trace_sc_branch(branch: str, c0: float, v_min: float, v_max: float, *,
     if branch in ASYMMETRIC and asymmetry(start) < SYMMETRY_TOL:
         raise ConvergenceError(f"the {branch} route to (v, c0) = ({start.v:g}, {c0:g}) ends "
                                "on an up/down symmetric shape: no such branch there")
+    if (wanted := _wanted_junction(start)) is not None:
+        start = rejoined(start, wanted, solve_kwargs)
     bounds = (min(v_min, start.v), max(v_max, start.v))
     down, folds_down, end_down = _half_path(start, c0, -1, bounds, ds, max_points, solve_kwargs)
     up, folds_up, end_up = _half_path(start, c0, 1, bounds, ds, max_points, solve_kwargs)
