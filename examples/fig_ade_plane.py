@@ -58,11 +58,11 @@ def main(argv=None):
     for r in out["da"]["rows"]:
         c = r["C_sto"]
         print(f"  {r['v']:.3f}  C^sto {c['delta_a'] if c else None}  " + "  ".join(
-            f"{t['delta_a']:.6f} {t['from']}->{t['to']}" for t in r["transitions"]))
+            f"{t['delta_a']} {t['from']}->{t['to']}" for t in r["transitions"]))
     for a, d in out["ade"].items():
         print(f"ADE α = {a:g}: v, transitions (name m0)")
         for r in d["rows"]:
-            print(f"  {r['v']:.3f}  " + "  ".join(f"{t['name']} {t['m0']:.5f}"
+            print(f"  {r['v']:.3f}  " + "  ".join(f"{t['name']} {t['m0']}"
                                                   for t in r["transitions"]))
     fig = Figure(figsize=(15.0, 5.0), dpi=100 if args.quick else 150)
     ax = fig.add_subplot(1, 3, 1)

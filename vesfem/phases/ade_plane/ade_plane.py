@@ -80,6 +80,11 @@ def ade_volume(v: float, alpha: float, names=FAMILIES, *, with_pear: bool = Fals
 
     transitions = []
     for a, b, m0, sa, sb in located_transitions(grid, curves, labels, energy_at):
+        if sb is None:
+            transitions.append({"v": v, "name": transition_name(a, b), "m0": None, "from": a,
+                                "to": b, "order": "first", "located": "failed",
+                                "bracket": list(m0), "message": sa})
+            continue
         row = {"v": v, "name": transition_name(a, b), "m0": m0, "from": a, "to": b,
                "order": "first", "located": "solved",
                "W_over_8pi": [sa.energy_value / (8 * math.pi), sb.energy_value / (8 * math.pi)],
@@ -91,7 +96,7 @@ def ade_volume(v: float, alpha: float, names=FAMILIES, *, with_pear: bool = Fals
             row.update(transition_fields(verdict(sa.shape), verdict(sb.shape)))
         transitions.append(row)
     transitions += _continuous(fams, mapped, grid, labels, neck_end_of(family_kwargs), v)
-    transitions.sort(key=lambda t: t["m0"])
+    transitions.sort(key=lambda t: t["m0"] if t["m0"] is not None else t["bracket"][0])
     out = {"v": v, "alpha": alpha, "transitions": transitions,
            "regions": regions_of(grid, labels), "missing": missing}
     if pear is not None and "prolate" in fams:
@@ -152,7 +157,8 @@ def ade_plane(volumes, alpha: float, names=FAMILIES, *, with_pear: bool = False,
     lines: dict[str, list] = {}
     for r in rows:
         for t in r["transitions"]:
-            lines.setdefault(t["name"], []).append([r["v"], t["m0"]])
+            if t["m0"] is not None:
+                lines.setdefault(t["name"], []).append([r["v"], t["m0"]])
         for key, m0 in (r.get("budding") or {}).items():
             if m0 is not None:
                 lines.setdefault(f"budding_{key}", []).append([r["v"], m0])

@@ -82,7 +82,8 @@ def located_transitions(grid, curves, labels, energy_at, xtol: float = 1e-10) ->
     """Every grid step where the lowest label changes between two branches both present
     on either side: the root of ``energy_at(a, x) − energy_at(b, x)`` (fresh solves) by
     Brent's method; (a, b, x, shape_a, shape_b) per transition.  A change where one of
-    them ends is left to the caller (a branch end, not a crossing)."""
+    them ends is left to the caller (a branch end, not a crossing).  Where a solve does
+    not converge the entry is (a, b, (grid bracket), the message, None)."""
     out = []
     for j in range(grid.size - 1):
         a, b = labels[j], labels[j + 1]
@@ -100,9 +101,11 @@ def located_transitions(grid, curves, labels, energy_at, xtol: float = 1e-10) ->
 
         try:
             x = brentq(f, grid[j], grid[j + 1], xtol=xtol)
+            out.append((a, b, float(x), energy_at(a, x), energy_at(b, x)))
         except ValueError:
             continue   # the solved difference does not change sign on the step
-        out.append((a, b, float(x), energy_at(a, x), energy_at(b, x)))
+        except ConvergenceError as e:   # said so, with the bracket, and no shapes
+            out.append((a, b, (float(grid[j]), float(grid[j + 1])), str(e), None))
     return out
 
 
@@ -165,6 +168,11 @@ def da_volume(v: float, names=FAMILIES, *, pear: EnergyBranch | None = None,
 
     transitions = []
     for a, b, m, sa, sb in located_transitions(grid, curves, labels, energy_at):
+        if sb is None:
+            transitions.append({"v": v, "delta_a": None, "from": a, "to": b, "order": "first",
+                                "located": "failed", "bracket": [x / FOUR_PI for x in m],
+                                "message": sa})
+            continue
         row = {"v": v, "delta_a": m / FOUR_PI, "from": a, "to": b, "order": "first",
                "energy_over_8pi": [sa.energy_value / (8 * math.pi),
                                    sb.energy_value / (8 * math.pi)],
