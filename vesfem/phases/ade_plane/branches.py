@@ -16,31 +16,25 @@ checks by differences along the branch.  The families (:data:`FAMILIES`):
 A path ends where c0 leaves the range, the neck falls below ``neck_end``, at a
 bifurcation, or after ``max_points``; a stalled step is retried with shorter steps
 before the path is given up.  Each family is stored in the results database
-(``branches`` table, kind ``c0-<family>``; :func:`stored_family`), computed once.
+(:mod:`vesfem.phases.budding.branch_store`, kind ``c0-<family>``), computed once.
 """
 from __future__ import annotations
 
-import json
 import math
-import time
-import warnings
-from collections.abc import Callable, Mapping
-from pathlib import Path
 
 import numpy as np
 
-from vesfem.core.errors import CheckpointWarning, ConvergenceError
+from vesfem.core.errors import ConvergenceError
 from vesfem.core.model import Model
 from vesfem.core.shape import Shape
-from vesfem.io.database import computed_once, current_code, open_db, transaction, worker_name
-from vesfem.io.shape_codec import decode_shapes, encode_shapes
+from vesfem.phases.budding.branch_store import stored_branch
 from vesfem.phases.budding.point import EnergyBranch
 from vesfem.phases.plane.traced import (
     FOLD_SYMMETRY_TOL,
     NECK_END,
     SYMMETRY_TOL,
-    _leg,
     asymmetry,
+    leg,
     start_shape,
 )
 from vesfem.solver.arclength import arclength_path
@@ -48,7 +42,7 @@ from vesfem.solver.branches import solve_shape
 from vesfem.solver.sc_shapes import lean
 
 __all__ = ["FAMILIES", "C0_RANGE", "family_ends", "legendre_error", "stomatocyte_start",
-           "c0_family", "stored_family"]
+           "c0_family"]
 
 FAMILIES = ("prolate", "oblate", "stomatocyte")
 #: The c0 range the families are followed over (m0 = m + 2c0/α (4.13) then spans
@@ -73,7 +67,7 @@ def stomatocyte_start(v: float, solve_kwargs: dict) -> Shape:
         shape = lean(solve_shape(model, "stomatocyte", **solve_kwargs), model, solve_kwargs)
     else:
         shape = start_shape("stomatocyte", c0, v, v, solve_kwargs)
-    shape = _leg(shape, "v", v, solve_kwargs)
+    shape = leg(shape, "v", v, solve_kwargs)
     return lean(shape, Model("sc", v=v, c0=shape.c0), solve_kwargs)
 
 
@@ -147,7 +141,7 @@ def c0_family(v: float, name: str, *, c0_range=C0_RANGE, neck_end: float = NECK_
 
     settings = {"c0_range": list(c0_range), "neck_end": float(neck_end),
                 "max_points": int(max_points), **solve_kwargs}
-    return EnergyBranch.of(v, name, stored_family(db, name, v, settings, compute))
+    return EnergyBranch.of(v, name, stored_branch(db, f"c0-{name}", v, settings, compute))
 
 
 def family_ends(branch: EnergyBranch, neck_end: float = NECK_END) -> list[str]:
@@ -181,63 +175,3 @@ def legendre_error(branch: EnergyBranch) -> float:
     err = np.abs(np.diff(f) - 0.5 * (slope[1:] + slope[:-1]) * dc) / (
         np.abs(dc) * (1.0 + np.maximum(np.abs(slope[1:]), np.abs(slope[:-1]))))
     return float(err[ok].max())
-
-
-# ----------------------------------------------------------------------------- storage
-def _key(name: str, v: float, settings: Mapping) -> tuple[str, float, str]:
-    return f"c0-{name}", float(v), json.dumps(dict(settings), sort_keys=True, allow_nan=False)
-
-
-def _load(path, key) -> list[Shape] | None:
-    if not Path(path).exists():
-        return None
-    conn = open_db(Path(path))
-    try:
-        row = conn.execute("SELECT shapes, vesfem_version, code_hash FROM branches "
-                           "WHERE kind = ? AND v = ? AND settings = ?", key).fetchone()
-    finally:
-        conn.close()
-    if row is None:
-        return None
-    if tuple(row[1:]) != current_code():
-        warnings.warn(f"ignoring the stored {key[0]} family at v = {key[1]:g} in {path}: "
-                      "other code; it is computed again", CheckpointWarning, stacklevel=3)
-        return None
-    try:
-        return decode_shapes(row[0])
-    except ValueError as e:
-        warnings.warn(f"ignoring the stored {key[0]} family at v = {key[1]:g}: {e}",
-                      CheckpointWarning, stacklevel=3)
-        return None
-
-
-def _save(path, key, shapes: list[Shape]) -> None:
-    version, code = current_code()
-    conn = open_db(path)
-    try:
-        with transaction(conn):
-            conn.execute(
-                "INSERT INTO branches (kind, v, settings, shapes, count, finished_at, worker, "
-                "vesfem_version, code_hash) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?) "
-                "ON CONFLICT (kind, v, settings) DO UPDATE SET shapes = excluded.shapes, "
-                "count = excluded.count, finished_at = excluded.finished_at, "
-                "worker = excluded.worker, vesfem_version = excluded.vesfem_version, "
-                "code_hash = excluded.code_hash",
-                (*key, encode_shapes(shapes), len(shapes), time.time(), worker_name(),
-                 version, code))
-    finally:
-        conn.close()
-
-
-def stored_family(db, name: str, v: float, settings: Mapping,
-                  compute: Callable[[], list[Shape]]) -> list[Shape]:
-    """The shapes of the ``name`` family at ``v``: stored in ``db`` for these settings by
-    this code, else ``compute()``, saved (once, under a lock per key:
-    :func:`vesfem.io.database.computed_once`); just ``compute()`` without ``db``.
-    (The ``branches`` rows of :mod:`vesfem.phases.budding.branch_store`, with kinds of
-    their own.)"""
-    if db is None:
-        return compute()
-    key = _key(name, v, settings)
-    return computed_once(db, repr(key), lambda: _load(db, key), compute,
-                         lambda shapes: _save(db, key, shapes))

@@ -1,8 +1,10 @@
 """Energy branches at fixed v in the results database: every branch computed once.
 
 One row of the ``branches`` table (:mod:`vesfem.io.database`) per branch: its ``kind``
-(``pear``, the ΔA pear branch of :func:`vesfem.phases.budding.point.pear_energy_branch`, or
-``prolate``, the symmetric branch of :func:`~vesfem.phases.budding.point.prolate_energy_branch`),
+(:data:`KINDS`: ``pear``, the ΔA pear branch of
+:func:`vesfem.phases.budding.point.pear_energy_branch`, ``prolate``, the symmetric branch
+of :func:`~vesfem.phases.budding.point.prolate_energy_branch`, and the families in c0 of
+:mod:`vesfem.phases.ade_plane.branches`),
 ``v``, ``settings`` (canonical JSON of everything else that decides it: the step, the
 c0 range, the solve options), its solved ``shapes`` exactly as computed
 (:mod:`vesfem.io.shape_codec`, warm starts included), ``count``, ``finished_at``,
@@ -30,7 +32,10 @@ from vesfem.io.shape_codec import decode_shapes, encode_shapes
 
 __all__ = ["KINDS", "load_branch", "save_branch", "stored_branch"]
 
-KINDS = ("pear", "prolate")
+#: The ΔA pear branch and the symmetric branch in c0 of the budding diagrams, and the
+#: prolate, oblate and stomatocyte families followed in c0 of the (v, Δa) and (v, m0)
+#: planes (:mod:`vesfem.phases.ade_plane.branches`).
+KINDS = ("pear", "prolate", "c0-prolate", "c0-oblate", "c0-stomatocyte")
 
 
 def _key(kind: str, v: float, settings: Mapping) -> tuple[str, float, str]:

@@ -52,7 +52,7 @@ from vesfem.solver.collocation import solve
 from vesfem.solver.pear_path import MIN_NECK
 from vesfem.solver.sc_shapes import lean, rejoined, waist_junction
 
-__all__ = ["NECK_END", "INNER_NECK_END", "INNER_NECK_JUNCTION", "SYMMETRY_TOL",
+__all__ = ["NECK_END", "INNER_NECK_END", "INNER_NECK_JUNCTION", "SYMMETRY_TOL", "leg",
            "FOLD_SYMMETRY_TOL", "STOMATOCYTE_ROUTES", "PEAR_LEG",
            "TracedBranch", "BranchEnd", "asymmetry", "start_shape", "trace_sc_branch"]
 
@@ -76,7 +76,8 @@ ASYMMETRIC = ("stomatocyte", "pear")
 #: its guess at c0 = 0 is solved and the corners (c0_k, v_k) of a staircase from there
 #: (a leg in c0 to c0_k, then one in v to v_k), those short of the section's c0; the
 #: last leg is in c0 to it.  At v = 0.64 the path in c0 turns back (its fold M^sto) at
-#: c0 ≈ 0.063 and at v = 0.5 at c0 ≈ 0.48; towards c0 < 0 its neck closes (at
+#: c0 ≈ 0.063 and at v = 0.5 at c0 ≈ 0.48 (M^sto is at v = 0.5109 for c0 = 0.45, and
+#: below v = 0.5 beyond c0 ≈ 0.48: no stomatocyte there); towards c0 < 0 its neck closes (at
 #: c0 ≈ −0.72 for v = 0.64) sooner the smaller v, so the staircase climbs in v below
 #: M^sto (v ≈ 0.79 at c0 = −0.5, 0.87 at c0 = −1).
 STOMATOCYTE_ROUTES = {1: ((0.64, ()), (0.5, ())),
@@ -179,8 +180,10 @@ def _follow(shape: Shape, parameter: str, target: float,
     return last, f"{why} at {parameter} = {reached:.6g}"
 
 
-def _leg(shape: Shape, parameter: str, target: float, solve_kwargs: dict) -> Shape:
-    """:func:`_follow` to ``target``; ConvergenceError saying where it ended otherwise."""
+def leg(shape: Shape, parameter: str, target: float, solve_kwargs: dict) -> Shape:
+    """``shape`` followed by pseudo-arclength in ``parameter`` (v or c0, the other fixed)
+    to ``target`` (a leg of a route, :func:`_follow`); ConvergenceError saying where and
+    why it ended otherwise (it turned back, its neck closed, it stalled)."""
     at, why = _follow(shape, parameter, target, solve_kwargs)
     if why:
         raise ConvergenceError(f"followed in {parameter} from (v, c0) = ({shape.v:.6g}, "
@@ -201,12 +204,16 @@ def _stomatocyte(c0: float, solve_kwargs: dict) -> Shape:
             for c0_k, v_k in corners:
                 if side * (c0 - c0_k) <= 0.0:
                     break
-                shape = _leg(_leg(shape, "c0", c0_k, solve_kwargs), "v", v_k, solve_kwargs)
+                shape = leg(leg(shape, "c0", c0_k, solve_kwargs), "v", v_k, solve_kwargs)
                 shape = lean(shape, Model("sc", v=shape.v, c0=shape.c0), solve_kwargs)
-            return _leg(shape, "c0", c0, solve_kwargs)
+            return leg(shape, "c0", c0, solve_kwargs)
         except ConvergenceError as e:
             tried.append(f"from (v, c0) = ({v:g}, 0): {e}")
-    raise ConvergenceError(f"no stomatocyte route reached c0 = {c0:g}: " + "; ".join(tried))
+    why = "; ".join(tried)
+    if side > 0 and "turned back" in tried[-1]:
+        why += (f" (where the path at v = {V_LOW:g} turns back in c0 the stomatocytes' fold "
+                f"M^sto crosses v = {V_LOW:g}: at larger c0 none has v >= {V_LOW:g})")
+    raise ConvergenceError(f"no stomatocyte route reached c0 = {c0:g}: {why}")
 
 
 def _widest(shapes: list[Shape]) -> Shape:
@@ -257,7 +264,7 @@ def _pear(c0: float, v_min: float, v_max: float, solve_kwargs: dict) -> Shape:
     pear = _atlas_pear(g, c_leg, False, solve_kwargs)
     turn, why = _follow(pear, "v", V_LOW, solve_kwargs)
     try:   # in c0 from halfway down: at the turn the pear is all but symmetric
-        return _leg(_leg(pear, "v", 0.5 * (g + turn.v), solve_kwargs), "c0", c0, solve_kwargs)
+        return leg(leg(pear, "v", 0.5 * (g + turn.v), solve_kwargs), "c0", c0, solve_kwargs)
     except ConvergenceError as e:
         raise ConvergenceError(f"no pear at c0 = {c0:g}: {where}; the pear at (v, c0) = "
                                f"({g:g}, {c_leg:.4g}) followed down in v, {why}; {e}") from None
