@@ -55,10 +55,9 @@ def run_section(c0: float, v: str, picture: Path | None, as_json: bool,
 
     out = stored_sections(db, volumes).get(c0)
     if out is None:
-        from vesfem.phases.plane.section import PLANE_BRANCHES, traced_section
+        from vesfem.phases.plane.section import branches_at, traced_section
 
-        branches = [b for b in PLANE_BRANCHES if b != "pear" or c0 > 0.0]
-        with volume_ticks("section", len(branches), what="branch") as tick:
+        with volume_ticks("section", len(branches_at(c0)), what="branch") as tick:
             out = traced_section(c0, volumes, progress=tick)
         if db is not None:   # the section itself, for phase-diagram and vesfem explore
             save_section(db, plain(out), volumes)

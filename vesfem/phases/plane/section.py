@@ -43,7 +43,7 @@ from vesfem.phases.verdicts import onset_rows, transition_fields
 from vesfem.solver.collocation import solve
 from vesfem.theory.vesiculation import sc_limit_state
 
-__all__ = ["PLANE_BRANCHES", "TRANSITIONS", "trace_branches", "named_paths",
+__all__ = ["PLANE_BRANCHES", "TRANSITIONS", "branches_at", "trace_branches", "named_paths",
            "traced_section"]
 
 EIGHT_PI = 8.0 * math.pi
@@ -69,6 +69,12 @@ MEETING_TOL = 1e-4
 ASYMMETRIC_V_MAX = 0.99
 
 
+def branches_at(c0: float, branches=PLANE_BRANCHES) -> list[str]:
+    """The branches of ``branches`` a section at ``c0`` traces: the pear only for c0 > 0
+    (at c0 <= 0 the up/down asymmetric shapes of v < 1 are the stomatocytes)."""
+    return [b for b in branches if b != "pear" or c0 > 0.0]
+
+
 def trace_branches(c0: float, v_min: float, v_max: float, *, branches=PLANE_BRANCHES,
                    progress=None, **solve_kwargs) -> tuple[dict[str, TracedBranch], dict]:
     """Every branch of ``branches`` at ``c0`` traced over [v_min, v_max] (the pear only
@@ -77,9 +83,7 @@ def trace_branches(c0: float, v_min: float, v_max: float, *, branches=PLANE_BRAN
     their second sheet (budded, the lower stomatocytes) comes back into the range from
     their fold, a maximum of v that may lie above it."""
     traced, missing = {}, {}
-    for branch in branches:
-        if branch == "pear" and not c0 > 0.0:
-            continue
+    for branch in branches_at(c0, branches):
         top = max(v_max, ASYMMETRIC_V_MAX) if branch in ASYMMETRIC else v_max
         try:
             traced[branch] = trace_sc_branch(branch, c0, v_min, top,
@@ -286,7 +290,7 @@ def _checked_traced(given, c0: float, branches) -> tuple[dict, dict]:
     if not isinstance(traced, dict) or not isinstance(missing, dict):
         raise ValueError("traced must be the (traced, missing) pair of trace_branches "
                          "(two dicts)")
-    expected = {b for b in branches if b != "pear" or c0 > 0.0}
+    expected = set(branches_at(c0, branches))
     if set(traced) | set(missing) != expected or set(traced) & set(missing):
         raise ValueError(f"traced covers branches {sorted(set(traced) | set(missing))}, "
                          f"the section asks for {sorted(expected)}")
