@@ -7,7 +7,7 @@ kissing spheres, and the folds M^... and bifurcations C^sto, M^pro are solved wh
 they are.  Each grid point is coloured by its lowest-energy branch.  The script prints
 the lines.
 
-    python examples/fig_sbl_phase_diagram.py            # c0 = -1 ... 3, ~15 min on 2 cores
+    python examples/fig_sbl_phase_diagram.py            # c0 = -2 ... 4, ~8 min on 2 cores
     python examples/fig_sbl_phase_diagram.py --quick    # c0 = 0: prolate and oblate only
 """
 from __future__ import annotations
@@ -25,7 +25,7 @@ def compute(quick: bool, db=None) -> dict:
     if quick:
         return plane_diagram([0.0], [0.6, 0.65, 0.7], workers=1,
                              branches=("prolate", "oblate"))
-    return plane_diagram(list(np.linspace(-1.0, 3.0, 9)),
+    return plane_diagram(list(np.linspace(-2.0, 4.0, 13)),
                          list(np.round(np.linspace(0.5, 0.95, 10), 3)), db=db)
 
 
