@@ -98,27 +98,47 @@ def oblate08():
     return solve_shape(Model("sc", v=0.8, c0=0.0), "oblate")
 
 
-@pytest.fixture(scope="session")
-def sweep272(tmp_path_factory, run_dir):
-    """The V = 272 phase sequence up to Δ = 0.35 at small resolution, with its results
-    database (its own: the result is computed here, with its shapes); a copy of the
-    finished database goes to ``run_dir`` (:data:`SWEEP272_COPY`)."""
+def _sqlite_copy(source: Path, target: Path) -> None:
+    """A consistent copy of the SQLite database ``source`` at ``target`` (whole, or not
+    there: written beside it, then renamed)."""
     import os
     import sqlite3
 
+    partial = target.with_name(f"{target.name}.{os.getpid()}")
+    src, copy = sqlite3.connect(source), sqlite3.connect(partial)
+    try:
+        src.backup(copy)
+    finally:
+        src.close()
+        copy.close()
+    os.replace(partial, target)
+
+
+@pytest.fixture(scope="session")
+def sweep272(tmp_path_factory, run_dir):
+    """The V = 272 phase sequence up to Δ = 0.35 at small resolution, with its results
+    database (its own: the result is computed here, with its shapes), computed once for
+    the run (:func:`once_per_run`: the first worker that needs it computes it, in
+    ``run_dir``); each worker's tests get their own copy of the finished database, and a
+    copy goes to ``run_dir`` (:data:`SWEEP272_COPY`) for the examples."""
     import numpy as np
 
     from vesfem.phases.fixed_volume.sequence import fixed_volume_sequence
 
+    built = run_dir / "sweep272-built.sqlite"
+
+    def compute():
+        path = run_dir / "sweep272-computing" / "phases.sqlite"
+        path.parent.mkdir(exist_ok=True)
+        for stale in path.parent.glob("*"):   # a worker that failed here before
+            stale.unlink()
+        result = fixed_volume_sequence(272.0, 0.35, step=0.01,
+                                       necks=np.geomspace(0.3, 1e-3, 8), db=path)
+        _sqlite_copy(path, built)
+        _sqlite_copy(path, run_dir / SWEEP272_COPY)
+        return result
+
+    result = once_per_run(run_dir, "sweep272", compute)
     path = tmp_path_factory.mktemp("sweep") / "phases.sqlite"
-    result = fixed_volume_sequence(272.0, 0.35, step=0.01, necks=np.geomspace(0.3, 1e-3, 8),
-                                   db=path)
-    partial = path.with_name(f"{SWEEP272_COPY}.{os.getpid()}")
-    source, copy = sqlite3.connect(path), sqlite3.connect(partial)
-    try:
-        source.backup(copy)
-    finally:
-        source.close()
-        copy.close()
-    os.replace(partial, run_dir / SWEEP272_COPY)     # whole, or not there
+    _sqlite_copy(built, path)
     return result, path

@@ -69,25 +69,26 @@ def _finish(p):
 
 
 @pytest.fixture(scope="module")
-def runs(tmp_path_factory, branch_db, run_dir):
-    # one BLAS thread each: the scripts run side by side; those that draw the sweep
-    # start when its producer is done
+def runs(tmp_path_factory, branch_db, run_dir, request):
+    # one BLAS thread each: the scripts run side by side; the sweep's producer starts
+    # from the run's sweep272 (computed once for the run: tests/conftest.py), and those
+    # that draw the sweep start when the producer is done
     env = dict(os.environ, OMP_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1", MKL_NUM_THREADS="1")
     dirs = {name: tmp_path_factory.mktemp(name[:-3]) for name in SCRIPTS}
     shared = dirs.get(SWEEP_PRODUCER, tmp_path_factory.mktemp("sweep")) / "meshes"
-    stored = run_dir / SWEEP272_COPY
-    if stored.exists():
-        shared.mkdir(parents=True, exist_ok=True)
-        shutil.copyfile(stored, shared / "phases.sqlite")
 
     def start(name):
         meshes = shared if name == SWEEP_PRODUCER or name in SWEEP_USERS else dirs[name] / "meshes"
         return _start(name, dirs[name], meshes, env, branch_db)
 
-    running = {name: start(name) for name in dirs if name not in SWEEP_USERS}
+    running = {name: start(name) for name in dirs
+               if name not in SWEEP_USERS and name != SWEEP_PRODUCER}
     out = {}
-    if SWEEP_PRODUCER in running:
-        out[SWEEP_PRODUCER] = (dirs[SWEEP_PRODUCER], *_finish(running.pop(SWEEP_PRODUCER)))
+    if SWEEP_PRODUCER in dirs:
+        request.getfixturevalue("sweep272")   # its database copied to the run's directory
+        shared.mkdir(parents=True, exist_ok=True)
+        shutil.copyfile(run_dir / SWEEP272_COPY, shared / "phases.sqlite")
+        out[SWEEP_PRODUCER] = (dirs[SWEEP_PRODUCER], *_finish(start(SWEEP_PRODUCER)))
     running.update({name: start(name) for name in SWEEP_USERS})
     for name, p in running.items():
         out[name] = (dirs[name], *_finish(p))
