@@ -14,7 +14,7 @@ from vesfem.fem.cross_check import fem_report, stability_report
 from vesfem.fem.mesh import default_elements, shape_points
 from vesfem.fem.newton import FEMConvergenceError
 from vesfem.fem.second_variation import sphere_spectrum
-from vesfem.fem.stability import analyse_point, asymmetry, pear_seed
+from vesfem.fem.stability import analyse_point, centroid_offset, pear_seed
 from vesfem.solver.branches import solve_shape
 
 REPORT_KEYS = {"fem_energy", "fem_sigma", "fem_pressure", "fem_energy_difference",
@@ -52,7 +52,7 @@ def test_fem_report_ade_with_c0():
 def test_fem_report_pear():
     """An up/down-asymmetric full-contour shape (the pear branch of the SC model)."""
     col = pear_seed(0.9, 6.5)
-    assert not col.symmetric and abs(asymmetry(col)) > 1e-3
+    assert not col.symmetric and abs(centroid_offset(col)) > 1e-3
     _check_report(col, fem_report(col))
 
 

@@ -13,7 +13,7 @@ from vesfem.fem.cross_check import stability_report
 from vesfem.fem.second_variation import sphere_spectrum
 from vesfem.fem.stability import (
     analyse_point,
-    asymmetry,
+    centroid_offset,
     classify_branch,
     locate_bifurcation_by_continuation,
     locate_instability,
@@ -114,8 +114,8 @@ def test_pear_branch_exchange_of_stability(pear_case):
 
 def test_asymmetry_vanishes_on_symmetric_shapes(pear_case):
     for shape in pear_case["branch"]:
-        assert abs(asymmetry(shape)) < 1e-12
-    assert all(abs(asymmetry(s)) > 1e-3 for s in pear_case["bif"].shapes)
+        assert abs(centroid_offset(shape)) < 1e-12
+    assert all(abs(centroid_offset(s)) > 1e-3 for s in pear_case["bif"].shapes)
 
 
 # ---------------------------------------------------------------------------

@@ -16,7 +16,7 @@ Two independent ways to locate that loss of stability (issue 5):
   Brent's method with collocation solves at intermediate parameter values;
 * :func:`locate_bifurcation_by_continuation`: the asymmetric (pear) branch is
   followed toward the symmetric one and the point where its asymmetry
-  (:func:`asymmetry`, odd under the mirror, linear in the antisymmetric mode
+  (:func:`centroid_offset`, odd under the mirror, linear in the antisymmetric mode
   amplitude) vanishes is extrapolated with the pitchfork scaling: along the
   bifurcating branch the parameter is an even function of the mode amplitude,
   c(a) = c* + k a² + O(a⁴), so c is fitted as a polynomial in a² and the fit is
@@ -58,7 +58,7 @@ SYMMETRY_TOL = 1e-5
 
 __all__ = [
     "PointStability", "Instability", "Bifurcation", "analyse_point",
-    "classify_branch", "lowest_eigenvalue", "locate_instability", "asymmetry",
+    "classify_branch", "lowest_eigenvalue", "locate_instability", "centroid_offset",
     "locate_bifurcation_by_continuation", "symmetric_branch", "pear_instability",
     "stomatocyte_instability", "pear_seed",
 ]
@@ -264,7 +264,7 @@ def locate_instability(shapes: Sequence[Shape], parameter: str = "c0", *,
 # ---------------------------------------------------------------------------
 # the bifurcating branch
 # ---------------------------------------------------------------------------
-def asymmetry(shape: Shape) -> float:
+def centroid_offset(shape: Shape) -> float:
     """Axial offset z_A − z_V of the area centroid from the volume centroid (R_A units).
 
     Zero on up/down-symmetric shapes (both centroids lie in the mirror plane),
@@ -288,7 +288,7 @@ class Bifurcation:
     parameter: str
     value: float
     values: np.ndarray             # parameter values of the computed asymmetric shapes
-    asymmetries: np.ndarray        # asymmetry() of each
+    asymmetries: np.ndarray        # centroid_offset() of each
     fit: np.ndarray                # c(a²) polynomial coefficients, highest power first
     fit_points: int
     spread: float                  # |c* − c*'|, c*' from a fit one degree higher (or lower)
@@ -342,7 +342,7 @@ def locate_bifurcation_by_continuation(start: Shape, parameter: str = "c0", *,
         raise ValueError("start from an asymmetric shape (a full-contour solve)")
     shapes = [start]
     vals = [_value(start, parameter)]
-    asym = [asymmetry(start)]
+    asym = [centroid_offset(start)]
     if abs(asym[0]) < 1e-8:
         raise ValueError("the start shape is up/down symmetric (asymmetry ≈ 0)")
     sgn = float(np.sign(direction))
@@ -379,7 +379,7 @@ def locate_bifurcation_by_continuation(start: Shape, parameter: str = "c0", *,
         new = attempt(target)
         ok = new is not None
         if ok:
-            an = asymmetry(new)
+            an = centroid_offset(new)
             # square-root scaling: over a fraction f of the remaining distance
             # |a| falls by √(1 − f); a far larger drop means the solve fell onto
             # the symmetric branch (or another one)
@@ -467,7 +467,7 @@ def pear_seed(v: float, c0: float, l3_ratio: float = 0.6, **solve_kwargs) -> Sha
     full contour (two segments, junction at half the arclength).  Just below
     C^pear of the prolate branch (where the pear branch of saddles exists) this
     converges to a pear; elsewhere it may return the symmetric shape, which
-    :func:`asymmetry` detects.  (This is the pear guess :mod:`vesfem.solver.branches`
+    :func:`centroid_offset` detects.  (This is the pear guess :mod:`vesfem.solver.branches`
     used before it moved to budded guesses; it is kept here so the search for
     C^pear does not depend on which pear a branch route reaches.)
     """

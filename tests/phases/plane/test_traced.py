@@ -10,7 +10,7 @@ from vesfem.core.errors import ConvergenceError
 from vesfem.core.model import Model
 from vesfem.phases.plane.traced import (
     SYMMETRY_TOL,
-    asymmetry,
+    mirror_mismatch,
     start_shape,
     trace_sc_branch,
 )
@@ -67,8 +67,8 @@ def test_two_sheets_meet_at_the_fold(pear):
 
 def test_asymmetry_tells_pears_from_oblates(pear):
     oblate = solve_shape(Model("sc", v=0.85, c0=0.0), "oblate")
-    assert asymmetry(oblate) < 1e-8
-    assert min(asymmetry(s) for s in pear.shapes) > 100 * SYMMETRY_TOL
+    assert mirror_mismatch(oblate) < 1e-8
+    assert min(mirror_mismatch(s) for s in pear.shapes) > 100 * SYMMETRY_TOL
 
 
 def test_the_path_is_named_pear_up_to_the_fold_and_budded_beyond(pear):
@@ -135,7 +135,7 @@ def test_the_atlas_route_gives_the_old_routes_pear_path(pear_routes):
     b_new, b_old = _bifurcation(new), _bifurcation(old)
     assert b_new.v == pytest.approx(b_old.v, abs=1e-6)
     assert b_new.shape.energy == pytest.approx(b_old.shape.energy, rel=1e-6)
-    assert asymmetry(b_new.shape) < SYMMETRY_TOL
+    assert mirror_mismatch(b_new.shape) < SYMMETRY_TOL
     assert _d_pear(new) == pytest.approx(_d_pear(old), abs=1e-6)
 
 
@@ -144,7 +144,7 @@ def test_the_pear_at_c0_2_5_is_found_and_is_a_fresh_solve():
     atlas the pear is found, and its shape at a sampled v is the pear solved afresh
     there from the atlas (the root of c̄0 = c0 of the same m) to 1e-8 in E/8π."""
     t = trace_sc_branch("pear", 2.5, 0.74, 0.76)
-    assert min(asymmetry(s) for s in t.shapes) > 100 * SYMMETRY_TOL
+    assert min(mirror_mismatch(s) for s in t.shapes) > 100 * SYMMETRY_TOL
     v = 0.7515
     mine = _solve_at(min(t.shapes, key=lambda s: abs(s.v - v)), v, 2.5)
     fresh = min(pears(Model("sc", v=v, c0=2.5)), key=lambda s: abs(s.m - mine.m))
@@ -183,7 +183,7 @@ def test_a_step_over_the_pitchfork_is_retraced_to_it():
 
     t = trace_sc_branch("pear", 2.5, 0.72, 0.76)
     (end,) = [e for e in t.ends if e.kind == "bifurcation"]
-    assert 0.72 < end.v < 0.76 and asymmetry(end.shape) < SYMMETRY_TOL
+    assert 0.72 < end.v < 0.76 and mirror_mismatch(end.shape) < SYMMETRY_TOL
     below, above = (solve_shape(Model("sc", v=end.v + dv, c0=2.5), "prolate")
                     for dv in (-0.003, 0.003))
     assert lowest_eigenvalue(below, -1) < 0.0 < lowest_eigenvalue(above, -1)

@@ -33,8 +33,8 @@ from vesfem.phases.plane.traced import (
     FOLD_SYMMETRY_TOL,
     NECK_END,
     SYMMETRY_TOL,
-    asymmetry,
     leg,
+    mirror_mismatch,
     start_shape,
 )
 from vesfem.solver.arclength import arclength_path
@@ -97,9 +97,9 @@ def _half(start: Shape, name: str, direction: int, c0_range, neck_end: float,
                 k = int(np.searchsorted(arcs, point.fold.s))
                 shapes.insert(k, point.fold.shape)
                 arcs.insert(k, point.fold.s)
-                if asym and asymmetry(point.fold.shape) < FOLD_SYMMETRY_TOL:
+                if asym and mirror_mismatch(point.fold.shape) < FOLD_SYMMETRY_TOL:
                     return shapes, "bifurcation"
-            if asym and asymmetry(point.shape) < SYMMETRY_TOL:
+            if asym and mirror_mismatch(point.shape) < SYMMETRY_TOL:
                 why = "jumped"
                 break
             shapes.append(point.shape)
@@ -151,7 +151,7 @@ def family_ends(branch: EnergyBranch, neck_end: float = NECK_END) -> list[str]:
     out = []
     for shape in (branch.shapes[0], branch.shapes[-1]):
         neck = shape.neck_radius
-        if branch.name in ASYMMETRIC and asymmetry(shape) < FOLD_SYMMETRY_TOL:
+        if branch.name in ASYMMETRIC and mirror_mismatch(shape) < FOLD_SYMMETRY_TOL:
             out.append("bifurcation")
         elif neck is not None and neck < 1.0001 * neck_end:
             out.append("neck")

@@ -61,7 +61,7 @@ class EnergyBranch:
                    np.array([s.c0_bar for s in shapes]), np.array(neck), shapes)
 
     @property
-    def asymmetry(self) -> np.ndarray:
+    def segment_imbalance(self) -> np.ndarray:
         """|L_N − L_S|/(L_N + L_S) of the two segments, which meet at the neck: 0 for an
         up/down-symmetric shape (NaN for a one-segment, symmetric solve)."""
         out = []
@@ -75,7 +75,7 @@ class EnergyBranch:
     def ends_on_the_symmetric_branch(self) -> bool:
         """Whether the branch's first shape is (nearly) up/down symmetric: its lower end
         is then the bifurcation C from the symmetric dumbbells, not a fold."""
-        return bool(self.asymmetry[0] < SYMMETRIC_END)
+        return bool(self.segment_imbalance[0] < SYMMETRIC_END)
 
     @property
     def second_derivative(self) -> np.ndarray:

@@ -23,7 +23,7 @@ __all__ = ["bifurcation", "bifurcation_or_end", "lower_end", "tricritical_line",
            "tricritical_point", "trajectory_m0", "special_trajectories", "alpha_2",
            "scenario", "ON_THE_SYMMETRIC_BRANCH"]
 
-#: The asymmetry (vesfem.fem.stability.asymmetry) of a shape on the symmetric branch.
+#: The asymmetry (vesfem.fem.stability.centroid_offset) of a shape on the symmetric branch.
 ON_THE_SYMMETRIC_BRANCH = 1e-6
 
 
@@ -47,7 +47,7 @@ def bifurcation(v: float, c0_values=None, offsets=(0.005, 0.01, 0.015, 0.02),
     at m_C (equal to c̄0_C when the pears found are the ones that bifurcate at C), and
     ``verdict_C``, the m ≥ 1 verdict of the symmetric shape at C
     (:func:`vesfem.fem.onsets.verdict_fields`)."""
-    from vesfem.fem.stability import asymmetry, pear_instability, pear_seed
+    from vesfem.fem.stability import centroid_offset, pear_instability, pear_seed
 
     onset = None
     for top in ((8.0, 12.0, 16.0) if c0_values is None else (None,)):
@@ -67,7 +67,7 @@ def bifurcation(v: float, c0_values=None, offsets=(0.005, 0.01, 0.015, 0.02),
             seed = pear_seed(v, cbar_c * (1.0 - delta), **solve_kwargs)
         except (ConvergenceError, ValueError):   # ValueError: no seed guess at this v
             continue
-        if abs(asymmetry(seed)) > ON_THE_SYMMETRIC_BRANCH:
+        if abs(centroid_offset(seed)) > ON_THE_SYMMETRIC_BRANCH:
             pears.append(seed)
     if len(pears) < 3:
         raise ConvergenceError(f"fewer than 3 pears seeded just below c0 = {cbar_c:.6g} at "

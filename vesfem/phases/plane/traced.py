@@ -54,7 +54,7 @@ from vesfem.solver.sc_shapes import lean, rejoined, waist_junction
 
 __all__ = ["NECK_END", "INNER_NECK_END", "INNER_NECK_JUNCTION", "SYMMETRY_TOL", "leg",
            "FOLD_SYMMETRY_TOL", "STOMATOCYTE_ROUTES", "PEAR_LEG",
-           "TracedBranch", "BranchEnd", "asymmetry", "start_shape", "trace_sc_branch"]
+           "TracedBranch", "BranchEnd", "mirror_mismatch", "start_shape", "trace_sc_branch"]
 
 #: A traced branch ends where its neck radius (R_A units) falls below this: where the
 #: ΔA pear path of the atlas ends too (:data:`vesfem.solver.pear_path.MIN_NECK`).
@@ -63,10 +63,10 @@ NECK_END = MIN_NECK
 #: narrow-necked sheet then reaches closer to L^sto (at c0 = −1, v = 0.600 against
 #: 0.634 at ``NECK_END``; L^sto is at 0.586), where it is the lowest branch.
 INNER_NECK_END = 1e-3
-#: A shape of an asymmetric branch whose :func:`asymmetry` is below this is symmetric:
+#: A shape of an asymmetric branch whose :func:`mirror_mismatch` is below this is symmetric:
 #: the path stepped onto the symmetric branch (pears have asymmetries of order 1).
 SYMMETRY_TOL = 1e-3
-#: A located fold whose shape's :func:`asymmetry` is below this is a symmetric
+#: A located fold whose shape's :func:`mirror_mismatch` is below this is a symmetric
 #: bifurcation: at a narrow neck the measure's interpolation error is of order 1e-3
 #: (the symmetric dumbbell where the budded path of c0 = 2.5 turns measures 1.1e-3).
 FOLD_SYMMETRY_TOL = 1e-2
@@ -134,7 +134,7 @@ class TracedBranch:
         return np.array([s.energy for s in self.shapes]) / (8.0 * math.pi)
 
 
-def asymmetry(shape: Shape) -> float:
+def mirror_mismatch(shape: Shape) -> float:
     """max_s |ψ(s) + ψ(L − s) − π|: zero for an up/down symmetric contour."""
     s = np.linspace(0.0, shape.length, 801)
     psi = np.interp(s, shape.s, shape.psi)
@@ -164,7 +164,7 @@ def _follow(shape: Shape, parameter: str, target: float,
         if abs(point.value - target) > abs(reached - target):
             why = "it turned back"
             break
-        if not shape.symmetric and asymmetry(point.shape) < SYMMETRY_TOL:
+        if not shape.symmetric and mirror_mismatch(point.shape) < SYMMETRY_TOL:
             why = "it reached an up/down symmetric shape"
             break
         last, reached = point.shape, point.value
@@ -337,13 +337,13 @@ def _half_path(shape: Shape, c0: float, direction: int, bounds, ds: float, max_p
                 continue
             outside = not bounds[0] <= point.value <= bounds[1]   # (a step past a bound)
             if point.fold is not None and not outside:
-                if not shape.symmetric and asymmetry(point.fold.shape) < FOLD_SYMMETRY_TOL:
+                if not shape.symmetric and mirror_mismatch(point.fold.shape) < FOLD_SYMMETRY_TOL:
                     end = BranchEnd("bifurcation", point.fold.value, point.fold.shape)
                     shapes.append(point.fold.shape)
                     break
                 folds.append(point.fold)
                 shapes.append(point.fold.shape)   # the fold itself is a point of the path
-            if not shape.symmetric and asymmetry(point.shape) < SYMMETRY_TOL:
+            if not shape.symmetric and mirror_mismatch(point.shape) < SYMMETRY_TOL:
                 # the path crossed onto the symmetric branch at the pitchfork
                 if refinements > 0:
                     here = shapes[-1] if shapes else shape
@@ -407,7 +407,7 @@ def trace_sc_branch(branch: str, c0: float, v_min: float, v_max: float, *,
     solve_kwargs = solve_kwargs or {}
     if start is None:
         start = start_shape(branch, c0, v_min, v_max, solve_kwargs)
-    if branch in ASYMMETRIC and asymmetry(start) < SYMMETRY_TOL:
+    if branch in ASYMMETRIC and mirror_mismatch(start) < SYMMETRY_TOL:
         raise ConvergenceError(f"the {branch} route to (v, c0) = ({start.v:g}, {c0:g}) ends "
                                "on an up/down symmetric shape: no such branch there")
     if (wanted := _wanted_junction(start)) is not None:
