@@ -325,7 +325,7 @@ def _half_path(shape: Shape, c0: float, direction: int, bounds, ds: float, max_p
     last two shapes are re-solved with the junction moved (:func:`_moved_junction`, at
     most ``switches`` times) and the path goes on from them."""
     model = Model("sc", v=shape.v, c0=c0)
-    shapes, folds = [], []
+    shapes, arcs, folds = [], [], []   # arcs: each shape's arclength s on this path
     end = moved = None
     try:
         for point in arclength_path(shape, model, "v", ds=ds, direction=direction,
@@ -337,12 +337,15 @@ def _half_path(shape: Shape, c0: float, direction: int, bounds, ds: float, max_p
                 continue
             outside = not bounds[0] <= point.value <= bounds[1]   # (a step past a bound)
             if point.fold is not None and not outside:
-                if not shape.symmetric and mirror_mismatch(point.fold.shape) < FOLD_SYMMETRY_TOL:
-                    end = BranchEnd("bifurcation", point.fold.value, point.fold.shape)
-                    shapes.append(point.fold.shape)
+                fold = point.fold   # located between the last two points and this one
+                k = int(np.searchsorted(arcs, fold.s))   # where it lies on the path
+                if not shape.symmetric and mirror_mismatch(fold.shape) < FOLD_SYMMETRY_TOL:
+                    end = BranchEnd("bifurcation", fold.value, fold.shape)
+                    shapes[k:] = [fold.shape]   # a point past it is the mirror image
                     break
-                folds.append(point.fold)
-                shapes.append(point.fold.shape)   # the fold itself is a point of the path
+                folds.append(fold)
+                shapes.insert(k, fold.shape)   # the fold itself is a point of the path
+                arcs.insert(k, fold.s)
             if not shape.symmetric and mirror_mismatch(point.shape) < SYMMETRY_TOL:
                 # the path crossed onto the symmetric branch at the pitchfork
                 if refinements > 0:
@@ -362,6 +365,7 @@ def _half_path(shape: Shape, c0: float, direction: int, bounds, ds: float, max_p
                 break
             neck = point.shape.neck_radius
             shapes.append(point.shape)
+            arcs.append(point.s)
             if neck is not None and neck < (INNER_NECK_END if point.shape.state.junction
                                             == "inner neck" else NECK_END):
                 end = BranchEnd("neck", point.value, point.shape)
