@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import replace
 
 import numpy as np
@@ -12,6 +13,7 @@ from vesfem.core.errors import ConvergenceError
 from vesfem.core.model import Model
 from vesfem.core.units import FOUR_PI
 from vesfem.solver.area_difference import da_pear, mapped_m0, pears
+from vesfem.solver.atlas import AtlasFallback
 from vesfem.solver.checks import checked
 from vesfem.solver.continuation import follow
 from vesfem.solver.pear_path import pear_path, pear_start
@@ -114,8 +116,21 @@ def test_sc_pears_are_the_da_pears_where_c0_bar_is_c0():
 
 
 def test_no_sc_pear_below_the_branch_minimum_of_c0_bar_says_its_range():
-    with pytest.raises(ConvergenceError, match=r"c̄0 = c0 takes values in \[2\.6"):
+    # V = 0.85 lies between the atlas volumes 0.84 and 0.86, whose branches' c̄0 begin
+    # at 2.599 and 2.733: the answer gives both ranges
+    with pytest.raises(ConvergenceError, match=r"c̄0 = c0 takes values in \[2\.7.*"
+                                                r"at v = 0\.84 in \[2\.5.*none at v = 0\.85"):
         pears(Model("sc", v=V, c0=2.0))
+
+
+def test_between_atlas_volumes_far_below_both_branches_there_is_no_pear_at_once():
+    """Off the atlas grid, at a c0 below the c̄0 of both neighbouring grid volumes'
+    branches by more than they differ, the answer is no pear (with both ranges), not a
+    fall-back to following the whole branch (slow, and a warning on a CLI's stderr)."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", AtlasFallback)
+        with pytest.raises(ConvergenceError, match=r"v = 0\.74 in \[2\.1.*none at v = 0\.75"):
+            pears(Model("sc", v=0.75, c0=0.0))
 
 
 @pytest.mark.parametrize("model", [

@@ -236,7 +236,7 @@ def _atlas_pears(model: Model, book, solve_kwargs: dict) -> list[Shape]:
     def excess(p):
         return quantity(p.m, p.c0_bar) - target
 
-    grids, roots = _grids(book, model.v), []
+    grids, roots, spans = _grids(book, model.v), [], []
     for g, points in grids:
         i0 = next(i for i, p in enumerate(points) if p.start)
         route = _route(points[i0::-1], points[i0 + 1:], excess, lambda p: p.c0_bar)
@@ -244,6 +244,14 @@ def _atlas_pears(model: Model, book, solve_kwargs: dict) -> list[Shape]:
         if not ks and len(grids) == 1:
             raise _no_pear(model, route, values)
         roots.append([_root(g, route, values, k) for k in ks])
+        spans.append((min(values), max(values)))
+    (low_a, high_a), (low_b, high_b) = spans[0], spans[-1]
+    if not any(roots) and (min(low_a, low_b) - abs(low_a - low_b) > 0.0
+                           or max(high_a, high_b) + abs(high_a - high_b) < 0.0):
+        # the state lies beyond both neighbours' branches by more than they differ
+        error = _no_pear(replace(model, v=grids[-1][0]), route, values)
+        raise ConvergenceError(f"{error}, and at v = {grids[0][0]:g} in [{target + low_a:.6g}, "
+                               f"{target + high_a:.6g}]: none at v = {model.v:g} between them")
     if len({len(r) for r in roots}) > 1 or not roots[0]:
         raise _Fallback(f"the atlas volumes next to v = {model.v:g} have "
                         f"{' and '.join(str(len(r)) for r in roots)} pears")
