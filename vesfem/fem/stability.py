@@ -189,16 +189,15 @@ def _parity_eigenvalue(parity: int, n_elements: int | None):
 
 
 def _classified(shapes, parameter: str, n_elements, lowest, first_change: bool):
-    """:func:`analyse_point` (6 modes) of the ``shapes`` in order: all of them, or with
-    ``first_change`` up to the first where ``lowest`` changes sign."""
-    out, signs = [], []
+    """:func:`analyse_point` (6 modes) of the ``shapes`` in order and ``lowest`` of each:
+    all of them, or with ``first_change`` up to the first where ``lowest`` changes sign."""
+    out, lam = [], []
     for shape in shapes:
         out.append(analyse_point(shape, parameter, n_modes=6, n_elements=n_elements))
-        if first_change:
-            signs.append(np.sign(lowest(out[-1])))
-            if len(signs) > 1 and signs[-1] != signs[-2]:
-                break
-    return out
+        lam.append(lowest(out[-1]))
+        if first_change and len(lam) > 1 and np.sign(lam[-1]) != np.sign(lam[-2]):
+            break
+    return out, lam
 
 
 def locate_instability(shapes: Sequence[Shape], parameter: str = "c0", *,
@@ -224,10 +223,11 @@ def locate_instability(shapes: Sequence[Shape], parameter: str = "c0", *,
         raise ValueError("need at least two branch points")
     if model is None:
         model = shapes[0].model
+    lowest = _parity_eigenvalue(parity, n_elements)
     if classified is None:
-        classified = _classified(shapes, parameter, n_elements,
-                                 _parity_eigenvalue(parity, n_elements), first_change)
-    lam = [_parity_eigenvalue(parity, n_elements)(st) for st in classified]
+        classified, lam = _classified(shapes, parameter, n_elements, lowest, first_change)
+    else:
+        lam = [lowest(st) for st in classified]
     vals = [st.value for st in classified]
     k = next((i for i in range(len(lam) - 1) if np.sign(lam[i]) != np.sign(lam[i + 1])), None)
     if k is None:

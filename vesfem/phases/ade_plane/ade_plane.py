@@ -24,7 +24,7 @@ from vesfem.core.errors import ParameterError
 from vesfem.core.model import Model
 from vesfem.phases.ade_plane.branches import FAMILIES, family_ends
 from vesfem.phases.ade_plane.da_plane import (
-    _Solved,
+    Solved,
     families_at,
     located_transitions,
     lowest_labels,
@@ -76,7 +76,7 @@ def ade_volume(v: float, alpha: float, names=FAMILIES, *, with_pear: bool = Fals
         b = fams[name]
         shape = solve_near(b, mapped[name][0], mapped[name][1], m0,
                            Model("ade", v=v, c0=0.0, m0=m0, alpha=alpha), solve_kwargs)
-        return _Solved(shape, shape.energy)
+        return Solved(shape, shape.energy)
 
     transitions = []
     for a, b, m0, sa, sb in located_transitions(grid, curves, labels, energy_at):

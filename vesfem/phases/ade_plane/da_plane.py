@@ -27,8 +27,8 @@ from vesfem.phases.budding.point import EnergyBranch, lowest
 from vesfem.phases.plane.traced import NECK_END
 from vesfem.solver.collocation import solve
 
-__all__ = ["solve_near", "lowest_labels", "regions_of", "located_transitions", "families_at",
-           "da_volume", "da_plane"]
+__all__ = ["Solved", "solve_near", "lowest_labels", "regions_of", "located_transitions",
+           "families_at", "da_volume", "da_plane"]
 
 #: Energy differences below this (κ units) on both sides of a grid step are one branch
 #: meeting another (C^sto), not a crossing.
@@ -109,7 +109,7 @@ def located_transitions(grid, curves, labels, energy_at, xtol: float = 1e-10) ->
     return out
 
 
-class _Solved:
+class Solved:
     """A solved shape with the energy that decides the phase."""
 
     def __init__(self, shape: Shape, energy_value: float):
@@ -164,7 +164,7 @@ def da_volume(v: float, names=FAMILIES, *, pear: EnergyBranch | None = None,
     def energy_at(name, m):
         b = fams[name]
         shape = solve_near(b, b.m, b.energy, m, Model("da", v=v, m=m), solve_kwargs)
-        return _Solved(shape, shape.bending_energy)
+        return Solved(shape, shape.bending_energy)
 
     transitions = []
     for a, b, m, sa, sb in located_transitions(grid, curves, labels, energy_at):
@@ -183,10 +183,10 @@ def da_volume(v: float, names=FAMILIES, *, pear: EnergyBranch | None = None,
 
             row.update(transition_fields(verdict(sa.shape), verdict(sb.shape)))
         transitions.append(row)
-    c_sto = None
+    c_sto, neck_end = None, neck_end_of(family_kwargs)
     if "stomatocyte" in fams:
         sto = fams["stomatocyte"]
-        ends = family_ends(sto, neck_end_of(family_kwargs))
+        ends = family_ends(sto, neck_end)
         if "bifurcation" in ends:
             k = 0 if ends[0] == "bifurcation" else -1
             c_sto = {"delta_a": float(sto.m[k] / FOUR_PI), "c0_bar": float(sto.c0_bar[k])}
@@ -194,8 +194,7 @@ def da_volume(v: float, names=FAMILIES, *, pear: EnergyBranch | None = None,
                 from vesfem.fem.onsets import verdict, verdict_fields
 
                 c_sto.update(verdict_fields(verdict(sto.shapes[k])))
-    ends = neck_end_of(family_kwargs)
-    return {"v": v, "branches": {n: _family_summary(b, n, ends) for n, b in fams.items()},
+    return {"v": v, "branches": {n: _family_summary(b, n, neck_end) for n, b in fams.items()},
             "transitions": transitions, "C_sto": c_sto,
             "regions": regions_of(grid, labels, 1.0 / FOUR_PI), "missing": missing}
 

@@ -198,9 +198,11 @@ def _stomatocyte(c0: float, solve_kwargs: dict) -> Shape:
     for v, corners in STOMATOCYTE_ROUTES[side]:
         model = Model("sc", v=v, c0=0.0)
         try:
-            shape = lean(solve_shape(model, "stomatocyte", **solve_kwargs), model, solve_kwargs)
-            if side < 0:   # towards c0 < 0 its neck narrows: the junction goes there
-                shape = rejoined(shape, "inner neck", solve_kwargs)
+            shape = solve_shape(model, "stomatocyte", **solve_kwargs)
+            # towards c0 < 0 its neck narrows: the junction goes there (a re-solve on a
+            # curvature-adapted mesh, as lean's)
+            shape = (rejoined(shape, "inner neck", solve_kwargs) if side < 0
+                     else lean(shape, model, solve_kwargs))
             for c0_k, v_k in corners:
                 if side * (c0 - c0_k) <= 0.0:
                     break
