@@ -21,7 +21,11 @@ solve_bvp parameters: one row and one parameter more, two boundary conditions mo
   ``max_turn`` is refused as a branch jump).  Corrector: the bordered collocation solve.
 * Step control: Δs is halved on failure (stop or ConvergenceError below ``ds_min``)
   and otherwise rescaled by the predictor error e = ‖u − u_pred‖, Δs ← Δs · clip(ε Δs/e,
-  ½, 3/2) (e ≈ ½ κ Δs² on a branch of curvature κ), at most ``ds_max``.  Predictors
+  ½, 3/2) (e ≈ ½ κ Δs² on a branch of curvature κ), at most ``ds_max``.  With
+  ``max_step_turn`` a step over which the branch turned by more than that (κ Δs ≈ 2e/Δs)
+  is retaken at half the length: its secant, the next predictor's tangent, would be far
+  from the branch's (the SC prolate at c0 = 2 turns sharply near v = 0.698, and after a
+  long step there every shorter one was refused as a jump).  Predictors
   are re-meshed by curvature when node counts pile up (continuation.remeshed).
 * θ: by default chosen on the first secant so that both parts weigh equally,
   θ ‖Δu‖² = Δλ² (τ_λ = 1/√2 at the start), then kept for the whole path, so s is
@@ -169,7 +173,8 @@ def arclength_path(start: Shape, model: Model, parameter: str | Parameter, *,
                    theta: float | None = None, bounds: tuple[float, float] | None = None,
                    locate_folds: bool = True, fold_tol: float = 1e-8,
                    stability: Callable[[Shape], float] | None = None,
-                   max_turn: float = 0.6, target: float = 0.1, on_failure: str = "raise",
+                   max_turn: float = 0.6, max_step_turn: float | None = None,
+                   target: float = 0.1, on_failure: str = "raise",
                    solve_kwargs: dict | None = None) -> Iterator[ArclengthPoint]:
     """Yield points (shape, λ, s, dλ/ds) of the branch through ``start`` by pseudo-arclength.
 
@@ -184,7 +189,9 @@ def arclength_path(start: Shape, model: Model, parameter: str | Parameter, *,
     ``fold_tol`` in λ (a failure raises ConvergenceError) and attached to the point after
     them; ``stability`` (shape → lowest eigenvalue, such as
     ``functools.partial(vesfem.fem.stability.lowest_eigenvalue, parity=-1)``) is
-    evaluated at every point.
+    evaluated at every point.  ``max_turn`` bounds the angle between consecutive secants
+    (a larger turn is a jump), ``max_step_turn`` the branch's turn over one step (the
+    module's docstring).
     """
     par = _parameter(parameter)
     ensemble = start.state.ensemble if ensemble is None else ensemble
@@ -256,6 +263,9 @@ def arclength_path(start: Shape, model: Model, parameter: str | Parameter, *,
         # predictor error e ≈ ½ κ h²: aim at e = target·h, within a factor 1.5 per step
         error = metric.norm(combine(warm, pred, 1.0, -1.0, warm.x),
                             value - last_value - h * tau_l)
+        if max_step_turn is not None and 2.0 * error > max_step_turn * h and h >= 2.0 * ds_min:
+            h /= 2.0   # the branch turned by κh ≈ 2e/h over the step: its secant is no tangent
+            continue
         s += h
         point = ArclengthPoint(shape, value, s, new_l, h, count, cond, eigenvalue=eigen(shape))
         a, b = ([None] + recent)[-2:]

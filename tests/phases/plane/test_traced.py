@@ -187,3 +187,21 @@ def test_a_step_over_the_pitchfork_is_retraced_to_it():
     below, above = (solve_shape(Model("sc", v=end.v + dv, c0=2.5), "prolate")
                     for dv in (-0.003, 0.003))
     assert lowest_eigenvalue(below, -1) < 0.0 < lowest_eigenvalue(above, -1)
+
+
+def test_the_prolate_at_c0_2_passes_its_bend_and_no_pear_leaves_it():
+    """c0 = 2 from v = 0.95 down (the (v, c0) diagram's range): the prolate bends sharply
+    near v = 0.698 (its fold F^pro is born between c0 = 2 and 2.1), and after a long step
+    into the bend every shorter one used to be refused as a jump ("stalled at v =
+    0.69834").  Now it runs without a fold to v = 0.5, and stays stable against the
+    up/down-antisymmetric m = 0 mode all the way (FEM): no pear leaves it, as the pear
+    route says (it turns back above c0 = 2)."""
+    from vesfem.fem.stability import lowest_eigenvalue
+
+    t = trace_sc_branch("prolate", 2.0, 0.5, 0.95)
+    assert [e.kind for e in t.ends] == ["range", "range"] and not t.folds
+    assert t.v.min() == pytest.approx(0.5) and np.all(np.diff(t.v) > 0.0)
+    bend = [s for s in t.shapes if 0.68 < s.v < 0.72]
+    assert len(bend) > 5
+    for s in [*bend[::4], t.shapes[0]]:
+        assert lowest_eigenvalue(s, -1) > 1.0, s.v

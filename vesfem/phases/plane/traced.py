@@ -52,7 +52,8 @@ from vesfem.solver.collocation import solve
 from vesfem.solver.pear_path import MIN_NECK
 from vesfem.solver.sc_shapes import lean, rejoined, waist_junction
 
-__all__ = ["NECK_END", "INNER_NECK_END", "INNER_NECK_JUNCTION", "SYMMETRY_TOL", "leg",
+__all__ = ["NECK_END", "INNER_NECK_END", "INNER_NECK_JUNCTION", "MAX_STEP_TURN",
+           "SYMMETRY_TOL", "leg",
            "FOLD_SYMMETRY_TOL", "STOMATOCYTE_ROUTES", "PEAR_LEG",
            "TracedBranch", "BranchEnd", "mirror_mismatch", "start_shape", "trace_sc_branch"]
 
@@ -99,6 +100,11 @@ LEG_POINTS = 80
 #: neck 0.028), and a junction held at a waist cannot follow the neck where it opens
 #: out into the invagination (the waist vanishes).
 INNER_NECK_JUNCTION = (0.08, 0.12)
+#: A step of a trace in v over which the branch turned by more than this (rad) is retaken
+#: shorter (:func:`vesfem.solver.arclength.arclength_path`): the prolate at c0 = 2 bends
+#: sharply near v = 0.698 (the cusp where its fold F^pro is born lies between c0 = 2 and
+#: 2.1), and after one long step into the bend the trace stalled there.
+MAX_STEP_TURN = 0.6
 
 
 @dataclass(frozen=True)
@@ -332,6 +338,7 @@ def _half_path(shape: Shape, c0: float, direction: int, bounds, ds: float, max_p
     try:
         for point in arclength_path(shape, model, "v", ds=ds, direction=direction,
                                     max_points=max_points, bounds=bounds,
+                                    max_step_turn=MAX_STEP_TURN,
                                     previous=None if previous is None else
                                     (previous, previous.v),
                                     on_failure="raise", solve_kwargs=solve_kwargs):
