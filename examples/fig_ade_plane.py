@@ -15,19 +15,14 @@ lines (D^pear, M^pear, L^pear) above v = 0.72.  The script prints the numbers.
 """
 from __future__ import annotations
 
-import math
-
-import numpy as np
 from _common import parse_args, save_figure
 from matplotlib.figure import Figure
 
 from vesfem.phases.ade_plane.ade_plane import ade_plane
 from vesfem.phases.ade_plane.da_plane import da_plane
-from vesfem.theory.vesiculation import inner_limit_volume, limit_volume
+from vesfem.viz.ade_plots import draw_ade_plane, draw_da_plane
 
 ALPHAS = (1.4, 4.0)
-COLOURS = {"prolate": "tab:blue", "oblate": "tab:green", "stomatocyte": "tab:red",
-           "pear": "tab:purple", "none": "0.85"}
 
 
 def compute(quick: bool, db=None) -> dict:
@@ -41,14 +36,6 @@ def compute(quick: bool, db=None) -> dict:
     return {"da": da_plane(volumes, db=db, workers=workers, **kw),
             "ade": {a: ade_plane(volumes, a, db=db, workers=workers, with_pear=pear, **kw)
                     for a in ALPHAS}}
-
-
-def _regions(ax, rows, key_scale=1.0):
-    for r in rows:
-        for g in r["regions"]:
-            lo, hi = (x * key_scale for x in g["range"])
-            ax.plot([r["v"], r["v"]], [lo, hi], color=COLOURS.get(g["branch"], "k"), lw=6,
-                    solid_capstyle="butt", alpha=0.5)
 
 
 def main(argv=None):
@@ -65,38 +52,9 @@ def main(argv=None):
             print(f"  {r['v']:.3f}  " + "  ".join(f"{t['name']} {t['m0']}"
                                                   for t in r["transitions"]))
     fig = Figure(figsize=(15.0, 5.0), dpi=100 if args.quick else 150)
-    ax = fig.add_subplot(1, 3, 1)
-    _regions(ax, out["da"]["rows"])
-    da = np.linspace(1.0, math.sqrt(2.0), 100)
-    ax.plot(limit_volume(da), da, "k-", lw=1, label="L^pear (4.26)")
-    inner = np.linspace(0.0, 1.0, 100)
-    ax.plot(inner_limit_volume(inner), inner, "k--", lw=1, label="L^sto")
-    if out["da"]["C_sto_computed"]:
-        pts = np.array(out["da"]["C_sto_computed"])
-        ax.plot(pts[:, 0], pts[:, 1], "s-", color="tab:red", label="C^sto")
-    for name, pts in out["da"]["transitions"].items():
-        pts = np.array(pts)
-        ax.plot(pts[:, 0], pts[:, 1], "o-", label=f"D {name}")
-    ax.set_xlabel("reduced volume v")
-    ax.set_ylabel("Δa")
-    ax.set_title("ΔA model (v, Δa)")
-    ax.set_xlim(0.55, 1.0)
-    ax.set_ylim(0.4, 1.5)
-    for i, (a, d) in enumerate(out["ade"].items()):
-        ax = fig.add_subplot(1, 3, 2 + i)
-        _regions(ax, d["rows"])
-        for name, pts in d["lines"].items():
-            pts = np.array(pts)
-            ax.plot(pts[:, 0], pts[:, 1], "o-", ms=3, label=name)
-        ax.set_xlabel("reduced volume v")
-        ax.set_ylabel("m0")
-        ax.set_title(f"ADE model, α = {a:g}, c0 = 0")
-        ax.set_xlim(0.55, 1.0)
-        ax.set_ylim(6.0, 22.0)
-        ax.legend(fontsize=7, loc="upper left")
-    for name, colour in COLOURS.items():
-        fig.axes[0].plot([], [], color=colour, lw=6, alpha=0.5, label=f"lowest: {name}")
-    fig.axes[0].legend(fontsize=7, loc="lower right")
+    draw_da_plane(fig.add_subplot(1, 3, 1), out["da"])
+    for i, d in enumerate(out["ade"].values()):
+        draw_ade_plane(fig.add_subplot(1, 3, 2 + i), d)
     save_figure(fig, args.out / "fig_ade_plane.png")
     return out
 

@@ -208,7 +208,10 @@ def command_call(draw, hard: bool):
         args = [a for k, v in opts.items() if v is not None for a in (k, v)]
         return command, args, ("phases", DEFAULT_TOL, {})
     # the boundaries alone take seconds (they do not check the budget: the watchdog
-    # stops them); the fast profile draws small diagrams
+    # stops them); the fast profile draws small diagrams.  --model ade and --plane
+    # (v,c0, v,delta-a, v,m0, with --alpha, --v, --workers, --neck-end, --pear) are not
+    # drawn: a valid call follows branches for minutes; their bad input is tested in
+    # tests/cli/test_budding.py, test_phases.py and test_ade_plane.py
     radius = st.tuples(floats(1, 5), floats(5.5, 20)) if hard else \
         st.tuples(floats(2.5, 2.6), floats(2.7, 3))
     radius = radius.map(lambda t: f"{t[0]}:{t[1]}")

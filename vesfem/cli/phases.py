@@ -8,6 +8,7 @@ from pathlib import Path
 
 import typer
 
+from vesfem.cli.ade_plane import ADE_PLANE_HELP, NECK_END_RANGE
 from vesfem.cli.common import (
     ModelName,
     Steps,
@@ -200,6 +201,10 @@ vesfem phase-diagram --model ade --alpha 4 --c0 0 --v 0.76:0.92:9 --json
 
 vesfem phase-diagram --model sc --plane v,c0 --v 0.5:0.95:10 --c0 -1:3:5 --db sbl.sqlite
 
+vesfem phase-diagram --model da --plane v,delta-a --v 0.6,0.64,0.7 --db ade.sqlite
+
+vesfem phase-diagram --model ade --plane v,m0 --alpha 1.4 --v 0.64 --picture m0.png --json
+
 The SC phase diagram at large volume (Fig. 3.11, C0 = 1 units): the quasi-analytic
 boundaries of section 3.5 as curves Δ(R_V) with their order, the special points of
 Table 3.1 (H_n exact; E_n, D_n, N_n computed, each beside the thesis's value) and, for
@@ -212,26 +217,40 @@ transition carries the m >= 1 verdict of both sides).  With --model ade (and --a
 
 """ + PLANE_HELP + """
 
-""" + exit_status("phase-diagram", "done", "a numerical sweep was incomplete or failed (the "
-                  "rest is still printed) or the time budget (--max-seconds, default "
+""" + ADE_PLANE_HELP + """
+
+""" + exit_status("phase-diagram", "done", "a numerical sweep was incomplete or failed, or a "
+                  "--plane v,delta-a / v,m0 transition could not be solved (the rest is still "
+                  "printed) or the time budget (--max-seconds, default "
                   f"{BUDGET:g} s) ran out")
 
 
 @guarded(max_seconds_default=BUDGET)
 def phase_diagram_command(
     model: ModelName = typer.Option(ModelName.sc, help="sc: Fig. 3.11 (C0 = 1 units); ade: "
-                                    "the budding diagram of Fig. 4.2 (vesfem budding)"),
+                                    "the budding diagram of Fig. 4.2 (vesfem budding); "
+                                    "da (and ade) with --plane: the diagrams beyond budding"),
     alpha: float = typer.Option(4.0, help="ade: α = κ̄/κ > 0"),
-    c0: str = typer.Option("0", help="ade: reduced spontaneous curvature c0 = C0 R_A; "
-                           "--plane v,c0: the values START:STOP:N or C1,C2,..."),
+    c0: str = typer.Option("0", help="ade: reduced spontaneous curvature c0 = C0 R_A (0 with "
+                           "--plane v,m0); --plane v,c0: the values START:STOP:N or "
+                           "C1,C2,..."),
     v: str = typer.Option("0.8,0.85,0.9", help="ade, --plane: reduced volumes, VALUE, "
-                          "START:STOP:N or V1,V2,..."),
+                          "START:STOP:N or V1,V2,... (--plane v,delta-a / v,m0: in "
+                          "[0.5, 1))"),
     picture: Path | None = typer.Option(None, help="ade: draw the (v, m0) diagram; "
-                                        "--plane: the (v, c0) diagram (.png)"),
-    plane: str | None = typer.Option(None, help="sc: 'v,c0' for the (v, c0) diagram of "
-                                     "traced sections instead of Fig. 3.11"),
+                                        "--plane: that plane's diagram (.png)"),
+    plane: str | None = typer.Option(None, help="a diagram plane instead of Fig. 3.11: "
+                                     "'v,c0' (--model sc, traced sections), 'v,delta-a' "
+                                     "(--model da) or 'v,m0' (--model ade, at --alpha, "
+                                     "c0 = 0), the last two beyond budding"),
     workers: int | None = typer.Option(None, help="--plane: processes (default: one per "
                                        "core)"),
+    neck_end: float | None = typer.Option(None, help="--plane v,delta-a / v,m0: the neck "
+                                          "radius (R_A = 1) where a family stops, in "
+                                          f"[{NECK_END_RANGE[0]:g}, {NECK_END_RANGE[1]:g}] "
+                                          "(default 0.005)"),
+    pear: bool = typer.Option(False, "--pear", help="--plane v,m0: add the ΔA pear branch "
+                              "and the budding lines (√2/2 < v < 1)"),
     radius_v: str = typer.Option("2.5198:10",
                                  help="range LO:HI of R_V (V = 4πR_V³/3, C0 = 1 units)"),
     delta_max: float = typer.Option(0.7, help="largest excess area Δ, in (0, 1]"),
@@ -243,21 +262,22 @@ def phase_diagram_command(
                                    "it finishes, resume from it"),
     as_json: bool = typer.Option(False, "--json", help="print one JSON object"),
 ):
-    """The large-volume phase diagram of the SC model (Fig. 3.11, Table 3.1), or with
-    --model ade the ADE budding diagram (Fig. 4.2)."""
+    """The large-volume phase diagram of the SC model (Fig. 3.11, Table 3.1), with
+    --model ade the ADE budding diagram (Fig. 4.2), or with --plane the (v, c0), (v, Δa)
+    or (v, m0) diagram."""
     if plane is not None:
-        if model is not ModelName.sc or plane.replace(" ", "") != "v,c0":
-            raise ParameterError(f"--plane must be 'v,c0' with --model sc, got {plane!r} "
-                                 f"with --model {model.value}")
-        from vesfem.cli.plane import run_plane
-
-        return run_plane(v, c0, picture, as_json, db, workers)
+        return _run_a_plane(model.value, plane, alpha, c0, v, picture, as_json, db, workers,
+                            neck_end, pear)
+    if neck_end is not None or pear:
+        raise ParameterError("--neck-end and --pear need --plane v,delta-a (--model da) or "
+                             "v,m0 (--model ade)")
     if model is ModelName.ade:
         from vesfem.cli.budding import run_budding
 
         return run_budding(alpha, _number(c0, "--c0"), v, picture, as_json, db)
     if model is not ModelName.sc:
-        raise ParameterError(f"--model must be sc or ade for phase-diagram, got {model.value}")
+        raise ParameterError(f"--model must be sc or ade for phase-diagram (da only with "
+                             f"--plane v,delta-a), got {model.value}")
     import numpy as np
 
     from vesfem.phases.fixed_volume.diagram import phase_diagram
@@ -300,6 +320,27 @@ def phase_diagram_command(
     if bad:
         raise Failure(1, "incomplete numerical sweeps: " + "; ".join(
             f"V = {nv.volume:g} {nv.status}" for nv in bad))
+
+
+def _run_a_plane(model: str, plane: str, alpha, c0, v, picture, as_json, db, workers,
+                 neck_end, pear) -> None:
+    """--plane: the (v, c0) diagram (vesfem.cli.plane) or the ΔA/ADE planes
+    (vesfem.cli.ade_plane), by the plane that goes with ``model``."""
+    from vesfem.cli import ade_plane
+
+    which = ade_plane.plane_of(model, plane)
+    if which == "v,c0":
+        if neck_end is not None or pear:
+            raise ParameterError("--neck-end and --pear are for --plane v,delta-a and v,m0, "
+                                 "not v,c0")
+        from vesfem.cli.plane import run_plane
+
+        return run_plane(v, c0, picture, as_json, db, workers)
+    if which == "v,delta-a":
+        return ade_plane.run_da_plane(v, _number(c0, "--c0"), picture, as_json, db, workers,
+                                      neck_end, pear)
+    return ade_plane.run_ade_plane(alpha, v, _number(c0, "--c0"), picture, as_json, db,
+                                   workers, neck_end, pear)
 
 
 def _number(text: str, option: str) -> float:

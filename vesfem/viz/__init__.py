@@ -4,4 +4,6 @@
 * :mod:`vesfem.viz.scene`: pyvista renderings of the revolved surface (imports pyvista
   lazily).
 * :mod:`vesfem.viz.plots`: matplotlib plots of contours, curves and phase sequences.
+* :mod:`vesfem.viz.ade_plots`: the ΔA (v, Δa) and ADE (v, m0) diagrams beyond budding,
+  one panel each.
 """

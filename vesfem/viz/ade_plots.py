@@ -1,0 +1,98 @@
+"""The ΔA (v, Δa) and ADE (v, m0) diagrams beyond budding (Secs. 4.1-4.2), one panel each.
+
+Drawn from the documents of :func:`vesfem.phases.ade_plane.da_plane.da_plane` and
+:func:`vesfem.phases.ade_plane.ade_plane.ade_plane` (R_A = 1 units): at every v a bar
+coloured by the lowest branch over its Δa or m0 range, the computed lines as dots.
+``examples/fig_ade_plane.py`` puts the panels side by side; ``vesfem phase-diagram
+--plane v,delta-a | v,m0 --picture`` draws one.
+"""
+from __future__ import annotations
+
+import math
+import os
+
+import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+
+__all__ = ["COLOURS", "draw_regions", "draw_da_plane", "draw_ade_plane", "plot_da_plane",
+           "plot_ade_plane"]
+
+#: The colour of each lowest branch ("none": no family covers that Δa or m0).
+COLOURS = {"prolate": "tab:blue", "oblate": "tab:green", "stomatocyte": "tab:red",
+           "pear": "tab:purple", "none": "0.85"}
+
+
+def draw_regions(ax, rows) -> None:
+    """Per row a vertical bar at its v over each region's range, coloured by its branch."""
+    for r in rows:
+        for g in r["regions"]:
+            lo, hi = g["range"]
+            ax.plot([r["v"], r["v"]], [lo, hi], color=COLOURS.get(g["branch"], "k"), lw=6,
+                    solid_capstyle="butt", alpha=0.5)
+
+
+def _volume_axis(ax, rows) -> None:
+    """v from 0.55 (or just below the smallest v drawn) to the sphere."""
+    ax.set_xlim(min([0.55] + [r["v"] - 0.02 for r in rows]), 1.0)
+
+
+def draw_da_plane(ax, da: dict) -> None:
+    """The ΔA diagram on the axes ``ax``: regions, the closed-form L^pear (4.26) and L^sto,
+    the computed C^sto and first-order lines, and the legend of the region colours."""
+    from vesfem.theory.vesiculation import inner_limit_volume, limit_volume
+
+    draw_regions(ax, da["rows"])
+    delta_a = np.linspace(1.0, math.sqrt(2.0), 100)
+    ax.plot(limit_volume(delta_a), delta_a, "k-", lw=1, label="L^pear (4.26)")
+    inner = np.linspace(0.0, 1.0, 100)
+    ax.plot(inner_limit_volume(inner), inner, "k--", lw=1, label="L^sto")
+    if da["C_sto_computed"]:
+        pts = np.array(da["C_sto_computed"], float)
+        ax.plot(pts[:, 0], pts[:, 1], "s-", color="tab:red", label="C^sto")
+    for name, pts in da["transitions"].items():
+        pts = np.array([p for p in pts if p[1] is not None], float).reshape(-1, 2)
+        if len(pts):
+            ax.plot(pts[:, 0], pts[:, 1], "o-", label=f"D {name}")
+    ax.set_xlabel("reduced volume v")
+    ax.set_ylabel("Δa")
+    ax.set_title("ΔA model (v, Δa)")
+    _volume_axis(ax, da["rows"])
+    ax.set_ylim(0.4, 1.5)
+    for name, colour in COLOURS.items():
+        ax.plot([], [], color=colour, lw=6, alpha=0.5, label=f"lowest: {name}")
+    ax.legend(fontsize=7, loc="lower right")
+
+
+def draw_ade_plane(ax, diagram: dict) -> None:
+    """The ADE diagram at one α (c0 = 0) on the axes ``ax``: regions and every computed
+    line (D_ob, D_sto, C_sto, ..., the budding lines with the pear branch)."""
+    draw_regions(ax, diagram["rows"])
+    for name, pts in diagram["lines"].items():
+        pts = np.array(pts, float).reshape(-1, 2)
+        ax.plot(pts[:, 0], pts[:, 1], "o-", ms=3, label=name)
+    ax.set_xlabel("reduced volume v")
+    ax.set_ylabel("m0")
+    ax.set_title(f"ADE model, α = {diagram['alpha']:g}, c0 = {diagram['c0']:g}")
+    _volume_axis(ax, diagram["rows"])
+    ax.set_ylim(6.0, 22.0)
+    ax.legend(fontsize=7, loc="upper left")
+
+
+def _one_panel(draw, doc: dict, path) -> str:
+    fig = Figure(figsize=(6.4, 5.2))
+    FigureCanvasAgg(fig)
+    draw(fig.add_subplot(), doc)
+    fig.tight_layout()
+    fig.savefig(os.fspath(path), dpi=fig.dpi)
+    return os.fspath(path)
+
+
+def plot_da_plane(da: dict, path) -> str:
+    """The ΔA (v, Δa) diagram (:func:`draw_da_plane`) in a file."""
+    return _one_panel(draw_da_plane, da, path)
+
+
+def plot_ade_plane(diagram: dict, path) -> str:
+    """The ADE (v, m0) diagram at one α (:func:`draw_ade_plane`) in a file."""
+    return _one_panel(draw_ade_plane, diagram, path)
