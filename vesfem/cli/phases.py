@@ -8,7 +8,13 @@ from pathlib import Path
 
 import typer
 
-from vesfem.cli.ade_plane import ADE_PLANE_HELP, NECK_END_RANGE
+from vesfem.cli.ade_plane import (
+    ADE_PLANE_HELP,
+    NECK_END_RANGE,
+    plane_of,
+    run_ade_plane,
+    run_da_plane,
+)
 from vesfem.cli.common import (
     ModelName,
     Steps,
@@ -326,9 +332,7 @@ def _run_a_plane(model: str, plane: str, alpha, c0, v, picture, as_json, db, wor
                  neck_end, pear) -> None:
     """--plane: the (v, c0) diagram (vesfem.cli.plane) or the ΔA/ADE planes
     (vesfem.cli.ade_plane), by the plane that goes with ``model``."""
-    from vesfem.cli import ade_plane
-
-    which = ade_plane.plane_of(model, plane)
+    which = plane_of(model, plane)
     if which == "v,c0":
         if neck_end is not None or pear:
             raise ParameterError("--neck-end and --pear are for --plane v,delta-a and v,m0, "
@@ -337,10 +341,10 @@ def _run_a_plane(model: str, plane: str, alpha, c0, v, picture, as_json, db, wor
 
         return run_plane(v, c0, picture, as_json, db, workers)
     if which == "v,delta-a":
-        return ade_plane.run_da_plane(v, _number(c0, "--c0"), picture, as_json, db, workers,
-                                      neck_end, pear)
-    return ade_plane.run_ade_plane(alpha, v, _number(c0, "--c0"), picture, as_json, db,
-                                   workers, neck_end, pear)
+        return run_da_plane(v, _number(c0, "--c0"), picture, as_json, db, workers, neck_end,
+                            pear)
+    return run_ade_plane(alpha, v, _number(c0, "--c0"), picture, as_json, db, workers,
+                         neck_end, pear)
 
 
 def _number(text: str, option: str) -> float:
