@@ -3,8 +3,9 @@
 Run:  python benchmarks/bench_branch_store.py [--v 0.8,0.85,0.9] [--alpha 4]
 Runs ``vesfem budding --alpha A --v ... --db FILE --json`` twice on a fresh database and
 then once more at another α (the same ΔA branches, other m0), printing the wall time of
-each, the rows of the branches table, the file size, and whether the two runs at the
-same α printed the same diagram (the same JSON text).
+each, the rows of the branches table, the diagrams stored by kind (one ``budding-row``
+per v and α: the second run reads every row), the file size, and whether the two runs at
+the same α printed the same diagram (the same JSON text).
 """
 from __future__ import annotations
 
@@ -41,12 +42,15 @@ def main():
     other_s, _ = budding(args.other_alpha, args.v, db)
     conn = sqlite3.connect(db)
     rows = conn.execute("SELECT kind, v, count FROM branches ORDER BY kind, v").fetchall()
+    kinds = dict(conn.execute("SELECT kind, COUNT(*) FROM diagrams GROUP BY kind "
+                              "ORDER BY kind").fetchall())
     conn.close()
     print(f"budding --alpha {args.alpha} --v {args.v}, empty database: {first_s:.1f} s")
     print(f"  the same again from the database:            {again_s:.1f} s "
           f"(same diagram: {first == again})")
     print(f"  --alpha {args.other_alpha} over the same volumes:        {other_s:.1f} s")
-    print(f"  branches stored: {rows}; file {db.stat().st_size / 1e6:.1f} MB")
+    print(f"  branches stored: {rows}; diagrams stored: {kinds}")
+    print(f"  file {db} {db.stat().st_size / 1e6:.1f} MB")
 
 
 if __name__ == "__main__":

@@ -6,9 +6,13 @@ the fixed-volume phase sequence of ``vesfem phases --volume``; ``plane-section``
 traced fixed-c0 SC section of ``vesfem phases --c0`` and of the (v, c0) diagram,
 :mod:`vesfem.phases.plane.diagram`; ``bifurcation``, the bifurcation C of the ΔA pear
 branch at one v that the chapter-4 diagrams share,
-:func:`vesfem.phases.budding.tricritical.bifurcation_or_end`), ``params`` (canonical
-JSON of what was asked for: α, c0, the volumes, ...), the ``document`` (the command's
-``--json`` object as zlib-compressed JSON: lines, transitions, branch points, rows),
+:func:`vesfem.phases.budding.tricritical.bifurcation_or_end`; ``budding-row``, one row
+of the budding diagram at one v, α and c0 with the m ≥ 1 verdicts on both of its
+branches, :func:`vesfem.phases.budding.ade_diagram.budding_row`), ``params`` (canonical
+JSON of what was asked for: α, c0, the volumes, the solve options, ...; a document that
+also depends on code outside the solver code of the code hash names that code's
+:func:`source_hash` in its params), the ``document`` (the command's ``--json`` object
+as zlib-compressed JSON: lines, transitions, branch points, rows),
 the ``command`` that computes it again, ``finished_at``, ``worker``,
 ``vesfem_version`` and ``code_hash``.  :func:`stored_document` reads a document or
 computes and stores it, once.
@@ -16,10 +20,14 @@ A later save of the same kind and params replaces the row.
 
 The shapes behind a diagram are not repeated here: they are the rows of the
 ``branches``, ``candidates`` and ``points`` tables, which ``vesfem explore`` reads beside
-these documents (:mod:`vesfem.explorer.gather`).
+these documents (:mod:`vesfem.explorer.gather`).  The ``bifurcation`` and
+``budding-row`` documents are parts of diagrams kept so that each is computed once; the
+explorer draws the diagram documents, not these.
 """
 from __future__ import annotations
 
+import functools
+import hashlib
 import json
 import time
 import zlib
@@ -29,9 +37,10 @@ from pathlib import Path
 
 from vesfem.io.database import computed_once, current_code, open_db, transaction, worker_name
 
-__all__ = ["KINDS", "StoredDiagram", "save_diagram", "load_diagrams", "stored_document"]
+__all__ = ["KINDS", "StoredDiagram", "save_diagram", "load_diagrams", "stored_document",
+           "source_hash"]
 
-KINDS = ("budding", "sequence", "plane-section", "bifurcation")
+KINDS = ("budding", "sequence", "plane-section", "bifurcation", "budding-row")
 
 
 @dataclass(frozen=True)
@@ -119,3 +128,21 @@ def stored_document(path, kind: str, params: Mapping, compute, command: str) -> 
 
     return computed_once(path, kind + key, stored, compute,
                          lambda document: save_diagram(path, kind, params, document, command))
+
+
+@functools.cache
+def source_hash(*packages: str) -> str:
+    """sha256 over the paths and contents of the ``.py`` files of the named vesfem
+    subpackages (e.g. ``"fem"``, whose stability verdicts the code hash of
+    :func:`~vesfem.io.database.current_code` does not cover), in sorted order."""
+    import vesfem
+
+    root = Path(vesfem.__file__).resolve().parent
+    digest = hashlib.sha256()
+    for sub in packages:
+        if not (root / sub).is_dir():
+            raise ValueError(f"packages: no vesfem subpackage {sub!r}")
+        for path in sorted((root / sub).rglob("*.py")):
+            digest.update(path.relative_to(root).as_posix().encode() + b"\0")
+            digest.update(path.read_bytes() + b"\0")
+    return digest.hexdigest()

@@ -3,13 +3,18 @@ shift (4.35)–(4.41)), assembled from the ΔA branches (:mod:`vesfem.phases.bud
 the bifurcation C by branch switching (:mod:`vesfem.phases.budding.tricritical`)."""
 from __future__ import annotations
 
+import math
+import shlex
+
+from vesfem.core.errors import ParameterError
+from vesfem.io.plain import plain
 from vesfem.phases.budding.point import budding_point, end_of, pear_energy_branch
 from vesfem.phases.budding.tricritical import bifurcation_or_end
 from vesfem.phases.budding.verdicts import budding_verdicts
 from vesfem.phases.verdicts import lines_of
 from vesfem.theory.vesiculation import end_point, limit_area_difference, limit_m0
 
-__all__ = ["budding_diagram", "budding_row"]
+__all__ = ["budding_diagram", "budding_row", "computed_row"]
 
 
 def budding_diagram(volumes, alpha: float, c0: float = 0.0, progress=None, *,
@@ -36,7 +41,9 @@ def budding_diagram(volumes, alpha: float, c0: float = 0.0, progress=None, *,
     The volumes are independent and run in parallel on ``workers`` processes (default
     one per core; :func:`vesfem.sweeps.pool.run_tasks`); ``progress`` receives each row
     as it is done.  The ΔA branches come from the results database ``db`` when it holds
-    them, and are saved to it when computed (:mod:`vesfem.phases.budding.branch_store`).
+    them, and are saved to it when computed (:mod:`vesfem.phases.budding.branch_store`);
+    so does each row with its verdicts (:func:`budding_row`): a second diagram of the
+    same volumes, α, c0 and options reads every row.
     """
     from vesfem.sweeps.pool import run_tasks
 
@@ -64,10 +71,33 @@ def budding_diagram(volumes, alpha: float, c0: float = 0.0, progress=None, *,
 
 
 def budding_row(v: float, alpha: float, c0: float, solve_kwargs: dict, db=None) -> dict:
-    """The numbers of :func:`budding_diagram` at one ``v`` (a pool task: the row also
-    goes to the parent's progress through :func:`vesfem.sweeps.pool.emit`)."""
+    """The numbers of :func:`budding_diagram` at one ``v``, plain JSON values (a pool
+    task: the row also goes to the parent's progress through
+    :func:`vesfem.sweeps.pool.emit`).  Read from, or saved to, the results database
+    ``db`` (kind ``budding-row``, keyed by v, α, c0, the solve options and the code of
+    the m ≥ 1 verdicts, ``vesfem/fem``), computed once (:func:`computed_row`)."""
+    from vesfem.io.diagram_store import source_hash, stored_document
     from vesfem.sweeps.pool import emit
 
+    v, alpha, c0 = (_finite(name, x) for name, x in (("v", v), ("alpha", alpha), ("c0", c0)))
+    if not alpha > 0.0:
+        raise ParameterError(f"alpha must be > 0, got {alpha}")
+    settings = {k: solve_kwargs[k] for k in sorted(solve_kwargs)}
+    params = {"v": v, "alpha": alpha, "c0": c0, "settings": settings,
+              "verdict_code": source_hash("fem")}
+    code = ("from vesfem.phases.budding.ade_diagram import budding_row; "
+            f"print(budding_row({v!r}, {alpha!r}, {c0!r}, {settings!r}))")
+    row = stored_document(db, "budding-row", params,
+                          lambda: computed_row(v, alpha, c0, solve_kwargs, db),
+                          f"python -c {shlex.quote(code)}")
+    emit(row)
+    return row
+
+
+def computed_row(v: float, alpha: float, c0: float, solve_kwargs: dict, db=None) -> dict:
+    """:func:`budding_row` computed, never read from ``db`` (its ΔA branches and the
+    bifurcation C are: :mod:`vesfem.phases.budding.branch_store`), as plain JSON values
+    (:func:`vesfem.io.plain.plain`: lists, None for a non-finite number)."""
     pear = pear_energy_branch(v, db=db, **solve_kwargs)
     point = budding_point(v, alpha, c0, pear=pear, db=db, **solve_kwargs)
     end = end_of(pear)
@@ -78,5 +108,11 @@ def budding_row(v: float, alpha: float, c0: float, solve_kwargs: dict, db=None) 
            "L": float(limit_m0(limit_area_difference(v), alpha, c0)),
            "L_computed": point.m0_limit_extrapolated}
     budding_verdicts(row, pear, point.prolate, alpha, c0)
-    emit(row)
-    return row
+    return plain(row)
+
+
+def _finite(name: str, x) -> float:
+    x = float(x) + 0.0   # −0.0 is 0.0: one key
+    if not math.isfinite(x):
+        raise ParameterError(f"{name} must be a finite number, got {x}")
+    return x
