@@ -7,7 +7,6 @@ from __future__ import annotations
 import json
 import shlex
 import sqlite3
-from pathlib import Path
 
 import pytest
 
@@ -117,36 +116,3 @@ def test_a_stored_document_is_computed_once_per_params_and_code(tmp_path, monkey
     assert stored_document(db, "bifurcation", {"v": 0.8}, compute(3.5), "cmd")["x"] == 3.5
     assert stored_document(None, "bifurcation", {"v": 0.8}, compute(4.5), "cmd")["x"] == 4.5
     assert calls == [1.5, 2.5, 3.5, 4.5]
-
-
-def test_source_hash_covers_the_named_code_only(tmp_path, monkeypatch):
-    """source_hash: the sha256 of one subpackage's sources changes when a file of it
-    changes (a copy of vesfem/fem with one byte more), not with other subpackages;
-    an unknown subpackage is refused by name."""
-    import shutil
-
-    import vesfem
-    from vesfem.io import diagram_store
-    from vesfem.io.diagram_store import source_hash
-
-    here = Path(vesfem.__file__).resolve().parent
-    fem, io = source_hash("fem"), source_hash("io")
-    assert len(fem) == 64 and fem != io and source_hash("fem", "io") not in (fem, io)
-    copy = tmp_path / "vesfem"
-    for sub in ("fem", "io"):
-        shutil.copytree(here / sub, copy / sub)
-    (copy / "__init__.py").write_text("")
-    monkeypatch.setattr(vesfem, "__file__", str(copy / "__init__.py"))
-    source_hash.cache_clear()
-    try:
-        assert source_hash("fem") == fem
-        with open(copy / "fem" / "onsets.py", "a") as f:
-            f.write("\n")
-        source_hash.cache_clear()
-        assert source_hash("fem") != fem and source_hash("io") == io
-        with pytest.raises(ValueError, match="no vesfem subpackage 'femm'"):
-            diagram_store.source_hash("femm")
-    finally:
-        monkeypatch.undo()
-        source_hash.cache_clear()
-    assert source_hash("fem") == fem

@@ -141,28 +141,11 @@ class Steps:
 # output
 # --------------------------------------------------------------------------
 def plain(x):
-    """JSON-safe plain values (numpy scalars/arrays, dataclasses, nan → None)."""
-    from dataclasses import asdict, is_dataclass
+    """:func:`vesfem.io.plain.plain`, imported when first used (the CLI starts without
+    vesfem.io)."""
+    from vesfem.io.plain import plain as plain_values
 
-    import numpy as np
-
-    if is_dataclass(x) and not isinstance(x, type):
-        x = asdict(x)
-    if isinstance(x, dict):
-        return {str(k): plain(v) for k, v in x.items() if not str(k).startswith("_")}
-    if isinstance(x, (list, tuple)):
-        return [plain(v) for v in x]
-    if isinstance(x, np.ndarray):
-        return [plain(v) for v in x.tolist()]
-    if isinstance(x, (bool, np.bool_)):
-        return bool(x)
-    if isinstance(x, (int, np.integer)):
-        return int(x)
-    if isinstance(x, (float, np.floating)):
-        return float(x) if math.isfinite(x) else None
-    if x is None or isinstance(x, str):
-        return x
-    return str(x)
+    return plain_values(x)
 
 
 def dumps(obj) -> str:

@@ -38,12 +38,13 @@ from filelock import FileLock
 from vesfem.core.errors import CheckpointWarning, ParameterError
 
 __all__ = ["SCHEMA", "POINT_COLUMNS", "RESULT_COLUMNS", "open_db", "transaction",
-           "code_hash", "current_code", "worker_name"]
+           "code_hash", "source_hash", "current_code", "worker_name"]
 
 SCHEMA = 4   # 1: points only; 2: and candidates; 3: and branches; 4: and diagrams
 APPLICATION_ID = 0x76657366   # "vesf"
-# The subpackages whose sources decide what a row holds.
-SOLVER_CODE = ("core", "theory", "solver", "phases")
+# The subpackages whose sources decide what a row holds (fem: the stability verdicts
+# and the FEM instabilities that locate bifurcations).
+SOLVER_CODE = ("core", "theory", "solver", "fem", "phases")
 
 POINT_COLUMNS = ("v", "c0", "m", "m0", "alpha", "volume", "excess_area")
 RESULT_COLUMNS = ("energy", "energy_over_8pi", "bending_energy", "sigma", "pressure",
@@ -88,18 +89,25 @@ CREATE TABLE IF NOT EXISTS diagrams (
 
 
 @functools.cache
-def code_hash() -> str:
-    """sha256 over the paths and contents of the ``.py`` files of the installed
-    vesfem/core, theory, solver and phases, in sorted order (once per process)."""
+def source_hash(*packages: str) -> str:
+    """sha256 over the paths and contents of the ``.py`` files of the named vesfem
+    subpackages of the installed vesfem, in sorted order (once per process and names)."""
     import vesfem
 
     root = Path(vesfem.__file__).resolve().parent
     digest = hashlib.sha256()
-    for sub in SOLVER_CODE:
+    for sub in packages:
+        if not (root / sub).is_dir():
+            raise ValueError(f"packages: no vesfem subpackage {sub!r}")
         for path in sorted((root / sub).rglob("*.py")):
             digest.update(path.relative_to(root).as_posix().encode() + b"\0")
             digest.update(path.read_bytes() + b"\0")
     return digest.hexdigest()
+
+
+def code_hash() -> str:
+    """:func:`source_hash` of :data:`SOLVER_CODE`: the code that decides what a row holds."""
+    return source_hash(*SOLVER_CODE)
 
 
 def current_code() -> tuple[str, str]:

@@ -9,11 +9,10 @@ branch at one v that the chapter-4 diagrams share,
 :func:`vesfem.phases.budding.tricritical.bifurcation_or_end`; ``budding-row``, one row
 of the budding diagram at one v, α and c0 with the m ≥ 1 verdicts on both of its
 branches, :func:`vesfem.phases.budding.ade_diagram.budding_row`), ``params`` (canonical
-JSON of what was asked for: α, c0, the volumes, the solve options, ...; a document that
-also depends on code outside the solver code of the code hash names that code's
-:func:`source_hash` in its params), the ``document`` (the command's ``--json`` object
-as zlib-compressed JSON: lines, transitions, branch points, rows),
-the ``command`` that computes it again, ``finished_at``, ``worker``,
+JSON of what was asked for: α, c0, the volumes, the solve options, ...), the
+``document`` (the command's ``--json`` object as zlib-compressed JSON: lines,
+transitions, branch points, rows), the ``command`` that computes it again,
+``finished_at``, ``worker``,
 ``vesfem_version`` and ``code_hash``.  :func:`stored_document` reads a document or
 computes and stores it, once.
 A later save of the same kind and params replaces the row.
@@ -26,8 +25,6 @@ explorer draws the diagram documents, not these.
 """
 from __future__ import annotations
 
-import functools
-import hashlib
 import json
 import time
 import zlib
@@ -37,8 +34,7 @@ from pathlib import Path
 
 from vesfem.io.database import computed_once, current_code, open_db, transaction, worker_name
 
-__all__ = ["KINDS", "StoredDiagram", "save_diagram", "load_diagrams", "stored_document",
-           "source_hash"]
+__all__ = ["KINDS", "StoredDiagram", "save_diagram", "load_diagrams", "stored_document"]
 
 KINDS = ("budding", "sequence", "plane-section", "bifurcation", "budding-row")
 
@@ -128,21 +124,3 @@ def stored_document(path, kind: str, params: Mapping, compute, command: str) -> 
 
     return computed_once(path, kind + key, stored, compute,
                          lambda document: save_diagram(path, kind, params, document, command))
-
-
-@functools.cache
-def source_hash(*packages: str) -> str:
-    """sha256 over the paths and contents of the ``.py`` files of the named vesfem
-    subpackages (e.g. ``"fem"``, whose stability verdicts the code hash of
-    :func:`~vesfem.io.database.current_code` does not cover), in sorted order."""
-    import vesfem
-
-    root = Path(vesfem.__file__).resolve().parent
-    digest = hashlib.sha256()
-    for sub in packages:
-        if not (root / sub).is_dir():
-            raise ValueError(f"packages: no vesfem subpackage {sub!r}")
-        for path in sorted((root / sub).rglob("*.py")):
-            digest.update(path.relative_to(root).as_posix().encode() + b"\0")
-            digest.update(path.read_bytes() + b"\0")
-    return digest.hexdigest()

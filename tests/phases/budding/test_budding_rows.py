@@ -117,16 +117,12 @@ def test_other_alpha_c0_or_solve_options_are_computed_not_reused(row_db, stored_
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("patched", ["current_code", "source_hash"])
-def test_a_row_of_other_code_or_other_verdict_code_is_not_reused(row_db, stored_row,
-                                                                 monkeypatch, patched):
-    """Other solver code (the code hash) or other code of the verdicts (vesfem/fem, not
-    in the code hash: its source_hash is in the row's params)."""
+def test_a_row_of_other_code_is_not_reused(row_db, stored_row, monkeypatch):
+    """Other code (the code hash, which covers the verdicts' vesfem/fem too: its test is
+    tests/io/test_database.py) recomputes the row."""
     monkeypatch.setattr(ade_diagram, "computed_row", _recomputed)
-    other = (lambda: ("0.0.0", "f" * 64)) if patched == "current_code" else \
-        (lambda *packages: "0" * 64)
     assert_identical(budding_row(V, ALPHA, C0, {}, row_db), stored_row)   # this code: read
-    monkeypatch.setattr(diagram_store, patched, other)
+    monkeypatch.setattr(diagram_store, "current_code", lambda: ("0.0.0", "f" * 64))
     with pytest.raises(Recomputed):
         budding_row(V, ALPHA, C0, {}, row_db)
 

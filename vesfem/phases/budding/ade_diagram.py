@@ -74,17 +74,16 @@ def budding_row(v: float, alpha: float, c0: float, solve_kwargs: dict, db=None) 
     """The numbers of :func:`budding_diagram` at one ``v``, plain JSON values (a pool
     task: the row also goes to the parent's progress through
     :func:`vesfem.sweeps.pool.emit`).  Read from, or saved to, the results database
-    ``db`` (kind ``budding-row``, keyed by v, α, c0, the solve options and the code of
-    the m ≥ 1 verdicts, ``vesfem/fem``), computed once (:func:`computed_row`)."""
-    from vesfem.io.diagram_store import source_hash, stored_document
+    ``db`` (kind ``budding-row``, keyed by v, α, c0 and the solve options; the code
+    hash covers the m ≥ 1 verdicts' vesfem/fem), computed once (:func:`computed_row`)."""
+    from vesfem.io.diagram_store import stored_document
     from vesfem.sweeps.pool import emit
 
     v, alpha, c0 = (_finite(name, x) for name, x in (("v", v), ("alpha", alpha), ("c0", c0)))
     if not alpha > 0.0:
         raise ParameterError(f"alpha must be > 0, got {alpha}")
     settings = {k: solve_kwargs[k] for k in sorted(solve_kwargs)}
-    params = {"v": v, "alpha": alpha, "c0": c0, "settings": settings,
-              "verdict_code": source_hash("fem")}
+    params = {"v": v, "alpha": alpha, "c0": c0, "settings": settings}
     code = ("from vesfem.phases.budding.ade_diagram import budding_row; "
             f"print(budding_row({v!r}, {alpha!r}, {c0!r}, {settings!r}))")
     row = stored_document(db, "budding-row", params,
