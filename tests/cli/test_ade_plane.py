@@ -38,7 +38,7 @@ def _computing(*args, **kwargs):
 @pytest.fixture()
 def reading_only(monkeypatch):
     """Every family must come from the database: following one in c0 fails the test."""
-    monkeypatch.setattr(branches, "_half", _computing)
+    monkeypatch.setattr(branches, "half_path", _computing)
 
 
 @pytest.fixture(scope="module")

@@ -13,9 +13,11 @@ checks by differences along the branch.  The families (:data:`FAMILIES`):
   pitchfork C^sto on the oblates (a fold in c0 whose shape is up/down symmetric), the
   other its neck closing towards L^sto (two nested spheres).
 
-A path ends where c0 leaves the range, the neck falls below ``neck_end``, at a
-bifurcation, or after ``max_points``; a stalled step is retried with shorter steps
-before the path is given up.  Each family is stored in the results database
+Each is followed as the traces in v are (:func:`vesfem.phases.plane.traced.half_path`,
+the stomatocyte's junction moving to its inner neck where the neck narrows); a path ends
+where c0 leaves the range, the neck falls below ``neck_end``, at a bifurcation, or after
+``max_points``; a stalled step is retried with shorter steps before the path is given
+up.  Each family is stored in the results database
 (:mod:`vesfem.phases.budding.branch_store`, kind ``c0-<family>``), computed once.
 """
 from __future__ import annotations
@@ -24,7 +26,6 @@ import math
 
 import numpy as np
 
-from vesfem.core.errors import ConvergenceError
 from vesfem.core.model import Model
 from vesfem.core.shape import Shape
 from vesfem.phases.budding.branch_store import stored_branch
@@ -32,12 +33,11 @@ from vesfem.phases.budding.point import EnergyBranch
 from vesfem.phases.plane.traced import (
     FOLD_SYMMETRY_TOL,
     NECK_END,
-    SYMMETRY_TOL,
+    half_path,
     leg,
     mirror_mismatch,
     start_shape,
 )
-from vesfem.solver.arclength import arclength_path
 from vesfem.solver.branches import solve_shape
 from vesfem.solver.sc_shapes import lean
 
@@ -71,56 +71,6 @@ def stomatocyte_start(v: float, solve_kwargs: dict) -> Shape:
     return lean(shape, Model("sc", v=v, c0=shape.c0), solve_kwargs)
 
 
-def _half(start: Shape, name: str, direction: int, c0_range, neck_end: float,
-          max_points: int, ds: float, solve_kwargs: dict, previous: Shape | None = None,
-          retries: int = 2) -> tuple[list[Shape], str]:
-    """The shapes after ``start`` in the sense ``direction`` of c0 and why the path
-    ended: a step of the stomatocyte that lands on the symmetric oblate has jumped over
-    the pitchfork, and a stall is not the end: both are retraced from the last good
-    shape with steps 8× shorter (``retries`` times)."""
-    model = Model("sc", v=start.v, c0=start.c0)
-    asym = name in ASYMMETRIC
-    shapes: list[Shape] = []
-    arcs: list[float] = []   # the path's s of each shape: a fold goes where it lies
-    why = "range"
-    try:
-        for point in arclength_path(start, model, "c0", ds=ds, direction=direction,
-                                    max_points=max_points, bounds=c0_range,
-                                    previous=None if previous is None else
-                                    (previous, previous.c0),
-                                    on_failure="raise", solve_kwargs=solve_kwargs):
-            if point.index == 0:
-                continue
-            if not c0_range[0] <= point.value <= c0_range[1]:
-                break
-            if point.fold is not None:
-                k = int(np.searchsorted(arcs, point.fold.s))
-                shapes.insert(k, point.fold.shape)
-                arcs.insert(k, point.fold.s)
-                if asym and mirror_mismatch(point.fold.shape) < FOLD_SYMMETRY_TOL:
-                    return shapes, "bifurcation"
-            if asym and mirror_mismatch(point.shape) < SYMMETRY_TOL:
-                why = "jumped"
-                break
-            shapes.append(point.shape)
-            arcs.append(point.s)
-            neck = point.shape.neck_radius
-            if neck is not None and neck < neck_end:
-                return shapes, "neck"
-        else:
-            why = "points" if len(shapes) >= max_points - 2 else why
-    except ConvergenceError:
-        why = "stalled"
-    if why in ("jumped", "stalled") and retries > 0:
-        here = shapes[-1] if shapes else start
-        before = shapes[-2] if len(shapes) > 1 else previous
-        sense = direction if before is None else (1 if here.c0 >= before.c0 else -1)
-        more, why = _half(here, name, sense, c0_range, neck_end, max_points, ds / 8.0,
-                          solve_kwargs, previous=before, retries=retries - 1)
-        return shapes + more, why
-    return shapes, why
-
-
 def c0_family(v: float, name: str, *, c0_range=C0_RANGE, neck_end: float = NECK_END,
               max_points: int = MAX_POINTS, db=None, **solve_kwargs) -> EnergyBranch:
     """The ``name`` family (:data:`FAMILIES`) at ``v`` followed in c0 both ways from its
@@ -135,9 +85,10 @@ def c0_family(v: float, name: str, *, c0_range=C0_RANGE, neck_end: float = NECK_
             start = stomatocyte_start(v, solve_kwargs)
         else:
             start = solve_shape(Model("sc", v=v, c0=0.0), name, **solve_kwargs)
-        sides = [_half(start, name, d, c0_range, neck_end, max_points, DS[name], solve_kwargs)
+        sides = [half_path(start, "c0", d, c0_range, DS[name], max_points, solve_kwargs,
+                           stall_retries=2, neck_ends=(neck_end, neck_end), max_step_turn=None)[0]
                  for d in (-1, 1)]
-        return [*reversed(sides[0][0]), start, *sides[1][0]]
+        return [*reversed(sides[0]), start, *sides[1]]
 
     settings = {"c0_range": list(c0_range), "neck_end": float(neck_end),
                 "max_points": int(max_points), **solve_kwargs}

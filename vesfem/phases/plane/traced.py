@@ -55,7 +55,8 @@ from vesfem.solver.sc_shapes import lean, rejoined, waist_junction
 __all__ = ["NECK_END", "INNER_NECK_END", "INNER_NECK_JUNCTION", "MAX_STEP_TURN",
            "SYMMETRY_TOL", "leg",
            "FOLD_SYMMETRY_TOL", "STOMATOCYTE_ROUTES", "PEAR_LEG",
-           "TracedBranch", "BranchEnd", "mirror_mismatch", "start_shape", "trace_sc_branch"]
+           "TracedBranch", "BranchEnd", "mirror_mismatch", "start_shape", "half_path",
+           "trace_sc_branch"]
 
 #: A traced branch ends where its neck radius (R_A units) falls below this: where the
 #: ΔA pear path of the atlas ends too (:data:`vesfem.solver.pear_path.MIN_NECK`).
@@ -111,7 +112,8 @@ MAX_STEP_TURN = 0.6
 class BranchEnd:
     """Where and why a traced path ended: ``kind`` "range" (left [v_min, v_max]),
     "points" (``max_points`` reached), "bifurcation" (a symmetric fold), "neck" (the
-    neck closing) or "stalled" (the continuation failed; ``message`` says why), at ``shape``."""
+    neck closing) or "stalled" (the continuation failed; ``message`` says why), at ``shape``
+    (``v``: the traced parameter's value there, v for a trace in v)."""
 
     kind: str
     v: float
@@ -321,26 +323,34 @@ def _moved_junction(pair: list, solve_kwargs: dict) -> tuple[Shape, Shape] | Non
         return None
 
 
-def _half_path(shape: Shape, c0: float, direction: int, bounds, ds: float, max_points: int,
-               solve_kwargs: dict, previous: Shape | None = None, refinements: int = 2,
-               switches: int = 2):
-    """The points of one direction of the trace after ``shape`` (``previous``: the
-    shape before it, for the first tangent), its folds and its end.  A step of an
-    asymmetric branch that lands on the symmetric one has jumped over the pitchfork:
-    the path is retraced from the last asymmetric shape with steps 8× shorter (at most
-    ``refinements`` times), so that the bifurcation is located where the path turns.
-    Where a stomatocyte's neck narrows or widens past :data:`INNER_NECK_JUNCTION` its
-    last two shapes are re-solved with the junction moved (:func:`_moved_junction`, at
-    most ``switches`` times) and the path goes on from them."""
-    model = Model("sc", v=shape.v, c0=c0)
+def half_path(shape: Shape, parameter: str, direction: int, bounds, ds: float,
+              max_points: int, solve_kwargs: dict, previous: Shape | None = None, *,
+              refinements: int = 2, switches: int = 2, stall_retries: int = 0,
+              neck_ends: tuple[float, float] = (NECK_END, INNER_NECK_END),
+              max_step_turn: float | None = MAX_STEP_TURN):
+    """The points of one direction of a trace in ``parameter`` (v or c0, the other held)
+    after ``shape`` (``previous``: the shape before it, for the first tangent) within
+    ``bounds``, its folds and its end.  A step of an asymmetric branch that lands on the
+    symmetric one has jumped over the pitchfork: the path is retraced from the last
+    asymmetric shape with steps 8× shorter (at most ``refinements`` times), so that the
+    bifurcation is located where the path turns; a stall is retraced the same way at most
+    ``stall_retries`` times.  The path ends where the neck falls below ``neck_ends[0]``
+    (``[1]`` with the junction at a stomatocyte's inner neck).  Where a stomatocyte's
+    neck narrows or widens past :data:`INNER_NECK_JUNCTION` its last two shapes are
+    re-solved with the junction moved (:func:`_moved_junction`, at most ``switches``
+    times) and the path goes on from them.  ``max_step_turn`` as for
+    :func:`~vesfem.solver.arclength.arclength_path`."""
+    model = Model("sc", v=shape.v, c0=shape.c0)
     shapes, arcs, folds = [], [], []   # arcs: each shape's arclength s on this path
-    end = moved = None
+    end = moved = retrace = ahead = None
+    again = dict(refinements=refinements, switches=switches, stall_retries=stall_retries,
+                 neck_ends=neck_ends, max_step_turn=max_step_turn)
     try:
-        for point in arclength_path(shape, model, "v", ds=ds, direction=direction,
+        for point in arclength_path(shape, model, parameter, ds=ds, direction=direction,
                                     max_points=max_points, bounds=bounds,
-                                    max_step_turn=MAX_STEP_TURN,
+                                    max_step_turn=max_step_turn,
                                     previous=None if previous is None else
-                                    (previous, previous.v),
+                                    (previous, getattr(previous, parameter)),
                                     on_failure="raise", solve_kwargs=solve_kwargs):
             if point.index == 0:
                 continue
@@ -357,15 +367,8 @@ def _half_path(shape: Shape, c0: float, direction: int, bounds, ds: float, max_p
                 arcs.insert(k, fold.s)
             if not shape.symmetric and mirror_mismatch(point.shape) < SYMMETRY_TOL:
                 # the path crossed onto the symmetric branch at the pitchfork
-                if refinements > 0:
-                    here = shapes[-1] if shapes else shape
-                    before = shapes[-2] if len(shapes) > 1 else previous
-                    more, more_folds, end = _half_path(
-                        here, c0, 1 if point.value > here.v else -1, bounds, ds / 8.0,
-                        max_points, solve_kwargs, previous=before,
-                        refinements=refinements - 1, switches=switches)
-                    shapes += more
-                    folds += more_folds
+                if refinements > 0:   # towards where it jumped
+                    retrace, ahead = dict(again, refinements=refinements - 1), point.value
                     break
                 end = BranchEnd("bifurcation", point.value, point.shape)
                 shapes.append(point.shape)
@@ -375,38 +378,54 @@ def _half_path(shape: Shape, c0: float, direction: int, bounds, ds: float, max_p
             neck = point.shape.neck_radius
             shapes.append(point.shape)
             arcs.append(point.s)
-            if neck is not None and neck < (INNER_NECK_END if point.shape.state.junction
-                                            == "inner neck" else NECK_END):
+            inner = point.shape.state.junction == "inner neck"
+            if neck is not None and neck < (neck_ends[1] if inner else neck_ends[0]):
                 end = BranchEnd("neck", point.value, point.shape)
                 break
             if switches > 0 and (moved := _moved_junction(shapes[-2:], solve_kwargs)):
                 break
     except ConvergenceError as e:
-        last = shapes[-1] if shapes else shape
-        end = BranchEnd("stalled", last.v, last, str(e))
+        if stall_retries > 0:
+            retrace = dict(again, stall_retries=stall_retries - 1)
+        else:
+            last = shapes[-1] if shapes else shape
+            end = BranchEnd("stalled", getattr(last, parameter), last, str(e))
+    if retrace is not None:   # from the last good shape with steps 8× shorter
+        here = shapes[-1] if shapes else shape
+        before = shapes[-2] if len(shapes) > 1 else previous
+        toward = (getattr(here, parameter) + direction if before is None else
+                  2.0 * getattr(here, parameter) - getattr(before, parameter))
+        sense = 1 if (toward if ahead is None else ahead) > getattr(here, parameter) else -1
+        more, more_folds, end = half_path(here, parameter, sense, bounds, ds / 8.0,
+                                          max_points, solve_kwargs, previous=before, **retrace)
+        shapes += more
+        folds += more_folds
     if moved is not None:   # on from the last two shapes with their junction moved
         before, here = moved
-        more, more_folds, end = _half_path(
-            here, c0, 1 if here.v > before.v else -1, bounds, ds, max_points - len(shapes),
-            solve_kwargs, previous=before, refinements=refinements, switches=switches - 1)
+        sense = 1 if getattr(here, parameter) > getattr(before, parameter) else -1
+        more, more_folds, end = half_path(here, parameter, sense, bounds, ds,
+                                          max_points - len(shapes), solve_kwargs,
+                                          previous=before, **dict(again, switches=switches - 1))
         shapes[-1:] = [here, *more]   # the last shape re-solved, and the rest
         folds += more_folds
     if end is None and len(shapes) >= max_points - 1:
-        end = BranchEnd("points", shapes[-1].v, shapes[-1],
+        end = BranchEnd("points", getattr(shapes[-1], parameter), shapes[-1],
                         f"the path reached max_points = {max_points}")
     if end is None:   # the path left the range: its last step solved at the bound
         last = shapes[-1] if shapes else shape   # the bound it left by (ahead at first)
-        bound = (min(bounds, key=lambda b: abs(b - last.v)) if shapes
+        here = getattr(last, parameter)
+        bound = (min(bounds, key=lambda b: abs(b - here)) if shapes
                  else bounds[1] if direction > 0 else bounds[0])
         try:
-            if last.v == bound:
+            if here == bound:
                 raise ConvergenceError("already at the bound")
-            last = solve(Model("sc", v=bound, c0=c0), last.state.warm, branch=last.branch,
+            at = Model("sc", **{"v": last.v, "c0": last.c0, parameter: bound})
+            last = solve(at, last.state.warm, branch=last.branch,
                          junction=last.state.junction, **solve_kwargs)
             shapes.append(last)
         except ConvergenceError:
             pass
-        end = BranchEnd("range", last.v, last)
+        end = BranchEnd("range", getattr(last, parameter), last)
     return shapes, folds, end
 
 
@@ -426,8 +445,8 @@ def trace_sc_branch(branch: str, c0: float, v_min: float, v_max: float, *,
     if (wanted := _wanted_junction(start)) is not None:
         start = rejoined(start, wanted, solve_kwargs)
     bounds = (min(v_min, start.v), max(v_max, start.v))
-    down, folds_down, end_down = _half_path(start, c0, -1, bounds, ds, max_points, solve_kwargs)
-    up, folds_up, end_up = _half_path(start, c0, 1, bounds, ds, max_points, solve_kwargs)
+    down, folds_down, end_down = half_path(start, "v", -1, bounds, ds, max_points, solve_kwargs)
+    up, folds_up, end_up = half_path(start, "v", 1, bounds, ds, max_points, solve_kwargs)
     shapes = [*reversed(down), start, *up]
     if not any(v_min - 1e-12 <= s.v <= v_max + 1e-12 for s in shapes):
         raise ConvergenceError(
