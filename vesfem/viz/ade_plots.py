@@ -68,15 +68,30 @@ def draw_ade_plane(ax, diagram: dict) -> None:
     """The ADE diagram at one α (c0 = 0) on the axes ``ax``: regions and every computed
     line (D_ob, D_sto, C_sto, ..., the budding lines with the pear branch)."""
     draw_regions(ax, diagram["rows"])
-    for name, pts in diagram["lines"].items():
-        pts = np.array(pts, float).reshape(-1, 2)
-        ax.plot(pts[:, 0], pts[:, 1], "o-", ms=3, label=name)
+    volumes = sorted({r["v"] for r in diagram["rows"]})
+    for k, (name, pts) in enumerate(diagram["lines"].items()):
+        colour = f"C{k % 10}"
+        for n, run in enumerate(_runs(np.array(pts, float).reshape(-1, 2), volumes)):
+            ax.plot(run[:, 0], run[:, 1], "o-", ms=3, color=colour,
+                    label=name if n == 0 else None)
     ax.set_xlabel("reduced volume v")
     ax.set_ylabel("m0")
     ax.set_title(f"ADE model, α = {diagram['alpha']:g}, c0 = {diagram['c0']:g}")
     _volume_axis(ax, diagram["rows"])
     ax.set_ylim(6.0, 22.0)
     ax.legend(fontsize=7, loc="upper left")
+
+
+def _runs(points: np.ndarray, volumes: list[float]) -> list[np.ndarray]:
+    """``points`` ([v, y] rows in order) cut where the next point is not at the next
+    volume of ``volumes``: a line is drawn between neighbouring volumes only (a
+    transition found at v = 0.64 and 0.9 alone is two dots, not a line across the
+    volumes where it is not)."""
+    if len(points) == 0:
+        return []
+    index = [volumes.index(v) if v in volumes else -2 for v in points[:, 0]]
+    cuts = [i + 1 for i in range(len(points) - 1) if index[i + 1] - index[i] != 1]
+    return np.split(points, cuts)
 
 
 def _one_panel(draw, doc: dict, path) -> str:
