@@ -20,19 +20,23 @@ def test_the_code_hash_follows_the_solver_code_and_only_it(tmp_path, monkeypatch
     (copy / "__init__.py").write_text("")
     monkeypatch.setattr(vesfem, "__file__", str(copy / "__init__.py"))
     source_hash.cache_clear()
+    code_hash.cache_clear()
     try:
         fem, io, code = source_hash("fem"), source_hash("io"), code_hash()
         assert len(fem) == 64 and fem != io and source_hash("fem", "io") not in (fem, io)
         with open(copy / "io" / "plain.py", "a") as f:
             f.write("\n")
         source_hash.cache_clear()
+        code_hash.cache_clear()
         assert source_hash("io") != io and code_hash() == code
         with open(copy / "fem" / "onsets.py", "a") as f:
             f.write("\n")
         source_hash.cache_clear()
+        code_hash.cache_clear()
         assert source_hash("fem") != fem and code_hash() != code
         with pytest.raises(ValueError, match="no vesfem subpackage 'femm'"):
             source_hash("femm")
     finally:
         monkeypatch.undo()
         source_hash.cache_clear()
+        code_hash.cache_clear()

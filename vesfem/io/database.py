@@ -88,10 +88,9 @@ CREATE TABLE IF NOT EXISTS diagrams (
 )""")
 
 
-@functools.cache
-def source_hash(*packages: str) -> str:
+def _digest(packages) -> str:
     """sha256 over the paths and contents of the ``.py`` files of the named vesfem
-    subpackages of the installed vesfem, in sorted order (once per process and names)."""
+    subpackages of the installed vesfem, in sorted order."""
     import vesfem
 
     root = Path(vesfem.__file__).resolve().parent
@@ -105,9 +104,17 @@ def source_hash(*packages: str) -> str:
     return digest.hexdigest()
 
 
+@functools.cache
+def source_hash(*packages: str) -> str:
+    """The sha256 of the sources of the named vesfem subpackages (once per process)."""
+    return _digest(packages)
+
+
+@functools.cache
 def code_hash() -> str:
-    """:func:`source_hash` of :data:`SOLVER_CODE`: the code that decides what a row holds."""
-    return source_hash(*SOLVER_CODE)
+    """The sha256 of :data:`SOLVER_CODE`'s sources, the code that decides what a row
+    holds (once per process)."""
+    return _digest(SOLVER_CODE)
 
 
 def current_code() -> tuple[str, str]:
