@@ -33,6 +33,11 @@ __all__ = ["Solved", "solve_near", "lowest_labels", "regions_of", "located_trans
 #: Energy differences below this (κ units) on both sides of a grid step are one branch
 #: meeting another (C^sto), not a crossing.
 TOUCH = 1e-7
+#: A root of the solved energy difference is a crossing only where the two energies
+#: agree to this (relative; at a root found to 1e-10 in m they agree to ~1e-12): at
+#: v = 0.9, α = 1.4 the difference changed sign where the stomatocyte's solve jumped
+#: between two of its sheets, the energies 0.029 (8π units) apart.
+CROSSING_TOL = 1e-8
 
 
 def solve_near(branch: EnergyBranch, coordinate: np.ndarray, weight: np.ndarray,
@@ -101,7 +106,16 @@ def located_transitions(grid, curves, labels, energy_at, xtol: float = 1e-10) ->
 
         try:
             x = brentq(f, grid[j], grid[j + 1], xtol=xtol)
-            out.append((a, b, float(x), energy_at(a, x), energy_at(b, x)))
+            sa, sb = energy_at(a, x), energy_at(b, x)
+            jump = abs(sa.energy_value - sb.energy_value)
+            if jump > CROSSING_TOL * max(1.0, abs(sa.energy_value)):
+                out.append((a, b, (float(grid[j]), float(grid[j + 1])),
+                            f"no crossing of {a} and {b}: their solved energies differ by "
+                            f"{jump / (8 * np.pi):.3g} (8π units) where the difference "
+                            f"changes sign, at {x:.8g} (the solve of one jumps between "
+                            "two of its sheets there)", None))
+                continue
+            out.append((a, b, float(x), sa, sb))
         except ValueError:
             continue   # the solved difference does not change sign on the step
         except ConvergenceError as e:   # said so, with the bracket, and no shapes
