@@ -123,6 +123,18 @@ def test_no_sc_pear_below_the_branch_minimum_of_c0_bar_says_its_range():
         pears(Model("sc", v=V, c0=2.0))
 
 
+def test_a_da_pear_far_below_both_neighbouring_branches_is_refused_at_once():
+    """The ΔA pear at v = 0.75, Δa = 1 (found by tests/cli/test_fuzz.py): below the Δa
+    walked on both neighbouring grid volumes' branches by more than they differ there is
+    no pear, answered with both ranges and no fall-back to following the whole branch."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", AtlasFallback)
+        with pytest.raises(ConvergenceError, match=r"v = 0\.74, .*spans Δa in \[1\.1.*at "
+                                                   r"v = 0\.76 it spans Δa in \[1\.1.*none "
+                                                   r"at v = 0\.75"):
+            da_pear(Model("da", v=0.75, m=FOUR_PI * 1.0))
+
+
 def test_between_atlas_volumes_far_below_both_branches_there_is_no_pear_at_once():
     """Off the atlas grid, at a c0 below the c̄0 of both neighbouring grid volumes'
     branches by more than they differ, the answer is no pear (with both ranges), not a

@@ -134,10 +134,24 @@ def _estimate(model: Model, per_grid: list[tuple[float, float, float]]) -> tuple
     return a + (model.v - g0) / (g1 - g0) * (b - a), 2.0 * max(w0, w1) + abs(b - a)
 
 
+def _beyond_both(model: Model, missed: list[tuple[float, list]]) -> None:
+    """ConvergenceError with both ranges where m lies beyond the m walked on both
+    neighbouring grid volumes' branches (``missed``: (grid v, the points walked)) by more
+    than they differ: no ΔA pear at v between them (not a slow fall-back)."""
+    if len(missed) < 2:
+        return
+    (ga, pa), (gb, pb) = missed
+    (lo_a, hi_a), (lo_b, hi_b) = ((min(p.m for p in q), max(p.m for p in q)) for q in (pa, pb))
+    if (model.m < min(lo_a, lo_b) - abs(lo_a - lo_b)
+            or model.m > max(hi_a, hi_b) + abs(hi_a - hi_b)):
+        raise ConvergenceError(f"{_not_on_branch(replace(model, v=ga), pa)}; at v = {gb:g} "
+                               f"it spans {_span(pb)}: none at v = {model.v:g} between them")
+
+
 def _atlas_da_pear(model: Model, book, solve_kwargs: dict) -> Shape:
     """The ΔA pear at (v, m) from the atlas: bracketed from the start towards m as the
     full route walks, solved from the nearest stored warm start; c̄0 checked."""
-    grids, per_grid, near = _grids(book, model.v), [], None
+    grids, per_grid, near, missed = _grids(book, model.v), [], None, []
     for g, points in grids:
         i0 = next(i for i, p in enumerate(points) if p.start)
         step = 1 if model.m > points[i0].m else -1
@@ -147,14 +161,18 @@ def _atlas_da_pear(model: Model, book, solve_kwargs: dict) -> Shape:
         if hit is None:
             if len(grids) == 1:
                 raise _not_on_branch(model, [points[i] for i in walk])
-            raise _Fallback(f"Δa = {model.m / FOUR_PI:.6g} is not on the atlas branch at "
-                            f"v = {g:g}")
+            missed.append((g, [points[i] for i in walk]))
+            continue
         a, b = points[walk[hit - 1]], points[walk[hit]]
         t = (model.m - a.m) / (b.m - a.m) if b.m != a.m else 0.0
         per_grid.append((g, a.c0_bar + t * (b.c0_bar - a.c0_bar), abs(b.c0_bar - a.c0_bar)))
         if near is None:
             near = (points, walk[hit - 1] if abs(a.m - model.m) <= abs(b.m - model.m)
                     else walk[hit])
+    if missed:
+        _beyond_both(model, missed)
+        raise _Fallback(f"Δa = {model.m / FOUR_PI:.6g} is not on the atlas branch at "
+                        f"v = {missed[0][0]:g}")
     c0_bar, slack = _estimate(model, per_grid)
     shape = _from_atlas(model, pear_atlas.warm_near(*near), solve_kwargs)
     if abs(shape.c0_bar - c0_bar) > slack:
