@@ -114,29 +114,25 @@ def run_da_plane(v: str, c0: float, picture: Path | None, as_json: bool, db: Pat
 
     with volume_ticks("the (v, Δa) diagram", len(volumes)):
         out = da_plane(volumes, db=db, workers=workers, family_kwargs=family_kwargs)
-    if picture is not None:
-        from vesfem.viz.ade_plots import plot_da_plane
+    _show(out, picture, "plot_da_plane", as_json, lambda: _da_text(out, volumes))
 
-        out["picture"] = plot_da_plane(out, prepare(picture))
-    if as_json:
-        typer.echo(dumps(out))
-    else:
-        typer.echo(f"ΔA (v, Δa) diagram, v in [{min(volumes):g}, {max(volumes):g}] "
-                   "(R_A = 1 units)")
-        for r in out["rows"]:
-            c = r["C_sto"]
-            typer.echo(f"  v = {r['v']:.4f}  C^sto " + ("-" if c is None else
-                       f"Δa = {c['delta_a']:.5f} (c̄0 = {c['c0_bar']:.5f})"))
-            for t in r["transitions"]:
-                if t["located"] == "failed":
-                    continue
-                e = t["energy_over_8pi"]
-                typer.echo(f"    D {t['from']}-{t['to']}  Δa = {t['delta_a']:.5f}  "
-                           f"{t['from']} -> {t['to']}  first order  G/8π = {e[0]:.5f}")
-            typer.echo("    regions: " + _regions_text(r, "Δa"))
-            for name, reason in r["missing"].items():
-                typer.echo(f"    no {name} family: {reason}")
-    _incomplete(out["rows"])
+
+def _da_text(out: dict, volumes: list[float]) -> None:
+    typer.echo(f"ΔA (v, Δa) diagram, v in [{min(volumes):g}, {max(volumes):g}] "
+               "(R_A = 1 units)")
+    for r in out["rows"]:
+        c = r["C_sto"]
+        typer.echo(f"  v = {r['v']:.4f}  C^sto " + ("-" if c is None else
+                   f"Δa = {c['delta_a']:.5f} (c̄0 = {c['c0_bar']:.5f})"))
+        for t in r["transitions"]:
+            if t["located"] == "failed":
+                continue
+            e = t["energy_over_8pi"]
+            typer.echo(f"    D {t['from']}-{t['to']}  Δa = {t['delta_a']:.5f}  "
+                       f"{t['from']} -> {t['to']}  first order  G/8π = {e[0]:.5f}")
+        typer.echo("    regions: " + _regions_text(r, "Δa"))
+        for name, reason in r["missing"].items():
+            typer.echo(f"    no {name} family: {reason}")
 
 
 def run_ade_plane(alpha: float, v: str, c0: float, picture: Path | None, as_json: bool,
@@ -155,32 +151,42 @@ def run_ade_plane(alpha: float, v: str, c0: float, picture: Path | None, as_json
     with volume_ticks("the (v, m0) diagram", len(volumes)):
         out = ade_plane(volumes, alpha, db=db, workers=workers, with_pear=pear,
                         family_kwargs=family_kwargs)
-    if picture is not None:
-        from vesfem.viz.ade_plots import plot_ade_plane
+    _show(out, picture, "plot_ade_plane", as_json, lambda: _ade_text(out, alpha, volumes))
 
-        out["picture"] = plot_ade_plane(out, prepare(picture))
+
+def _ade_text(out: dict, alpha: float, volumes: list[float]) -> None:
+    typer.echo(f"ADE (v, m0) diagram, α = {alpha:g}, c0 = 0, v in [{min(volumes):g}, "
+               f"{max(volumes):g}] (R_A = 1 units)")
+    for r in out["rows"]:
+        typer.echo(f"  v = {r['v']:.4f}")
+        for t in r["transitions"]:
+            if t["located"] == "failed":
+                continue
+            typer.echo(f"    {t['name']:<9} m0 = {t['m0']:.5f}  {t['from']} -> {t['to']}  "
+                       f"{t['order']}  W/8π = {t['W_over_8pi'][0]:.5f}")
+        for key, m0 in (r.get("budding") or {}).items():
+            typer.echo(f"    budding {key:<7} m0 = {_fmt(m0)}")
+        typer.echo("    regions: " + _regions_text(r, "m0"))
+        for name, reason in r["missing"].items():
+            typer.echo(f"    no {name} family: {reason}")
+
+
+def _show(out: dict, picture: Path | None, plot: str, as_json: bool, text) -> None:
+    """The picture (``plot`` of vesfem.viz.ade_plots, to --picture), then the JSON or the
+    ``text`` summary; exit 1 (after the output) where a transition was left unlocated."""
+    if picture is not None:
+        from vesfem.viz import ade_plots
+
+        out["picture"] = getattr(ade_plots, plot)(out, prepare(picture))
     if as_json:
         typer.echo(dumps(out))
     else:
-        typer.echo(f"ADE (v, m0) diagram, α = {alpha:g}, c0 = 0, v in [{min(volumes):g}, "
-                   f"{max(volumes):g}] (R_A = 1 units)")
-        for r in out["rows"]:
-            typer.echo(f"  v = {r['v']:.4f}")
-            for t in r["transitions"]:
-                if t["located"] == "failed":
-                    continue
-                typer.echo(f"    {t['name']:<9} m0 = {t['m0']:.5f}  {t['from']} -> {t['to']}  "
-                           f"{t['order']}  W/8π = {t['W_over_8pi'][0]:.5f}")
-            for key, m0 in (r.get("budding") or {}).items():
-                typer.echo(f"    budding {key:<7} m0 = {_fmt(m0)}")
-            typer.echo("    regions: " + _regions_text(r, "m0"))
-            for name, reason in r["missing"].items():
-                typer.echo(f"    no {name} family: {reason}")
+        text()
     _incomplete(out["rows"])
 
 
 def _incomplete(rows) -> None:
     failed = _failed(rows)
     if failed:
-        raise Failure(1, "incomplete: transitions whose solves did not converge were left "
-                      "unlocated (" + "; ".join(failed) + ")")
+        raise Failure(1, "incomplete: transitions whose solves did not converge, or whose "
+                      "energies do not cross, were left unlocated (" + "; ".join(failed) + ")")
