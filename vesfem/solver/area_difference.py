@@ -134,16 +134,21 @@ def _estimate(model: Model, per_grid: list[tuple[float, float, float]]) -> tuple
     return a + (model.v - g0) / (g1 - g0) * (b - a), 2.0 * max(w0, w1) + abs(b - a)
 
 
-def _beyond_both(model: Model, missed: list[tuple[float, list]]) -> None:
+def _beyond_both(x: float, span_a, span_b) -> bool:
+    """Whether ``x`` lies beyond both neighbouring grid volumes' spans ([low, high]) by
+    more than they differ: then no state between the two volumes reaches it."""
+    (lo_a, hi_a), (lo_b, hi_b) = span_a, span_b
+    return x < min(lo_a, lo_b) - abs(lo_a - lo_b) or x > max(hi_a, hi_b) + abs(hi_a - hi_b)
+
+
+def _none_between(model: Model, missed: list[tuple[float, list]]) -> None:
     """ConvergenceError with both ranges where m lies beyond the m walked on both
-    neighbouring grid volumes' branches (``missed``: (grid v, the points walked)) by more
-    than they differ: no ΔA pear at v between them (not a slow fall-back)."""
+    neighbouring grid volumes' branches (``missed``: (grid v, the points walked)),
+    :func:`_beyond_both`: no ΔA pear at v between them (not a slow fall-back)."""
     if len(missed) < 2:
         return
     (ga, pa), (gb, pb) = missed
-    (lo_a, hi_a), (lo_b, hi_b) = ((min(p.m for p in q), max(p.m for p in q)) for q in (pa, pb))
-    if (model.m < min(lo_a, lo_b) - abs(lo_a - lo_b)
-            or model.m > max(hi_a, hi_b) + abs(hi_a - hi_b)):
+    if _beyond_both(model.m, *([min(p.m for p in q), max(p.m for p in q)] for q in (pa, pb))):
         raise ConvergenceError(f"{_not_on_branch(replace(model, v=ga), pa)}; at v = {gb:g} "
                                f"it spans {_span(pb)}: none at v = {model.v:g} between them")
 
@@ -170,7 +175,7 @@ def _atlas_da_pear(model: Model, book, solve_kwargs: dict) -> Shape:
             near = (points, walk[hit - 1] if abs(a.m - model.m) <= abs(b.m - model.m)
                     else walk[hit])
     if missed:
-        _beyond_both(model, missed)
+        _none_between(model, missed)
         raise _Fallback(f"Δa = {model.m / FOUR_PI:.6g} is not on the atlas branch at "
                         f"v = {missed[0][0]:g}")
     c0_bar, slack = _estimate(model, per_grid)
@@ -263,10 +268,8 @@ def _atlas_pears(model: Model, book, solve_kwargs: dict) -> list[Shape]:
             raise _no_pear(model, route, values)
         roots.append([_root(g, route, values, k) for k in ks])
         spans.append((min(values), max(values)))
-    (low_a, high_a), (low_b, high_b) = spans[0], spans[-1]
-    if not any(roots) and (min(low_a, low_b) - abs(low_a - low_b) > 0.0
-                           or max(high_a, high_b) + abs(high_a - high_b) < 0.0):
-        # the state lies beyond both neighbours' branches by more than they differ
+    low_a, high_a = spans[0]
+    if not any(roots) and _beyond_both(0.0, spans[0], spans[-1]):
         error = _no_pear(replace(model, v=grids[-1][0]), route, values)
         raise ConvergenceError(f"{error}, and at v = {grids[0][0]:g} in [{target + low_a:.6g}, "
                                f"{target + high_a:.6g}]: none at v = {model.v:g} between them")

@@ -3,10 +3,9 @@ shift (4.35)–(4.41)), assembled from the ΔA branches (:mod:`vesfem.phases.bud
 the bifurcation C by branch switching (:mod:`vesfem.phases.budding.tricritical`)."""
 from __future__ import annotations
 
-import math
 import shlex
 
-from vesfem.core.errors import ParameterError
+from vesfem.core.errors import finite
 from vesfem.io.plain import plain
 from vesfem.phases.budding.point import budding_point, end_of, pear_energy_branch
 from vesfem.phases.budding.tricritical import bifurcation_or_end
@@ -79,9 +78,9 @@ def budding_row(v: float, alpha: float, c0: float, solve_kwargs: dict, db=None) 
     from vesfem.io.diagram_store import stored_document
     from vesfem.sweeps.pool import emit
 
-    v, alpha, c0 = (_finite(name, x) for name, x in (("v", v), ("alpha", alpha), ("c0", c0)))
-    if not alpha > 0.0:
-        raise ParameterError(f"alpha must be > 0, got {alpha}")
+    # + 0.0: −0.0 is 0.0, one key
+    v, c0 = finite("v", v) + 0.0, finite("c0", c0) + 0.0
+    alpha = finite("alpha", alpha, minimum=0.0, strict=True)
     settings = {k: solve_kwargs[k] for k in sorted(solve_kwargs)}
     params = {"v": v, "alpha": alpha, "c0": c0, "settings": settings}
     code = ("from vesfem.phases.budding.ade_diagram import budding_row; "
@@ -109,9 +108,3 @@ def computed_row(v: float, alpha: float, c0: float, solve_kwargs: dict, db=None)
     budding_verdicts(row, pear, point.prolate, alpha, c0)
     return plain(row)
 
-
-def _finite(name: str, x) -> float:
-    x = float(x) + 0.0   # −0.0 is 0.0: one key
-    if not math.isfinite(x):
-        raise ParameterError(f"{name} must be a finite number, got {x}")
-    return x
