@@ -9,6 +9,7 @@ from tests.conftest import SC_BUDDING
 from vesfem.core.errors import ConvergenceError
 from vesfem.core.model import Model
 from vesfem.phases.plane.traced import (
+    EQUAL_SPHERES_END,
     SYMMETRY_TOL,
     mirror_mismatch,
     start_shape,
@@ -19,6 +20,7 @@ from vesfem.solver.atlas import GRID
 from vesfem.solver.branches import solve_shape
 from vesfem.solver.collocation import solve
 from vesfem.solver.sc_shapes import continued
+from vesfem.theory.vesiculation import V_END
 
 C0 = SC_BUDDING[0]
 EIGHT_PI = 8.0 * math.pi
@@ -205,3 +207,22 @@ def test_the_prolate_at_c0_2_passes_its_bend_and_no_pear_leaves_it():
     assert len(bend) > 5
     for s in [*bend[::4], t.shapes[0]]:
         assert lowest_eigenvalue(s, -1) > 1.0, s.v
+
+
+def test_the_dumbbell_past_its_fold_ends_where_it_runs_into_two_equal_spheres():
+    """c0 = 3: past its fold F^pro (v ≈ 0.70705, neck ≈ 0.094) the symmetric dumbbell
+    closes its neck with v creeping up to √2/2 (within 1e-4 of it for a hundred steps,
+    the trace used to end on max_points = 120 at neck 0.026).  It now ends there, a neck
+    end, with the fold located, and each half is all but a sphere of radius 1/√2: the
+    curvature at its poles is √2 (two equal spheres of total area 4π)."""
+    t = trace_sc_branch("prolate", 3.0, 0.70, 0.72)
+    low = t.ends[0]
+    assert low.kind == "neck" and "two equal spheres" in low.message
+    assert len(t.folds) == 1 and t.folds[0].value < low.v < V_END
+    assert V_END - low.v < EQUAL_SPHERES_END[1]
+    assert low.shape.neck_radius < min(EQUAL_SPHERES_END[0], t.folds[0].shape.neck_radius)
+    assert len(t.shapes) < 40
+    s = low.shape
+    assert s.symmetric and mirror_mismatch(s) < SYMMETRY_TOL
+    poles = np.gradient(s.psi, s.s)[[0, -1]]
+    assert poles == pytest.approx(math.sqrt(2.0), rel=0.01)

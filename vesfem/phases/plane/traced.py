@@ -28,7 +28,9 @@ The trace in v:
   symmetric branch itself, it ends at that symmetric shape);
 * where the neck radius falls below ``NECK_END`` (``INNER_NECK_END`` for a junction at
   a stomatocyte's inner neck) the branch runs into its limit shape
-  (L^sto: two nested spheres, :mod:`vesfem.theory.vesiculation`), a **neck** end;
+  (L^sto: two nested spheres, :mod:`vesfem.theory.vesiculation`), a **neck** end; so
+  does a prolate past its fold whose narrowing neck closes v in on √2/2, two equal
+  spheres (:data:`EQUAL_SPHERES_END`);
 * a stomatocyte's junction moves to its inner neck where the neck narrows, and back to a
   fraction of the arclength where it widens (:data:`INNER_NECK_JUNCTION`).
 """
@@ -51,8 +53,10 @@ from vesfem.solver.branches import solve_shape
 from vesfem.solver.collocation import solve
 from vesfem.solver.pear_path import MIN_NECK
 from vesfem.solver.sc_shapes import lean, rejoined, waist_junction
+from vesfem.theory.vesiculation import V_END
 
 __all__ = ["NECK_END", "INNER_NECK_END", "INNER_NECK_JUNCTION", "MAX_STEP_TURN",
+           "EQUAL_SPHERES_END",
            "SYMMETRY_TOL", "leg",
            "FOLD_SYMMETRY_TOL", "STOMATOCYTE_ROUTES", "PEAR_LEG",
            "TracedBranch", "BranchEnd", "mirror_mismatch", "start_shape", "half_path",
@@ -106,6 +110,12 @@ INNER_NECK_JUNCTION = (0.08, 0.12)
 #: sharply near v = 0.698 (the cusp where its fold F^pro is born lies between c0 = 2 and
 #: 2.1), and after one long step into the bend the trace stalled there.
 MAX_STEP_TURN = 0.6
+#: A prolate path past its fold whose neck is narrower than the first (R_A units) and
+#: narrowing, its v closing in on √2/2 within the second, runs into two equal spheres
+#: (:data:`vesfem.theory.vesiculation.V_END`): a neck end.  Beyond it the path crawls,
+#: v within 1e-4 of √2/2 while the neck closes by about 1 % a step (c0 = 3: from neck
+#: 0.09 to 0.026 in 110 steps, 0.7070463 < v < 0.7071028).
+EQUAL_SPHERES_END = (0.1, 1e-3)
 
 
 @dataclass(frozen=True)
@@ -323,6 +333,17 @@ def _moved_junction(pair: list, solve_kwargs: dict) -> tuple[Shape, Shape] | Non
         return None
 
 
+def _into_equal_spheres(pair: list[Shape]) -> bool:
+    """Whether the last step of a prolate path (``pair``, the earlier shape first) closes
+    its neck and v in on two equal spheres (:data:`EQUAL_SPHERES_END`)."""
+    if len(pair) < 2 or pair[-1].branch != "prolate" or None in (
+            before := pair[0].neck_radius, neck := pair[-1].neck_radius):
+        return False
+    gap, gap_before = abs(pair[-1].v - V_END), abs(pair[0].v - V_END)
+    return neck < min(before, EQUAL_SPHERES_END[0]) and gap < min(gap_before,
+                                                                  EQUAL_SPHERES_END[1])
+
+
 def half_path(shape: Shape, parameter: str, direction: int, bounds, ds: float,
               max_points: int, solve_kwargs: dict, previous: Shape | None = None, *,
               refinements: int = 2, switches: int = 2, stall_retries: int = 0,
@@ -335,10 +356,11 @@ def half_path(shape: Shape, parameter: str, direction: int, bounds, ds: float,
     asymmetric shape with steps 8× shorter (at most ``refinements`` times), so that the
     bifurcation is located where the path turns; a stall is retraced the same way at most
     ``stall_retries`` times.  The path ends where the neck falls below ``neck_ends[0]``
-    (``[1]`` with the junction at a stomatocyte's inner neck).  Where a stomatocyte's
-    neck narrows or widens past :data:`INNER_NECK_JUNCTION` its last two shapes are
-    re-solved with the junction moved (:func:`_moved_junction`, at most ``switches``
-    times) and the path goes on from them.  ``max_step_turn`` as for
+    (``[1]`` with the junction at a stomatocyte's inner neck), and a prolate path in v
+    past its fold where it runs into two equal spheres (:func:`_into_equal_spheres`).
+    Where a stomatocyte's neck narrows or widens past :data:`INNER_NECK_JUNCTION` its
+    last two shapes are re-solved with the junction moved (:func:`_moved_junction`, at
+    most ``switches`` times) and the path goes on from them.  ``max_step_turn`` as for
     :func:`~vesfem.solver.arclength.arclength_path`."""
     model = Model("sc", v=shape.v, c0=shape.c0)
     shapes, arcs, folds = [], [], []   # arcs: each shape's arclength s on this path
@@ -381,6 +403,10 @@ def half_path(shape: Shape, parameter: str, direction: int, bounds, ds: float,
             inner = point.shape.state.junction == "inner neck"
             if neck is not None and neck < (neck_ends[1] if inner else neck_ends[0]):
                 end = BranchEnd("neck", point.value, point.shape)
+                break
+            if folds and parameter == "v" and _into_equal_spheres(shapes[-2:]):
+                end = BranchEnd("neck", point.value, point.shape,
+                                "it runs into two equal spheres at v = √2/2")
                 break
             if switches > 0 and (moved := _moved_junction(shapes[-2:], solve_kwargs)):
                 break
