@@ -69,6 +69,38 @@ def test_spent_budget_is_one_line_saying_how_far_it_got():
     assert wall < 1 + WATCHDOG_GRACE + 2.0
 
 
+def test_a_warning_before_a_failure_is_part_of_the_one_line():
+    """Below the pear atlas a ΔA pear is reached by following the whole branch (an
+    AtlasFallback warning); when that runs out of its budget the warning is folded into
+    the error line, not printed beside it (tests/cli/test_fuzz.py found two lines)."""
+    r = run("solve", "--model", "da", "--branch", "pear", "--v", "0.5", "--delta-a", "1.0",
+            "--max-seconds", "1")
+    assert_one_line_error(r, 1, "time budget of 1 s exceeded", "it had warned: AtlasFallback",
+                          "following the ΔA pear branch")
+
+
+def test_the_warnings_of_a_command_that_succeeds_follow_its_output(monkeypatch):
+    """One ``vesfem: warning:`` line per distinct warning meant for the user, after the
+    output; the libraries' deprecation warnings are not shown."""
+    import warnings
+
+    from vesfem.core.errors import CheckpointWarning
+    from vesfem.solver import branches
+
+    solve = branches.solve_shape
+
+    def warning_solve(*args, **kwargs):
+        for _ in range(2):
+            warnings.warn("the database is stale", CheckpointWarning, stacklevel=2)
+        warnings.warn("an old keyword", DeprecationWarning, stacklevel=2)
+        return solve(*args, **kwargs)
+
+    monkeypatch.setattr(branches, "solve_shape", warning_solve)
+    r = run("solve", *PROLATE, "--json")
+    assert r.exit_code == 0 and _strict(r.stdout)["converged"]
+    assert r.stderr.splitlines() == ["vesfem: warning: CheckpointWarning: the database is stale"]
+
+
 def test_watchdog_stops_code_that_never_checks_the_budget(monkeypatch):
     """A stretch without collocation (here: a stand-in that sleeps) is stopped too."""
     def stuck(*args, **kwargs):

@@ -131,13 +131,16 @@ def classify(exc: BaseException) -> tuple[int, str]:
                "(rerun with --debug for the traceback)")
 
 
-def report(exc: BaseException) -> int:
+def report(exc: BaseException, warned: tuple[str, ...] = ()) -> int:
     """Print the one stderr line for ``exc`` (after its traceback, for an internal error
-    under --debug) and return the exit status."""
+    under --debug), ending with what the command ``warned`` before it failed, and return
+    the exit status."""
     code, message = classify(exc)
     if code == 3 and debugging():
         traceback.print_exception(type(exc), exc, exc.__traceback__, file=sys.stderr)
         sys.stderr.flush()
+    if warned:
+        message = f"{message} (it had warned: {'; '.join(warned)})"
     typer.echo(f"vesfem: {one_line(message)}", err=True)
     return code
 
@@ -227,14 +230,22 @@ def budget(seconds: float | None):
 
 
 @contextlib.contextmanager
-def _quiet_numerics():
+def _quiet_numerics(warned: list[str]):
     """Floating-point warnings of failed intermediate attempts are not the user's
-    business: the outcome is a checked shape or one line."""
+    business: the outcome is a checked shape or one line.  The warnings meant for the user
+    (UserWarning: vesfem's AtlasFallback, CheckpointWarning) are collected in ``warned``
+    (one line each, once), for :func:`guarded` to show; the libraries' others are not."""
     import numpy as np
 
-    with warnings.catch_warnings(), np.errstate(all="ignore"):
+    with warnings.catch_warnings(record=True) as caught, np.errstate(all="ignore"):
         warnings.simplefilter("ignore", RuntimeWarning)
-        yield
+        try:
+            yield
+        finally:
+            for w in caught:
+                line = one_line(f"{w.category.__name__}: {w.message}")
+                if issubclass(w.category, UserWarning) and line not in warned:
+                    warned.append(line)
 
 
 def _budget_parameter(default: float, per: str | None) -> inspect.Parameter:
@@ -244,6 +255,12 @@ def _budget_parameter(default: float, per: str | None) -> inspect.Parameter:
     return inspect.Parameter("max_seconds", inspect.Parameter.KEYWORD_ONLY, default=default,
                              annotation=Annotated[float, typer.Option("--max-seconds",
                                                                       help=text)])
+
+
+def _show(warned: list[str]) -> None:
+    """The warnings of a command that did not fail, one stderr line each after its output."""
+    for line in warned:
+        typer.echo(f"vesfem: warning: {line}", err=True)
 
 
 def guarded(func=None, *, max_seconds_default: float | None = None, per: str | None = None):
@@ -258,22 +275,27 @@ def guarded(func=None, *, max_seconds_default: float | None = None, per: str | N
 
     @functools.wraps(func)
     def wrapper(*args, **kwargs):
-        token = _STAGE.set(None)
+        token, warned = _STAGE.set(None), []
         try:
-            with _quiet_numerics():
+            with _quiet_numerics(warned):
                 if max_seconds_default is None:
-                    return func(*args, **kwargs)
-                seconds = max_seconds(kwargs.pop("max_seconds", max_seconds_default))
-                if per:
-                    return func(*args, max_seconds=seconds, **kwargs)
-                with budget(seconds):
-                    return func(*args, **kwargs)
+                    result = func(*args, **kwargs)
+                else:
+                    seconds = max_seconds(kwargs.pop("max_seconds", max_seconds_default))
+                    if per:
+                        result = func(*args, max_seconds=seconds, **kwargs)
+                    else:
+                        with budget(seconds):
+                            result = func(*args, **kwargs)
         except _PASS:
+            _show(warned)
             raise
         except Exception as e:   # noqa: BLE001 - every exception gets its status (report)
-            raise typer.Exit(report(e)) from None
+            raise typer.Exit(report(e, tuple(warned))) from None
         finally:
             _STAGE.reset(token)
+        _show(warned)
+        return result
 
     if max_seconds_default is not None:
         sig = inspect.signature(func, eval_str=True)
