@@ -1,6 +1,7 @@
 """``vesfem phase-diagram --model da --plane v,delta-a`` and ``--model ade --plane v,m0``
-(vesfem.cli.ade_plane): the JSON is the library's document, the picture a PNG of the
-panel, the text the transitions, and bad input exit 2 naming the parameter.
+(vesfem.cli.ade_plane): the JSON is the library's document, stored with --db for vesfem
+explore, the picture a PNG of the panel, the text the transitions, and bad input exit 2
+naming the parameter.
 
 One volume, v = 0.64, with the families' necks closed to 0.05 R_A: the settings of
 tests/phases/ade_plane (and examples/fig_ade_plane.py --quick), so the families are the
@@ -10,12 +11,14 @@ from __future__ import annotations
 
 import json
 import math
+import shlex
 
 import numpy as np
 import pytest
 
 from tests.cli.helpers import assert_one_line_error, run
 from vesfem.cli.common import plain
+from vesfem.io.diagram_store import load_diagrams
 from vesfem.phases.ade_plane import branches
 from vesfem.phases.ade_plane.ade_plane import ade_plane
 from vesfem.phases.ade_plane.da_plane import da_plane
@@ -115,6 +118,49 @@ def test_ade_json_is_the_library_document(cli_da, branch_db, reading_only, tmp_p
     assert {k: [p[1] for p in pts] for k, pts in out["lines"].items()} == \
         {t["name"]: [t["m0"]] for t in row["transitions"]}
     _assert_panel(picture)
+
+
+def _stored(db, kind, params):
+    """The one stored ``kind`` document of ``params``, computed by this code."""
+    found = [d for d in load_diagrams(db, kind) if d.params == params]
+    assert len(found) == 1 and found[0].current, found
+    return found[0]
+
+
+def test_db_stores_the_da_document_and_its_command_computes_it_again(cli_da, branch_db,
+                                                                       reading_only):
+    """With --db the ΔA document (the printed JSON without the picture) is stored as a
+    "da-plane" diagram of its volumes and neck end; its command, given the database,
+    prints the same document."""
+    out, _ = cli_da
+    out = {k: x for k, x in out.items() if k != "picture"}
+    stored = _stored(branch_db, "da-plane", {"v": [V], "neck_end": NECK_END})
+    _assert_same(stored.document, out)
+    words = shlex.split(stored.command)
+    assert words[:2] == ["vesfem", "phase-diagram"] and words[-1] == "--json"
+    r = run(*words[1:], "--db", branch_db, "--workers", "1")
+    assert r.exit_code == 0, r.stderr
+    _assert_same(json.loads(r.stdout), out)
+
+
+def test_db_stores_the_ade_document_of_its_alpha(branch_db, reading_only):
+    """With --db the ADE document (the printed JSON) is stored as an "ade-plane" diagram
+    of α, the volumes, the neck end and --pear; the command names them all; another α
+    is another document, with its own transitions."""
+    docs = {}
+    for alpha in (ALPHA, 1.4):
+        r = run(*ADE[:-1], f"{alpha:g}", *SAME, "--db", branch_db, "--json")
+        assert r.exit_code == 0, r.stderr
+        stored = _stored(branch_db, "ade-plane", {"alpha": alpha, "v": [V],
+                                                   "neck_end": NECK_END, "pear": False})
+        docs[alpha] = json.loads(r.stdout)
+        _assert_same(stored.document, docs[alpha])
+        assert shlex.split(stored.command) == [
+            "vesfem", *ADE[:-1], f"{alpha:g}", "--v", f"{V:g}", "--neck-end", f"{NECK_END:g}",
+            "--json"]
+    d_ob = {a: next(t["m0"] for t in doc["rows"][0]["transitions"] if t["name"] == "D_ob")
+            for a, doc in docs.items()}
+    assert abs(d_ob[ALPHA] - d_ob[1.4]) > 1e-3, d_ob
 
 
 def test_text_lists_the_transitions_with_their_values(cli_da, branch_db, reading_only):

@@ -2,7 +2,8 @@
 the budding diagram with its stored branches mapped to (m0, W) by (4.13)-(4.14), the
 sweeps, the fixed-volume sequence; each shape's record (its outline keeps the volume,
 its H is the solver's, its command solves it again); the competing shapes at a state;
-and the databases with nothing to draw."""
+the ΔA and ADE planes beyond budding from their stored documents; and the databases with
+nothing to draw."""
 from __future__ import annotations
 
 import json
@@ -14,14 +15,16 @@ import zlib
 import numpy as np
 import pytest
 
-from tests.cli.helpers import solve_json
+from tests.cli.helpers import run, solve_json
 from tests.explorer.conftest import ALPHA, PLANE, SWEEP_V, VOLUME, V
 from vesfem.core.errors import ParameterError
+from vesfem.explorer.figures import diagram_figure
 from vesfem.explorer.gather import gather
 from vesfem.explorer.records import POINTS, outline_record, shape_record
 from vesfem.io.database import open_db
 from vesfem.io.diagram_store import load_diagrams
 from vesfem.io.shape_codec import decode_shapes
+from vesfem.phases.ade_plane.ade_plane import transition_name
 from vesfem.phases.budding.point import EnergyBranch
 from vesfem.phases.fixed_volume.candidates import PhasePoint
 from vesfem.phases.fixed_volume.store import load_phase_points
@@ -225,6 +228,117 @@ def test_the_sections_of_one_grid_make_the_plane_diagram(data, explorer_db):
                if name.startswith("lowest: ")) == len(regions) == 4
     assert {name.removeprefix("lowest: ") for name in lines if name.startswith("lowest")} \
         == {r["phase"] for r in regions}
+
+
+# --- the ΔA (v, Δa) and ADE (v, m0) planes beyond budding ----------------------------
+#: The settings of tests/cli/test_ade_plane.py and tests/phases/ade_plane (v = 0.64, necks
+#: closed to 0.05 R_A): the families are the rows of the run's database that they read.
+PLANES = {"da-plane": ["--model", "da", "--plane", "v,delta-a"],
+          "ade-plane": ["--model", "ade", "--plane", "v,m0", "--alpha", "4"]}
+SAME = ["--v", "0.64", "--neck-end", "0.05", "--workers", "1", "--json"]
+PARAMS = {"da-plane": {"v": [0.64], "neck_end": 0.05},
+          "ade-plane": {"alpha": 4.0, "v": [0.64], "neck_end": 0.05, "pear": False}}
+
+
+@pytest.fixture(scope="module")
+def plane_db(branch_db, tmp_path_factory):
+    """A database holding only the two plane documents, as the commands stored them in
+    the run's database (families read from there, or computed once for the run)."""
+    path = tmp_path_factory.mktemp("planes") / "planes.sqlite"
+    printed = {}
+    for kind, args in PLANES.items():
+        r = run("phase-diagram", *args, *SAME, "--db", branch_db)
+        assert r.exit_code == 0, r.stderr
+        printed[kind] = json.loads(r.stdout)
+    open_db(path).close()
+    conn = sqlite3.connect(path)
+    try:
+        conn.execute("ATTACH DATABASE ? AS shared", (str(branch_db),))
+        for kind in PLANES:
+            rowid, = (i for i, params in conn.execute(
+                "SELECT rowid, params FROM shared.diagrams WHERE kind = ?", (kind,))
+                if json.loads(params) == PARAMS[kind])
+            with conn:
+                conn.execute("INSERT INTO diagrams SELECT * FROM shared.diagrams WHERE "
+                             "rowid = ?", (rowid,))
+    finally:
+        conn.close()
+    return path, printed
+
+
+def _points(line: dict) -> list[list[float]]:
+    return [[x, y] for x, y in zip(line["x"], line["y"], strict=True)]
+
+
+def test_the_plane_documents_are_drawn_one_diagram_each(plane_db):
+    """One diagram per stored plane document, and only those: x = v, y = Δa or m0, the
+    command that stored it; the region markers coloured by their branch."""
+    path, printed = plane_db
+    data = gather(path)
+    assert sorted(d["kind"] for d in data["diagrams"]) == sorted(PLANES)
+    assert data["shapes"] == []
+    for d in data["diagrams"]:
+        stored, = load_diagrams(path, d["kind"])
+        assert d["command"] == stored.command and d["current"]
+        assert (d["x_label"], d["y_label"]) == ("reduced volume v",
+                                                "Δa" if d["kind"] == "da-plane" else "m0")
+        traces = {t["name"]: t for t in diagram_figure(d)["data"]}
+        assert traces["lowest: oblate"]["marker"]["color"] != \
+            traces["lowest: stomatocyte"]["marker"]["color"]
+        assert stored.document == printed[d["kind"]]
+
+
+def _regions_drawn(d: dict, rows: list[dict]) -> None:
+    """Each region of each row is a marker at the middle of its range, named by its
+    lowest branch."""
+    want = sorted((g["branch"], r["v"], 0.5 * sum(g["range"])) for r in rows
+                  for g in r["regions"])
+    got = sorted((line["name"].removeprefix("lowest: "), x, y) for line in d["lines"]
+                 if line["name"].startswith("lowest: ")
+                 for x, y in zip(line["x"], line["y"], strict=True))
+    assert [w[0] for w in want] == [g[0] for g in got]
+    np.testing.assert_allclose([w[1:] for w in want], [g[1:] for g in got], rtol=1e-9)
+
+
+def test_the_da_plane_lines_are_its_documents(plane_db):
+    """The ΔA plane: every transition line of the document (keyed by its two branches,
+    drawn as D_ob, D_sto, ...) and C^sto through their points, with the numbers in the
+    hover text; the regions (stomatocyte, oblate, none, prolate at v = 0.64)."""
+    path, _ = plane_db
+    doc = load_diagrams(path, "da-plane")[0].document
+    d, = (x for x in gather(path)["diagrams"] if x["kind"] == "da-plane")
+    lines = {line["name"]: line for line in d["lines"]}
+    want = {transition_name(*key.split("-")): [p for p in pts if p[1] is not None]
+            for key, pts in doc["transitions"].items()}
+    want["C_sto"] = doc["C_sto_computed"]
+    assert set(lines) - {n for n in lines if n.startswith("lowest: ")} == \
+        {n for n, pts in want.items() if pts}
+    for name, pts in want.items():
+        if pts:
+            _drawn_at(lines[name], pts)
+    (v, c), = doc["C_sto_computed"]
+    assert f"Δa = {c:.7g}" in lines["C_sto"]["text"][0] and lines["C_sto"]["dash"] == "dash"
+    _regions_drawn(d, doc["rows"])
+    assert [g["branch"] for g in doc["rows"][0]["regions"]] == ["stomatocyte", "oblate",
+                                                                "none", "prolate"]
+
+
+def test_the_ade_plane_lines_are_its_documents(plane_db):
+    """The ADE plane at α = 4: each of the document's lines (D_ob first order, C_sto
+    continuous) through its points, the hover text with the transition's m0 and W/8π."""
+    path, _ = plane_db
+    doc = load_diagrams(path, "ade-plane")[0].document
+    d, = (x for x in gather(path)["diagrams"] if x["kind"] == "ade-plane")
+    assert d["title"].startswith("ADE (v, m0) diagram, α = 4, c0 = 0")
+    lines = {line["name"]: line for line in d["lines"] if not line["name"].startswith("low")}
+    assert set(lines) == set(doc["lines"]) == {"D_ob", "C_sto"}
+    for name, pts in doc["lines"].items():
+        _drawn_at(lines[name], pts)
+    for t in doc["rows"][0]["transitions"]:
+        text, = lines[t["name"]]["text"]
+        assert f"m0 = {t['m0']:.7g}" in text and f"W/8π = {t['W_over_8pi'][0]:.7g}" in text
+        assert lines[t["name"]]["dash"] == ("solid" if t["order"] == "first" else "dash")
+    _regions_drawn(d, doc["rows"])
 
 
 def test_nothing_to_draw_and_not_a_results_database(tmp_path):

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import typer
 
-from vesfem.cli.common import check_output, dumps, prepare, results_db, volume_ticks
+from vesfem.cli.common import check_output, dumps, plain, prepare, results_db, volume_ticks
 from vesfem.cli.guard import Failure
 from vesfem.core.errors import ParameterError
 
@@ -35,7 +35,8 @@ started is listed under missing (the stomatocyte above v ≈ 0.94: its route tur
 at v = 0.938).  --neck-end (default 0.005)
 is where a family's neck stops; with --pear (ade) the ΔA pear branch adds the budding
 lines at √2/2 < v < 1.  The volumes run in parallel (--workers); the families are read
-from --db when there, saved to it when computed (a few minutes per v the first time).
+from --db when there, saved to it when computed (a few minutes per v the first time),
+and the diagram's JSON document is stored there for vesfem explore.
 JSON (da): rows (per v: branches, transitions, C_sto, regions, missing), transitions
 ([v, Δa] per pair of branches), C_sto_computed; (ade): alpha, c0, rows (per v:
 transitions with name, m0, from, to, order, W_over_8pi, m; regions; missing; with --pear
@@ -114,6 +115,8 @@ def run_da_plane(v: str, c0: float, picture: Path | None, as_json: bool, db: Pat
 
     with volume_ticks("the (v, Δa) diagram", len(volumes)):
         out = da_plane(volumes, db=db, workers=workers, family_kwargs=family_kwargs)
+    _store(db, "da-plane", {"v": volumes, "neck_end": _neck_end(family_kwargs)}, out,
+           "vesfem phase-diagram --model da --plane v,delta-a")
     _show(out, picture, "plot_da_plane", as_json, lambda: _da_text(out, volumes))
 
 
@@ -151,6 +154,10 @@ def run_ade_plane(alpha: float, v: str, c0: float, picture: Path | None, as_json
     with volume_ticks("the (v, m0) diagram", len(volumes)):
         out = ade_plane(volumes, alpha, db=db, workers=workers, with_pear=pear,
                         family_kwargs=family_kwargs)
+    _store(db, "ade-plane", {"alpha": alpha, "v": volumes, "neck_end": _neck_end(family_kwargs),
+                             "pear": pear}, out,
+           f"vesfem phase-diagram --model ade --plane v,m0 --alpha {alpha:.10g}"
+           + (" --pear" if pear else ""))
     _show(out, picture, "plot_ade_plane", as_json, lambda: _ade_text(out, alpha, volumes))
 
 
@@ -169,6 +176,28 @@ def _ade_text(out: dict, alpha: float, volumes: list[float]) -> None:
         typer.echo("    regions: " + _regions_text(r, "m0"))
         for name, reason in r["missing"].items():
             typer.echo(f"    no {name} family: {reason}")
+
+
+def _neck_end(family_kwargs: dict | None) -> float:
+    """The neck end the families were followed to (--neck-end, else the library's)."""
+    if family_kwargs is not None:
+        return family_kwargs["neck_end"]
+    from vesfem.phases.plane.traced import NECK_END
+
+    return NECK_END
+
+
+def _store(db: Path | None, kind: str, params: dict, out: dict, command: str) -> None:
+    """With --db, the diagram's document (the --json object, without the picture) stored
+    as ``kind`` for vesfem explore (:func:`vesfem.io.diagram_store.save_diagram`);
+    ``command`` plus --v, --neck-end and --json computes it again."""
+    if db is None:
+        return
+    from vesfem.io.diagram_store import save_diagram
+
+    save_diagram(db, kind, params, plain(out),
+                 f"{command} --v " + ",".join(f"{x:.10g}" for x in params["v"])
+                 + f" --neck-end {params['neck_end']:.10g} --json")
 
 
 def _show(out: dict, picture: Path | None, plot: str, as_json: bool, text) -> None:

@@ -2,7 +2,8 @@
 gathered diagram (:mod:`vesfem.explorer.gather`).
 
 The ``lines`` become scatter traces drawn as in the PNG figures (lines with markers,
-transitions and branch points as markers), hover showing the state and energy; each
+transitions and branch points as markers; black unless a line names its ``colour``, as
+the regions of the ΔA/ADE planes do), hover showing the state and energy; each
 branch becomes a clickable trace whose points carry ``customdata`` [branch, point],
 drawn beside the lines when the diagram has its own ``panel`` for them (the budding
 diagram: W/8π against m0 at each v, right of the (v, m0) plane); the ``selected``
@@ -19,12 +20,13 @@ _COLOURS = ("#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#
 
 
 def _line_trace(line: dict) -> dict:
+    colour = line.get("colour") or "#222"
     return {"type": "scatter", "name": line["name"], "x": line["x"], "y": line["y"],
             "mode": line["mode"], "text": line["text"], "hoverinfo": "text",
-            "line": {"color": "#222", "width": 2.5 if line["mode"] == "lines" else 1.5,
+            "line": {"color": colour, "width": 2.5 if line["mode"] == "lines" else 1.5,
                      "dash": line["dash"]},
-            "marker": {"symbol": line["symbol"], "size": 11, "color": "#222",
-                       "line": {"width": 1.5, "color": "#222"}}}
+            "marker": {"symbol": line["symbol"], "size": 11, "color": colour,
+                       "line": {"width": 1.5, "color": colour}}}
 
 
 def _branch_trace(branch: dict, index: int, axes: dict) -> dict:

@@ -36,7 +36,11 @@ from vesfem.io.database import computed_once, current_code, open_db, transaction
 
 __all__ = ["KINDS", "StoredDiagram", "save_diagram", "load_diagrams", "stored_document"]
 
-KINDS = ("budding", "sequence", "plane-section", "bifurcation", "budding-row")
+#: The diagram kinds (the module docstring); ``da-plane`` and ``ade-plane``: the ΔA (v, Δa)
+#: and ADE (v, m0) diagrams beyond budding of ``vesfem phase-diagram --plane v,delta-a``
+#: and ``--plane v,m0`` (:mod:`vesfem.phases.ade_plane`).
+KINDS = ("budding", "sequence", "plane-section", "bifurcation", "budding-row", "da-plane",
+         "ade-plane")
 
 
 @dataclass(frozen=True)
