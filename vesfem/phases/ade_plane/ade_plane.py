@@ -9,7 +9,10 @@ place the transition is first order, D^ob (prolate ↔ oblate), D^sto (oblate �
 stomatocyte) or D^pear (prolate ↔ pear), located by Brent's method on the energy
 difference of ADE shapes solved at that m0 (Model "ade"); where the lowest place
 passes to a branch at its bifurcation end (the stomatocyte leaving the oblates) the
-transition is continuous, C^sto at m0 = m_C + 2c̄0_C/α (4.22).  With the pear branch
+transition is continuous, C^sto at m0 = m_C + 2c̄0_C/α (4.22), for α above
+α_T = −G''(m_C) of the stomatocytes; below α_T it is first order, D^sto, in the
+swallowtail of the mapped stomatocytes next to C (each row's ``bifurcations`` give m_C,
+G''(m_C), α_T and the order).  With the pear branch
 the budding lines of :func:`vesfem.phases.budding.point.budding_point` are added.
 As α → ∞, m0 → m and W → G: the diagram tends to the ΔA one
 (:mod:`vesfem.phases.ade_plane.da_plane`).
@@ -19,10 +22,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from scipy.optimize import brentq
 
-from vesfem.core.errors import ParameterError
+from vesfem.core.errors import ConvergenceError, ParameterError
 from vesfem.core.model import Model
-from vesfem.phases.ade_plane.branches import FAMILIES, family_ends
+from vesfem.phases.ade_plane.branches import FAMILIES, bifurcation_curvature, family_ends
 from vesfem.phases.ade_plane.da_plane import (
     Solved,
     families_at,
@@ -78,27 +82,13 @@ def ade_volume(v: float, alpha: float, names=FAMILIES, *, with_pear: bool = Fals
                            Model("ade", v=v, c0=0.0, m0=m0, alpha=alpha), solve_kwargs)
         return Solved(shape, shape.energy)
 
-    transitions = []
-    for a, b, m0, sa, sb in located_transitions(grid, curves, labels, energy_at):
-        if sb is None:
-            transitions.append({"v": v, "name": transition_name(a, b), "m0": None, "from": a,
-                                "to": b, "order": "first", "located": "failed",
-                                "bracket": list(m0), "message": sa})
-            continue
-        row = {"v": v, "name": transition_name(a, b), "m0": m0, "from": a, "to": b,
-               "order": "first", "located": "solved",
-               "W_over_8pi": [sa.energy_value / (8 * math.pi), sb.energy_value / (8 * math.pi)],
-               "m": [sa.shape.m, sb.shape.m]}
-        if verdicts:
-            from vesfem.fem.onsets import verdict
-            from vesfem.phases.verdicts import transition_fields
-
-            row.update(transition_fields(verdict(sa.shape), verdict(sb.shape)))
-        transitions.append(row)
-    transitions += _continuous(fams, mapped, grid, labels, neck_end_of(family_kwargs), v)
+    crossings = located_transitions(grid, curves, labels, energy_at)
+    at_c, ends = _at_bifurcations(fams, mapped, grid, labels, neck_end_of(family_kwargs), v,
+                                  alpha, energy_at, crossings, verdicts, solve_kwargs)
+    transitions = [_first_order(v, *c, verdicts) for c in crossings] + at_c
     transitions.sort(key=lambda t: t["m0"] if t["m0"] is not None else t["bracket"][0])
     out = {"v": v, "alpha": alpha, "transitions": transitions,
-           "regions": regions_of(grid, labels), "missing": missing}
+           "regions": regions_of(grid, labels), "missing": missing, "bifurcations": ends}
     if pear is not None and "prolate" in fams:
         from vesfem.phases.budding.point import budding_point
 
@@ -109,20 +99,55 @@ def ade_volume(v: float, alpha: float, names=FAMILIES, *, with_pear: bool = Fals
     return out
 
 
-def _continuous(fams, mapped, grid, labels, neck_end, v, window: float = 0.01) -> list[dict]:
-    """C^sto: the stomatocyte's bifurcation end on the oblates, where it is the lowest
-    branch just inside its end (within ``window`` of the m0 grid's span; the grid's
-    splines are coarse next to the end) and another one just outside."""
-    out, width = [], window * (grid[-1] - grid[0])
+def _first_order(v, a, b, m0, sa, sb, verdicts: bool, located: str = "solved") -> dict:
+    """The row of a first-order transition from branch a to b at ``m0`` between the
+    solved shapes ``sa`` and ``sb`` (:class:`Solved`; ``sb`` None: not located, ``m0``
+    the bracket and ``sa`` the message), with the m ≥ 1 verdicts of both."""
+    if sb is None:
+        return {"v": v, "name": transition_name(a, b), "m0": None, "from": a, "to": b,
+                "order": "first", "located": "failed", "bracket": list(m0), "message": sa}
+    row = {"v": v, "name": transition_name(a, b), "m0": m0, "from": a, "to": b,
+           "order": "first", "located": located,
+           "W_over_8pi": [sa.energy_value / (8 * math.pi), sb.energy_value / (8 * math.pi)],
+           "m": [sa.shape.m, sb.shape.m]}
+    if verdicts:
+        from vesfem.fem.onsets import verdict
+        from vesfem.phases.verdicts import transition_fields
+
+        row.update(transition_fields(verdict(sa.shape), verdict(sb.shape)))
+    return row
+
+
+def _at_bifurcations(fams, mapped, grid, labels, neck_end, v, alpha, energy_at,
+                     located: list, verdicts: bool, solve_kwargs: dict,
+                     window: float = 0.01) -> tuple[list[dict], list[dict]]:
+    """The transitions at the stomatocyte's bifurcation end C on the oblates, and each
+    end's :func:`~vesfem.phases.ade_plane.branches.bifurcation_curvature` with its
+    ``order`` and ``m0_C`` = m_C + 2c̄0_C/α (4.22).  For α > α_T = −G''(m_C) the transition
+    is continuous, C^sto at m0_C, where the stomatocyte is the lowest branch just inside
+    its end (within ``window`` of the m0 grid's span: the grid's splines are coarse next
+    to the end) and another one just outside.  For α ≤ α_T the mapped stomatocytes fold
+    back next to C (dm0/dm = 1 + G''/α < 0: a swallowtail from m0_C to their fold) and the
+    transition is first order, D^sto, between the two: where ``located`` (the crossings on
+    the grid) has none there, the root of the solved energy difference by Brent's method."""
+    out, ends, width = [], [], window * (grid[-1] - grid[0])
     for name, b in fams.items():
         if name not in FAMILIES:
             continue
-        ends = family_ends(b, neck_end)
-        for k, kind in zip((0, -1), ends, strict=True):
+        for k, kind in zip((0, -1), family_ends(b, neck_end), strict=True):
             if kind != "bifurcation":
                 continue
             m0s = mapped[name][0]
             m0 = float(m0s[k])
+            at = bifurcation_curvature(b, k)
+            first = at["alpha_T"] is not None and alpha <= at["alpha_T"]
+            ends.append({"v": v, "branch": name, "m0_C": m0, **at,
+                         "order": "first" if first else "continuous"})
+            if first:
+                if (row := _swallowtail(b, alpha, k, energy_at, located, verdicts,
+                                        solve_kwargs)):
+                    out.append(row)
+                continue
             order = range(1, m0s.size) if k == 0 else range(m0s.size - 2, -1, -1)
             inner = next((m0s[i] for i in order if abs(m0s[i] - m0) > 0.1 * width), m0)
             inward = np.sign(inner - m0)
@@ -137,8 +162,64 @@ def _continuous(fams, mapped, grid, labels, neck_end, v, window: float = 0.01) -
                         "m0": m0, "from": low, "to": high,
                         "order": "continuous", "located": "branch end",
                         "W_over_8pi": [float(mapped[name][1][k] / (8 * math.pi))] * 2,
-                        "m": [float(b.m[k])] * 2, "on": other})
-    return out
+                        "m": [float(b.m[k])] * 2, "on": other, "alpha_T": at["alpha_T"]})
+    return out, ends
+
+
+def _swallowtail(b, alpha, k, energy_at, located, verdicts: bool,
+                 solve_kwargs: dict) -> dict | None:
+    """D^sto in the swallowtail next to the bifurcation end ``k`` of the stomatocyte
+    family ``b``: from m0_C the unstable stomatocytes run to the fold of m0 (the family's
+    point of extreme m0), where the stable ones turn back past m0_C.  In Landau's form
+    W − W_ob = Aε² − Bε⁴ + Cε⁶ (A ∝ m0 − m0_C) the stable ones lie below the oblate at m0_C
+    (by 4B³/27C²) and above it at the fold (by B³/27C²), so the root of W_sto − W_ob lies
+    between.  It is found in m, which has no fold there: ΔA stomatocytes solved at m are
+    the ADE ones at m0 = m + 2c̄0/α (4.13), the oblates solved at that m0.  None where
+    ``located`` has it already."""
+    m0s = b.mapped(alpha, 0.0)[0]
+    walk = np.arange(m0s.size) if k == 0 else np.arange(m0s.size - 1, -1, -1)
+    j = 1   # walk[j] is the fold
+    while j + 1 < walk.size and (m0s[walk[j]] - m0s[walk[j - 1]]) * \
+            (m0s[walk[j + 1]] - m0s[walk[j]]) > 0:
+        j += 1
+    m0_c, fold = float(m0s[k]), walk[j]
+    span = sorted((m0_c, float(m0s[fold])))
+    # the true fold lies past the family's point of extreme m0: a crossing the grid has
+    # within twice that span is this one
+    wide = sorted((m0_c, m0_c + 2.0 * (float(m0s[fold]) - m0_c)))
+
+    def on_grid(lo, hi):
+        return any({a, c} == {b.name, "oblate"} and isinstance(x, float) and lo <= x <= hi
+                   for a, c, x, *_ in located)
+
+    if on_grid(*wide):
+        return None
+    # the stable piece from the fold back to its first point beyond m0_C
+    back = next((i for i in walk[j + 1:] if (m0s[i] - m0_c) * (m0s[fold] - m0_c) <= 0), None)
+
+    def stomatocyte(m):
+        s = solve_near(b, b.m, b.energy, m, Model("da", v=b.v, m=m), solve_kwargs)
+        m0 = s.m + 2.0 * s.c0_bar / alpha
+        return m0, Solved(s, s.bending_energy + 0.5 * alpha * (s.m - m0) ** 2)
+
+    def g(m):
+        m0, sto = stomatocyte(m)
+        return sto.energy_value - energy_at("oblate", m0).energy_value
+
+    low, high = ("oblate", b.name) if m0s[fold] < m0_c else (b.name, "oblate")
+    try:
+        if back is None:
+            raise ConvergenceError("the family has no stable stomatocyte beyond m0_C")
+        m = brentq(g, float(b.m[back]), float(b.m[fold]), xtol=1e-12)
+        m0, sto = stomatocyte(m)
+        solved = {b.name: sto, "oblate": energy_at("oblate", m0)}
+        if on_grid(m0 - 1e-6, m0 + 1e-6):
+            return None
+    except (ValueError, ConvergenceError) as e:
+        return _first_order(b.v, low, high, span, f"in the swallowtail next to C^sto: {e}",
+                            None, False)
+    return _first_order(b.v, low, high, float(m0), solved[low], solved[high], verdicts,
+                        "swallowtail")
 
 
 def ade_plane(volumes, alpha: float, names=FAMILIES, *, with_pear: bool = False, db=None,

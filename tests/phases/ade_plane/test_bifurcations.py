@@ -1,0 +1,80 @@
+"""The stomatocyte's bifurcation C^sto on the oblates in the ADE plane at v = 0.64 (the
+families of test_ade_plane.py, read from the run's database): G''(m_C) of the family
+against ΔA stomatocytes solved next to it, and the transition continuous above
+α_T = −G''(m_C), first order below (4.25): D^sto in the swallowtail of the mapped
+stomatocytes, where the solved ADE energies cross."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from vesfem.core.model import Model
+from vesfem.phases.ade_plane.ade_plane import ade_volume
+from vesfem.phases.ade_plane.branches import bifurcation_curvature, family_ends
+from vesfem.phases.ade_plane.da_plane import families_at, neck_end_of, solve_near
+from vesfem.solver.collocation import solve
+
+V = 0.64
+KW = {"family_kwargs": {"neck_end": 0.05}}
+
+
+@pytest.fixture(scope="module")
+def stomatocyte(branch_db):
+    fams, _ = families_at(V, ("stomatocyte",), db=branch_db, **KW)
+    b = fams["stomatocyte"]
+    (end,) = [k for k, kind in zip((0, -1), family_ends(b, neck_end_of(KW["family_kwargs"])),
+                                   strict=True) if kind == "bifurcation"]
+    return b, end, bifurcation_curvature(b, end)
+
+
+def test_g2_at_c_sto_is_that_of_da_stomatocytes_solved_next_to_it(stomatocyte):
+    """ΔA stomatocytes solved at m_C − δ (their own equations, at fixed m): 2 dc̄0/dm of
+    a quadratic through them and C is the family's G''(m_C)."""
+    b, _, at = stomatocyte
+    assert at["c0_bar_C_fit"] == pytest.approx(at["c0_bar_C"], abs=1e-6)
+    assert at["g2_C"] < 0 and at["alpha_T"] == -at["g2_C"]
+    shapes = [solve_near(b, b.m, b.energy, m, Model("da", v=V, m=m), {})
+              for m in at["m_C"] - np.array([0.004, 0.008, 0.012])]
+    assert all(s.branch == "stomatocyte" for s in shapes)
+    fit = np.polyfit([0.0, *(s.m - at["m_C"] for s in shapes)],
+                     [at["c0_bar_C"], *(s.c0_bar for s in shapes)], 2)
+    assert 2.0 * np.polyval(np.polyder(fit), 0.0) == pytest.approx(at["g2_C"], rel=2e-3)
+
+
+@pytest.mark.parametrize("factor", [0.93, 1.07])
+def test_c_sto_is_continuous_above_alpha_t_and_first_order_below(stomatocyte, branch_db,
+                                                                  factor):
+    """Above α_T the stomatocyte leaves the oblates at C^sto, continuously; below it the
+    mapped branch folds back next to C (dm0/dm = 1 + G''/α < 0) and the oblate jumps to a
+    stomatocyte of smaller m at D^sto, past m0_C towards the fold, where the two solved
+    ADE energies are equal; the ΔA stomatocyte at its m solved again as an ADE shape at
+    that m0 (4.13) stays at its m, with the same W."""
+    b, end, at = stomatocyte
+    alpha = factor * at["alpha_T"]
+    row = ade_volume(V, alpha, db=branch_db, **KW)
+    names = {t["name"]: t for t in row["transitions"]}
+    (c,) = row["bifurcations"]
+    m0, _ = b.mapped(alpha)
+    turns = (m0[end] - m0[end - 1 if end else 1]) * (b.m[end] - b.m[end - 1 if end else 1])
+    if factor > 1.0:
+        assert c["order"] == "continuous" and turns > 0
+        assert names["C_sto"]["m0"] == pytest.approx(c["m0_C"], abs=1e-12)
+        assert "D_sto" not in names
+        return
+    assert c["order"] == "first" and turns < 0 and "C_sto" not in names
+    d = names["D_sto"]
+    assert d["located"] == "swallowtail" and d["order"] == "first"
+    # on the side where the mapped branch runs from C towards its fold
+    assert (d["m0"] - c["m0_C"]) * (m0[end - 1 if end else 1] - m0[end]) > 0
+    w = dict(zip((d["from"], d["to"]), d["W_over_8pi"], strict=True))
+    m = dict(zip((d["from"], d["to"]), d["m"], strict=True))
+    assert abs(w["stomatocyte"] - w["oblate"]) < 1e-10
+    assert m["stomatocyte"] < at["m_C"] - 0.05 < m["oblate"]
+    at_m = solve_near(b, b.m, b.energy, m["stomatocyte"],
+                      Model("da", v=V, m=m["stomatocyte"]), {})
+    fresh = solve(Model("ade", v=V, m0=d["m0"], alpha=alpha), at_m.state.warm,
+                  branch="stomatocyte", junction=at_m.state.junction)
+    assert fresh.m == pytest.approx(m["stomatocyte"], abs=1e-6)
+    assert fresh.energy / (8.0 * math.pi) == pytest.approx(w["stomatocyte"], rel=1e-8)
