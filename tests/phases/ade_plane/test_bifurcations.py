@@ -78,3 +78,21 @@ def test_c_sto_is_continuous_above_alpha_t_and_first_order_below(stomatocyte, br
                   branch="stomatocyte", junction=at_m.state.junction)
     assert fresh.m == pytest.approx(m["stomatocyte"], abs=1e-6)
     assert fresh.energy / (8.0 * math.pi) == pytest.approx(w["stomatocyte"], rel=1e-8)
+
+
+def test_a_piece_where_m0_runs_against_m_is_never_the_lowest():
+    """W(m) at fixed m0 has W'' = G'' + α, of the sign of dm0/dm = 1 + G''/α: on the
+    middle piece of a Z-shaped mapped branch (m0 running back while m runs on) W is a
+    maximum in m, so it labels no m0 even where its W is lowest."""
+    from vesfem.phases.ade_plane.ade_plane import _lowest_stable
+
+    m = np.linspace(0.0, 3.0, 61)
+    m0 = np.where(m < 1.0, m, np.where(m < 2.0, 2.0 - m, m - 2.0))
+    w = np.where((m > 1.0) & (m < 2.0), -1.0, 1.0) + 0.1 * m
+    grid = np.linspace(0.05, 0.95, 19)
+    got = _lowest_stable(m0, w, m, grid)
+    # the stable pieces: W = 1 + 0.1 m0 (first) and 1 + 0.1 (m0 + 2) (third)
+    assert got == pytest.approx(1.0 + 0.1 * grid, abs=1e-12)
+    # with m running the other way only the middle piece is stable: W = −1 + 0.1 (2 − m0)
+    assert _lowest_stable(m0, w, -m, grid) == pytest.approx(-1.0 + 0.1 * (2.0 - grid),
+                                                            abs=1e-12)

@@ -73,7 +73,7 @@ def ade_volume(v: float, alpha: float, names=FAMILIES, *, with_pear: bool = Fals
         m0_range = (min(m0.min() for m0, _ in mapped.values()),
                     max(m0.max() for m0, _ in mapped.values()))
     grid = np.linspace(m0_range[0], m0_range[1], grid_points)
-    curves = {n: lowest(m0, w, grid) for n, (m0, w) in mapped.items()}
+    curves = {n: _lowest_stable(m0, w, fams[n].m, grid) for n, (m0, w) in mapped.items()}
     labels = lowest_labels(curves)
 
     def energy_at(name, m0):
@@ -96,6 +96,23 @@ def ade_volume(v: float, alpha: float, names=FAMILIES, *, with_pear: bool = Fals
                               **solve_kwargs)
         out["budding"] = {"D_pear": point.m0_discontinuous, "M_pear": point.m0_pear_spinodal,
                           "L_pear": point.m0_limit_extrapolated}
+    return out
+
+
+def _lowest_stable(m0: np.ndarray, w: np.ndarray, m: np.ndarray, grid: np.ndarray):
+    """:func:`~vesfem.phases.budding.point.lowest` W on the ``grid`` over the pieces of a
+    mapped branch that are stable in m at fixed m0: where m0 and m run the same way
+    (dm0/dm = 1 + G''/α > 0, so W'' = G'' + α > 0).  Where they run against each other W
+    is a maximum in m, a saddle that is never a phase (next to a first-order C^sto its W
+    lies within the splines' error of the oblate's: at v = 0.9, α = 1.4 such a piece
+    labelled a sliver 0.015 wide stomatocyte)."""
+    stable = np.diff(m0) * np.diff(m) > 0
+    out = np.full(grid.size, np.nan)
+    runs = np.split(np.arange(stable.size), np.flatnonzero(np.diff(stable.astype(int))) + 1)
+    for run in runs:
+        if run.size and stable[run[0]]:
+            points = np.arange(run[0], run[-1] + 2)   # the ends of its intervals
+            out = np.fmin(out, lowest(m0[points], w[points], grid))
     return out
 
 
