@@ -20,9 +20,10 @@ from tests.explorer.conftest import ALPHA, PLANE, SWEEP_V, VOLUME, V
 from vesfem.core.errors import ParameterError
 from vesfem.explorer.figures import diagram_figure
 from vesfem.explorer.gather import gather
+from vesfem.explorer.planes import bifurcation_name
 from vesfem.explorer.records import POINTS, outline_record, shape_record
 from vesfem.io.database import open_db
-from vesfem.io.diagram_store import load_diagrams
+from vesfem.io.diagram_store import load_diagrams, save_diagram
 from vesfem.io.shape_codec import decode_shapes
 from vesfem.phases.ade_plane.ade_plane import transition_name
 from vesfem.phases.budding.point import EnergyBranch
@@ -30,6 +31,7 @@ from vesfem.phases.fixed_volume.candidates import PhasePoint
 from vesfem.phases.fixed_volume.store import load_phase_points
 from vesfem.phases.plane.diagram import lines_of, regions_of
 from vesfem.sweeps.results import load_results
+from vesfem.viz.ade_plots import _runs
 
 EIGHT_PI = 8.0 * math.pi
 
@@ -233,11 +235,12 @@ def test_the_sections_of_one_grid_make_the_plane_diagram(data, explorer_db):
 # --- the ΔA (v, Δa) and ADE (v, m0) planes beyond budding ----------------------------
 #: The settings of tests/cli/test_ade_plane.py and tests/phases/ade_plane (v = 0.64, necks
 #: closed to 0.05 R_A): the families are the rows of the run's database that they read.
+ALPHA_PLANE = 4.0
 PLANES = {"da-plane": ["--model", "da", "--plane", "v,delta-a"],
-          "ade-plane": ["--model", "ade", "--plane", "v,m0", "--alpha", "4"]}
+          "ade-plane": ["--model", "ade", "--plane", "v,m0", "--alpha", f"{ALPHA_PLANE:g}"]}
 SAME = ["--v", "0.64", "--neck-end", "0.05", "--workers", "1", "--json"]
 PARAMS = {"da-plane": {"v": [0.64], "neck_end": 0.05},
-          "ade-plane": {"alpha": 4.0, "v": [0.64], "neck_end": 0.05, "pear": False}}
+          "ade-plane": {"alpha": ALPHA_PLANE, "v": [0.64], "neck_end": 0.05, "pear": False}}
 
 
 @pytest.fixture(scope="module")
@@ -330,7 +333,8 @@ def test_the_ade_plane_lines_are_its_documents(plane_db):
     doc = load_diagrams(path, "ade-plane")[0].document
     d, = (x for x in gather(path)["diagrams"] if x["kind"] == "ade-plane")
     assert d["title"].startswith("ADE (v, m0) diagram, α = 4, c0 = 0")
-    lines = {line["name"]: line for line in d["lines"] if not line["name"].startswith("low")}
+    lines = {line["name"]: line for line in d["lines"] if not line["name"].startswith("low")
+             and not line["name"].endswith("(bifurcation end)")}
     assert set(lines) == set(doc["lines"]) == {"D_ob", "C_sto"}
     for name, pts in doc["lines"].items():
         _drawn_at(lines[name], pts)
@@ -339,6 +343,155 @@ def test_the_ade_plane_lines_are_its_documents(plane_db):
         assert f"m0 = {t['m0']:.7g}" in text and f"W/8π = {t['W_over_8pi'][0]:.7g}" in text
         assert lines[t["name"]]["dash"] == ("solid" if t["order"] == "first" else "dash")
     _regions_drawn(d, doc["rows"])
+    # α = 4 lies above α_T of the stomatocytes at v = 0.64: their end is the continuous
+    # C_sto, and its marker sits on the C_sto point
+    end, = doc["rows"][0]["bifurcations"]
+    assert end["order"] == "continuous" and end["alpha_T"] < ALPHA_PLANE
+    marker, = (line for line in d["lines"] if line["name"] == bifurcation_name("stomatocyte"))
+    _drawn_at(marker, [[end["v"], end["m0_C"]]])
+    _drawn_at(marker, doc["lines"]["C_sto"])
+    assert f"α_T = {end['alpha_T']:.5g}" in marker["text"][0] and \
+        "continuous" in marker["text"][0]
+
+
+# --- the planes' drawing, on documents made by hand ------------------------------------
+#: The volumes of the hand-made documents: a transition that one of them lacks is drawn
+#: as two pieces.  The numbers are made up: what is tested is the drawing.
+HAND_V = [0.6, 0.65, 0.7, 0.75]
+
+
+def _ade_transition(name, a, b, m0, order="first"):
+    if m0 is None:   # not located: the bracket and the message, no m0
+        return {"name": name, "m0": None, "from": a, "to": b, "order": order,
+                "located": "failed", "bracket": [9.0, 9.1], "message": "did not converge"}
+    return {"name": name, "m0": m0, "from": a, "to": b, "order": order,
+            "located": "solved" if order == "first" else "branch end",
+            "W_over_8pi": [1.2 + 0.01 * m0, 1.2 + 0.01 * m0], "m": [m0 - 0.5, m0 - 0.3]}
+
+
+def _end(v, m0_c, alpha_t, order):
+    return {"v": v, "branch": "stomatocyte", "m0_C": m0_c, "m_C": m0_c - 1.5,
+            "c0_bar_C": -0.7 - v, "c0_bar_C_fit": -0.7 - v, "g2_C": -alpha_t,
+            "alpha_T": alpha_t, "order": order}
+
+
+def _hand_ade() -> dict:
+    """An ADE document at α = 4: D_ob at every v but 0.7 (not located there), C_sto
+    continuous at 0.6 and 0.7 only (first order at 0.65: D_sto; no stomatocytes at
+    0.75)."""
+    rows = []
+    for v in HAND_V:
+        k = HAND_V.index(v)
+        d_ob = _ade_transition("D_ob", "oblate", "prolate", None if v == 0.7 else 10.0 + k)
+        if v == 0.75:
+            sto, ends = [], []
+        elif v == 0.65:
+            sto = [_ade_transition("D_sto", "stomatocyte", "oblate", 7.5)]
+            ends = [_end(v, 7.0, 4.5, "first")]
+        else:
+            sto = [_ade_transition("C_sto", "stomatocyte", "oblate", 7.0 + k, "continuous")]
+            ends = [_end(v, 7.0 + k, 3.0, "continuous")]
+        rows.append({"v": v, "alpha": 4.0, "transitions": sto + [d_ob],
+                     "regions": [{"branch": "stomatocyte", "range": [6.0, 7.0 + k]},
+                                 {"branch": "oblate", "range": [7.0 + k, 10.0 + k]},
+                                 {"branch": "prolate", "range": [10.0 + k, 14.0]}],
+                     "missing": {} if sto else {"stomatocyte": "could not be started"},
+                     "bifurcations": ends})
+    lines = {}
+    for r in rows:
+        for t in r["transitions"]:
+            if t["m0"] is not None:
+                lines.setdefault(t["name"], []).append([r["v"], t["m0"]])
+    return {"alpha": 4.0, "c0": 0.0, "rows": rows, "lines": lines}
+
+
+def _hand_da() -> dict:
+    """A ΔA document: D_ob at 0.6 and 0.7 only (none found at 0.65), C_sto at every v
+    but 0.75."""
+    rows = []
+    for k, v in enumerate(HAND_V):
+        found = v in (0.6, 0.7)
+        rows.append({"v": v, "transitions": [
+            {"v": v, "delta_a": round(1.02 + 0.01 * k, 9), "from": "oblate", "to": "prolate",
+             "order": "first", "energy_over_8pi": [1.3, 1.3], "c0_bar": [0.4, 0.9],
+             "located": "solved"}] if found else [],
+            "C_sto": None if v == 0.75 else {"delta_a": round(0.8 + 0.01 * k, 9),
+                                                "c0_bar": -1.0},
+            "regions": [{"branch": "oblate", "range": [0.8, 1.0]},
+                        {"branch": "prolate", "range": [1.05, 1.2]}], "missing": {}})
+    return {"rows": rows, "C_sto_computed": [[r["v"], r["C_sto"]["delta_a"]] for r in rows
+                                             if r["C_sto"]],
+            "transitions": {"oblate-prolate": [[r["v"], t["delta_a"]] for r in rows
+                                               for t in r["transitions"]]}}
+
+
+@pytest.fixture(scope="module")
+def hand_planes(tmp_path_factory):
+    path = tmp_path_factory.mktemp("hand") / "hand.sqlite"
+    ade, da = _hand_ade(), _hand_da()
+    save_diagram(path, "ade-plane", {"alpha": 4.0, "v": HAND_V}, ade, "by hand")
+    save_diagram(path, "da-plane", {"v": HAND_V}, da, "by hand")
+    drawn = {d["kind"]: d for d in gather(path)["diagrams"]}
+    assert sorted(drawn) == ["ade-plane", "da-plane"]
+    return {"ade-plane": (ade, drawn["ade-plane"]), "da-plane": (da, drawn["da-plane"])}
+
+
+def _pieces_of(line: dict) -> list[list[list[float]]]:
+    """The drawn pieces of a line: its points between the Nones (where the page's line
+    stops), each point's hover text present."""
+    out, piece = [], []
+    for x, y, t in zip(line["x"], line["y"], line["text"], strict=True):
+        if x is None:
+            assert y is None and t is None
+            out.append(piece)
+            piece = []
+        else:
+            assert t
+            piece.append([x, y])
+    return [*out, piece]
+
+
+def test_a_plane_line_breaks_where_a_volume_lacks_its_transition(hand_planes):
+    """D_ob of the ADE document, not located at v = 0.7, is two pieces (0.6 to 0.65 and
+    0.75); C_sto, there at 0.6 and 0.7 but not at 0.65, two dots: the pieces of the PNG
+    (vesfem.viz.ade_plots._runs); the ΔA document's D_ob at 0.6 and 0.7 two dots, its
+    C_sto one line from 0.6 to 0.7.  The hover texts stay with their points."""
+    doc, d = hand_planes["ade-plane"]
+    lines = {line["name"]: line for line in d["lines"]}
+    want = {"D_ob": [[[0.6, 10.0], [0.65, 11.0]], [[0.75, 13.0]]],
+            "C_sto": [[[0.6, 7.0]], [[0.7, 9.0]]], "D_sto": [[[0.65, 7.5]]]}
+    for name, pieces in want.items():
+        assert _pieces_of(lines[name]) == pieces, name
+        assert pieces == [run.tolist() for run in _runs(np.array(doc["lines"][name]),
+                                                        HAND_V)]
+    assert "m0 = 13<br>" in lines["D_ob"]["text"][-1] and \
+        "m0 = 11<br>" in lines["D_ob"]["text"][1]
+    trace, = (t for t in diagram_figure(d)["data"] if t["name"] == "D_ob")
+    assert trace["x"] == [0.6, 0.65, None, 0.75] and trace["mode"] == "lines+markers"
+    assert not trace.get("connectgaps")
+    da, d = hand_planes["da-plane"]
+    lines = {line["name"]: line for line in d["lines"]}
+    assert _pieces_of(lines["D_ob"]) == [[[0.6, 1.02]], [[0.7, 1.04]]]
+    assert _pieces_of(lines["C_sto"]) == [da["C_sto_computed"]]
+
+
+def test_the_ade_bifurcation_ends_are_marked_with_their_order(hand_planes):
+    """A marker at (v, m0_C) per bifurcation end of the rows, its hover text m_C,
+    G''(m_C), α_T and the order: continuous at 0.6 and 0.7 (α_T = 3 < α = 4), first
+    order at 0.65 (α_T = 4.5)."""
+    doc, d = hand_planes["ade-plane"]
+    marker, = (line for line in d["lines"] if line["name"] == bifurcation_name("stomatocyte"))
+    ends = [e for r in doc["rows"] for e in r["bifurcations"]]
+    assert marker["mode"] == "markers" and len(ends) == 3
+    _drawn_at(marker, [[e["v"], e["m0_C"]] for e in ends])
+    for e, text in zip(ends, marker["text"], strict=True):
+        assert f"m_C = {e['m_C']:.7g}" in text and f"G''(m_C) = {e['g2_C']:.5g}" in text
+        assert f"α_T = {e['alpha_T']:.5g}" in text
+        assert ("continuous" in text) is (e["order"] == "continuous") and \
+            ("first order" in text) is (e["order"] == "first")
+    assert [e["order"] for e in ends] == ["continuous", "first", "continuous"]
+    assert not any(line["name"].endswith("(bifurcation end)")
+                   for line in hand_planes["da-plane"][1]["lines"])
 
 
 def test_nothing_to_draw_and_not_a_results_database(tmp_path):

@@ -1,6 +1,8 @@
 """The page's diagram figures: one plotly figure (data and layout as plain JSON) per
 gathered diagram (:mod:`vesfem.explorer.gather`).
 
+A gathered line (:func:`drawn_line`) is ``name``, ``x``, ``y``, ``text`` (hover) and how it is
+drawn (``mode``, ``symbol``, ``dash``, ``colour``); None in ``x`` and ``y`` breaks it.
 The ``lines`` become scatter traces drawn as in the PNG figures (lines with markers,
 transitions and branch points as markers; black unless a line names its ``colour``, as
 the regions of the ΔA/ADE planes do), hover showing the state and energy; each
@@ -13,10 +15,30 @@ the page from the shape records (:mod:`vesfem.explorer.script`).
 """
 from __future__ import annotations
 
-__all__ = ["diagram_figure"]
+from vesfem.explorer.records import number
+
+__all__ = ["drawn_line", "verdict_text", "diagram_figure"]
 
 _COLOURS = ("#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2",
             "#7f7f7f", "#bcbd22", "#17becf")
+
+
+def drawn_line(name: str, points, text, *, mode: str = "lines+markers",
+               symbol: str = "circle", dash: str = "solid", colour: str | None = None
+               ) -> dict:
+    """A line through ``points`` ([x, y, ...] each, those with a None left out), ``text``
+    the hover text of each."""
+    kept = [(p, t) for p, t in zip(points, text, strict=True)
+            if p is not None and None not in p[:2]]
+    return {"name": name, "x": [number(p[0]) for p, _ in kept],
+            "y": [number(p[1]) for p, _ in kept], "text": [t for _, t in kept],
+            "mode": mode, "symbol": symbol, "dash": dash, "colour": colour}
+
+
+def verdict_text(entry: dict, suffix: str = "") -> str:
+    """The hover line of an entry's m ≥ 1 verdict ``stable_all_m{suffix}`` ("" without)."""
+    stable = entry.get(f"stable_all_m{suffix}")
+    return "" if stable is None else f"<br>stable to every m ≥ 1: {'yes' if stable else 'no'}"
 
 
 def _line_trace(line: dict) -> dict:

@@ -7,6 +7,8 @@ fixed-c0 SC sections in (v, E/8π) and, where several share one grid, the (v, c0
 diagram they make; the ΔA (v, Δa) and ADE (v, m0) diagrams beyond budding, their
 transition lines and regions), the fixed-volume sequences E(Δ) from the stored candidates, the
 energy branches G(Δa) that no diagram uses, and the sweeps (E/8π along each chain).
+The ΔA and ADE planes are drawn by :mod:`vesfem.explorer.planes`, the lines
+(:func:`~vesfem.explorer.figures.drawn_line`) by :mod:`vesfem.explorer.figures`.
 A diagram is ``lines`` (drawn: lines, transitions, branch points, with hover text) and
 ``branches`` (series of stored shapes: ``x``, ``y``, the slider coordinate ``coord``, a
 ``group`` of branches at one state, and per point the index of its shape record in
@@ -24,6 +26,9 @@ from pathlib import Path
 import numpy as np
 
 from vesfem.core.errors import ParameterError
+from vesfem.explorer.figures import drawn_line as _line
+from vesfem.explorer.figures import verdict_text as _verdict
+from vesfem.explorer.planes import ade_plane_diagram, da_plane_diagram
 from vesfem.explorer.records import contour_record, number, outline_record, shape_record
 from vesfem.io.database import POINT_COLUMNS, current_code, open_db
 
@@ -51,15 +56,6 @@ class _Page:
              "branches": []}
         self.diagrams.append(d)
         return d
-
-
-def _line(name: str, points, text, *, mode: str = "lines+markers", symbol: str = "circle",
-          dash: str = "solid", colour: str | None = None) -> dict:
-    kept = [(p, t) for p, t in zip(points, text, strict=True)
-            if p is not None and None not in p[:2]]
-    return {"name": name, "x": [number(p[0]) for p, _ in kept],
-            "y": [number(p[1]) for p, _ in kept], "text": [t for _, t in kept],
-            "mode": mode, "symbol": symbol, "dash": dash, "colour": colour}
 
 
 def _branch(diagram: dict, name: str, group: str, x, y, coord, shape_ids, text,
@@ -166,11 +162,6 @@ def _candidate_sweeps(conn) -> dict[tuple[float, str], dict]:
 
 
 # ----------------------------------------------------------------------------- diagrams
-def _verdict(entry: dict, suffix: str = "") -> str:
-    stable = entry.get(f"stable_all_m{suffix}")
-    return "" if stable is None else f"<br>stable to every m ≥ 1: {'yes' if stable else 'no'}"
-
-
 def _budding(page: _Page, stored, branches: _Branches) -> None:
     doc = stored.document
     alpha, c0 = doc["alpha"], doc["c0"]
@@ -266,82 +257,6 @@ def _plane(page: _Page, sections: list) -> None:
                                  f"{r['c0']:.5g}<br>E/8π = {r['energy_over_8pi']:.7g}"
                                  f"{_verdict(r)}" for r in rows],
                                 mode="markers", symbol="square"))
-
-
-#: The colour of each lowest branch of the ΔA/ADE planes (those of vesfem.viz.ade_plots).
-_REGION_COLOURS = {"prolate": "#1f77b4", "oblate": "#2ca02c", "stomatocyte": "#d62728",
-                   "pear": "#9467bd", "none": "#bbbbbb"}
-_NONE = {"none": " (no axisymmetric shape of these families)"}
-
-
-def _ade_like_plane(page: _Page, stored, kind: str, title: str, y: str, points) -> None:
-    """A ΔA (v, Δa) or ADE (v, m0) diagram beyond budding (:mod:`vesfem.phases.ade_plane`)
-    from its stored document: per name of ``points(row)`` (name, [v, y], hover text, dash)
-    a line through its points in the rows' order, and per row the middle of each region
-    marked by its lowest branch (the shapes are not drawn here: no shape panel)."""
-    rows = stored.document["rows"]
-    lo, hi = min(r["v"] for r in rows), max(r["v"] for r in rows)
-    d = page.diagram(kind, f"{title}, v = {lo:g}{'' if lo == hi else f' … {hi:g}'} (R_A = 1)",
-                     "reduced volume v", y, "v", stored.command, stored.current)
-    lines: dict[str, list] = defaultdict(list)
-    for r in rows:
-        for name, point, text, dash in points(r):
-            lines[name].append((point, text, dash))
-    for name, items in lines.items():
-        d["lines"].append(_line(name, [p for p, _, _ in items], [t for _, t, _ in items],
-                                dash=items[0][2]))
-    regions = defaultdict(list)
-    for r in rows:
-        missing = "".join(f"<br>no {n} family" for n in r["missing"])
-        for g in r["regions"]:
-            lo, hi = g["range"]
-            regions[g["branch"]].append(([r["v"], 0.5 * (lo + hi)],
-                                         f"lowest: {g['branch']}{_NONE.get(g['branch'], '')}"
-                                         f"<br>v = {r['v']:.5g}<br>{y} "
-                                         f"from {lo:.6g} to {hi:.6g}{missing}"))
-    for branch, items in regions.items():
-        d["lines"].append(_line(f"lowest: {branch}", [p for p, _ in items],
-                                [t for _, t in items], mode="markers", symbol="square",
-                                colour=_REGION_COLOURS.get(branch)))
-
-
-def _da_points(r: dict):
-    """The ΔA row's transition points (named D_ob, D_sto, ... by their branches, as the
-    document's ``transitions`` are keyed) and C^sto."""
-    from vesfem.phases.ade_plane.ade_plane import transition_name
-
-    for t in r["transitions"]:
-        if t["delta_a"] is None:
-            continue
-        name, (g, _) = transition_name(t["from"], t["to"]), t["energy_over_8pi"]
-        yield (name, [r["v"], t["delta_a"]],
-               f"{name}: {t['from']} → {t['to']}, first order<br>v = {r['v']:.5g}<br>"
-               f"Δa = {t['delta_a']:.7g}<br>G/8π = {g:.7g}<br>c̄0 = {t['c0_bar'][0]:.5g}, "
-               f"{t['c0_bar'][1]:.5g}{_verdict(t)}", "solid")
-    c = r["C_sto"]
-    if c is not None:
-        yield ("C_sto", [r["v"], c["delta_a"]],
-               f"C_sto: the stomatocytes' end on the oblates, continuous<br>v = "
-               f"{r['v']:.5g}<br>Δa = {c['delta_a']:.7g}<br>c̄0 = {c['c0_bar']:.5g}"
-               f"{_verdict(c)}", "dash")
-
-
-def _ade_points(r: dict):
-    """The ADE row's transition points by name (D_ob, D_sto, C_sto, ...) and, with the
-    pear, its budding lines, as the document's ``lines`` are made."""
-    for t in r["transitions"]:
-        if t["m0"] is None:
-            continue
-        yield (t["name"], [r["v"], t["m0"]],
-               f"{t['name']}: {t['from']} → {t['to']}, "
-               f"{'first order' if t['order'] == 'first' else t['order']}<br>v = {r['v']:.5g}<br>"
-               f"m0 = {t['m0']:.7g}<br>W/8π = {t['W_over_8pi'][0]:.7g}<br>m = "
-               f"{t['m'][0]:.6g}, {t['m'][1]:.6g}{_verdict(t)}",
-               "solid" if t["order"] == "first" else "dash")
-    for key, m0 in (r.get("budding") or {}).items():
-        if m0 is not None:
-            yield (f"budding_{key}", [r["v"], m0],
-                   f"budding {key}<br>v = {r['v']:.5g}<br>m0 = {m0:.7g}", "dot")
 
 
 def _sequence(page: _Page, volume: float, candidates: dict, stored) -> None:
@@ -469,11 +384,9 @@ def gather(path) -> dict:
         elif s.kind == "plane-section":
             _section(page, s)
         elif s.kind == "da-plane":
-            _ade_like_plane(page, s, "da-plane", "ΔA (v, Δa) diagram", "Δa", _da_points)
+            da_plane_diagram(page, s)
         elif s.kind == "ade-plane":
-            _ade_like_plane(page, s, "ade-plane", f"ADE (v, m0) diagram, α = "
-                            f"{s.document['alpha']:g}, c0 = {s.document['c0']:g}", "m0",
-                            _ade_points)
+            ade_plane_diagram(page, s)
     grids = defaultdict(list)   # the (v, c0) diagrams: sections of one grid, two c0 or more
     for s in stored:
         if s.kind == "plane-section":
