@@ -56,14 +56,25 @@ def _assert_verdict(fields: dict, fresh, where) -> None:
     assert mine["eigenvalue"] == pytest.approx(want["eigenvalue"], rel=1e-6), where
 
 
-def test_ade_transition_verdicts_are_those_of_fresh_shapes(families, branch_db):
+@pytest.fixture(scope="module")
+def ade_docs(branch_db):
+    """The ADE plane at v = 0.64 with verdicts, per α of :data:`ALPHAS`."""
+    return {alpha: ade_plane([V], alpha, db=branch_db, workers=1, verdicts=True, **KW)
+            for alpha in ALPHAS}
+
+
+def _sides(t: dict, side: str) -> dict:
+    return {"stable_all_m": t[f"stable_all_m_{side}"],
+            "lowest_nonaxisymmetric": t[f"lowest_nonaxisymmetric_{side}"]}
+
+
+def test_ade_transition_verdicts_are_those_of_fresh_shapes(families, ade_docs):
     """Each first-order transition (D_ob at α = 1.4 and 4, and any other): the verdict
     of each side is that of the ADE shape solved afresh at the located m0 from the
     family's nearest shape, and of the ΔA shape solved at that shape's m;
     ``stable_all_m`` is both."""
     count = 0
-    for alpha in ALPHAS:
-        doc = ade_plane([V], alpha, db=branch_db, workers=1, verdicts=True, **KW)
+    for alpha, doc in ade_docs.items():
         row, = doc["rows"]
         first = [t for t in row["transitions"] if t["order"] == "first"]
         assert "D_ob" in [t["name"] for t in first]
@@ -77,14 +88,36 @@ def test_ade_transition_verdicts_are_those_of_fresh_shapes(families, branch_db):
                 assert math.isclose(ade.m, t["m"][k], rel_tol=1e-7), (alpha, side)
                 assert math.isclose(ade.energy / (8 * math.pi), t["W_over_8pi"][k],
                                     rel_tol=1e-8)
-                fields = {"stable_all_m": t[f"stable_all_m_{side}"],
-                          "lowest_nonaxisymmetric": t[f"lowest_nonaxisymmetric_{side}"]}
+                fields = _sides(t, side)
                 _assert_verdict(fields, ade, (alpha, side, "ade"))
                 da = _fresh(Model("da", v=V, m=t["m"][k]), ade)
                 _assert_verdict(fields, da, (alpha, side, "da"))
             assert t["stable_all_m"] is (t["stable_all_m_from"] and t["stable_all_m_to"])
             count += 1
     assert count >= len(ALPHAS)
+
+
+def test_ade_c_sto_verdict_is_that_of_the_end_shape(families, ade_docs):
+    """C^sto of the ADE plane, continuous at α = 1.4 and 4 (both above α_T of the
+    stomatocytes at v = 0.64): the verdict on both sides is that of the ADE shape solved
+    afresh at m0_C from the family's end shape (its m and W those of the entry), and of
+    the ΔA shape solved at m_C from that one; ``stable_all_m`` is both."""
+    sto = families["stomatocyte"]
+    for alpha, doc in ade_docs.items():
+        row, = doc["rows"]
+        end, = (e for e in row["bifurcations"] if e["branch"] == "stomatocyte")
+        assert end["order"] == "continuous" and end["alpha_T"] < alpha, (alpha, end)
+        c, = (t for t in row["transitions"] if t["name"] == "C_sto")
+        assert c["m0"] == end["m0_C"] and c["m"] == [end["m_C"]] * 2
+        k, = (k for k in (0, -1) if sto.m[k] == end["m_C"])
+        ade = _fresh(Model("ade", v=V, c0=0.0, m0=c["m0"], alpha=alpha), sto.shapes[k])
+        assert math.isclose(ade.m, end["m_C"], rel_tol=1e-7), (alpha, ade.m, end["m_C"])
+        assert math.isclose(ade.energy / (8 * math.pi), c["W_over_8pi"][0], rel_tol=1e-8)
+        da = _fresh(Model("da", v=V, m=end["m_C"]), ade)
+        for side in ("from", "to"):
+            _assert_verdict(_sides(c, side), ade, (alpha, side, "ade"))
+            _assert_verdict(_sides(c, side), da, (alpha, side, "da"))
+        assert c["stable_all_m"] is c["stable_all_m_from"]
 
 
 def test_da_c_sto_verdict_is_that_of_the_fresh_shape(families, branch_db):

@@ -146,7 +146,9 @@ def _at_bifurcations(fams, mapped, grid, labels, neck_end, v, alpha, energy_at,
     to the end) and another one just outside.  For α ≤ α_T the mapped stomatocytes fold
     back next to C (dm0/dm = 1 + G''/α < 0: a swallowtail from m0_C to their fold) and the
     transition is first order, D^sto, between the two: where ``located`` (the crossings on
-    the grid) has none there, the root of the solved energy difference by Brent's method."""
+    the grid) has none there, the root of the solved energy difference by Brent's method.
+    With ``verdicts`` a continuous transition has the m ≥ 1 verdict of the end shape on
+    both sides."""
     out, ends, width = [], [], window * (grid[-1] - grid[0])
     for name, b in fams.items():
         if name not in FAMILIES:
@@ -180,6 +182,12 @@ def _at_bifurcations(fams, mapped, grid, labels, neck_end, v, alpha, energy_at,
                         "order": "continuous", "located": "branch end",
                         "W_over_8pi": [float(mapped[name][1][k] / (8 * math.pi))] * 2,
                         "m": [float(b.m[k])] * 2, "on": other, "alpha_T": at["alpha_T"]})
+            if verdicts:   # both sides are the family's end shape
+                from vesfem.fem.onsets import verdict
+                from vesfem.phases.verdicts import transition_fields
+
+                end = verdict(b.shapes[k])
+                out[-1].update(transition_fields(end, end))
     return out, ends
 
 
