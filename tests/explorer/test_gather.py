@@ -31,7 +31,7 @@ from vesfem.phases.fixed_volume.candidates import PhasePoint
 from vesfem.phases.fixed_volume.store import load_phase_points
 from vesfem.phases.plane.diagram import lines_of, regions_of
 from vesfem.sweeps.results import load_results
-from vesfem.viz.ade_plots import _runs
+from vesfem.viz.ade_plots import volume_runs
 
 EIGHT_PI = 8.0 * math.pi
 
@@ -454,7 +454,7 @@ def _pieces_of(line: dict) -> list[list[list[float]]]:
 def test_a_plane_line_breaks_where_a_volume_lacks_its_transition(hand_planes):
     """D_ob of the ADE document, not located at v = 0.7, is two pieces (0.6 to 0.65 and
     0.75); C_sto, there at 0.6 and 0.7 but not at 0.65, two dots: the pieces of the PNG
-    (vesfem.viz.ade_plots._runs); the ΔA document's D_ob at 0.6 and 0.7 two dots, its
+    (vesfem.viz.ade_plots.volume_runs); the ΔA document's D_ob at 0.6 and 0.7 two dots, its
     C_sto one line from 0.6 to 0.7.  The hover texts stay with their points."""
     doc, d = hand_planes["ade-plane"]
     lines = {line["name"]: line for line in d["lines"]}
@@ -462,7 +462,7 @@ def test_a_plane_line_breaks_where_a_volume_lacks_its_transition(hand_planes):
             "C_sto": [[[0.6, 7.0]], [[0.7, 9.0]]], "D_sto": [[[0.65, 7.5]]]}
     for name, pieces in want.items():
         assert _pieces_of(lines[name]) == pieces, name
-        assert pieces == [run.tolist() for run in _runs(np.array(doc["lines"][name]),
+        assert pieces == [run.tolist() for run in volume_runs(np.array(doc["lines"][name]),
                                                         HAND_V)]
     assert "m0 = 13<br>" in lines["D_ob"]["text"][-1] and \
         "m0 = 11<br>" in lines["D_ob"]["text"][1]

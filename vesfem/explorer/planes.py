@@ -3,7 +3,7 @@ as the explorer draws them, from their stored documents (diagram kinds ``da-plan
 ``ade-plane``; the shapes are not stored: no shape panel).
 
 Each transition is a line through its points in the rows' order, broken where a volume
-of the document lacks it (:func:`vesfem.viz.ade_plots._runs`, as the PNG draws it);
+of the document lacks it (:func:`vesfem.viz.ade_plots.volume_runs`, as the PNG draws it);
 each row's regions are markers at their middles coloured by their lowest branch, and
 the ADE rows' ``bifurcations`` (the stomatocytes' ends C on the oblates) markers at
 (v, m0_C) with m_C, G''(m_C), α_T = −G''(m_C) and the order of the transition there
@@ -43,9 +43,9 @@ def _broken_line(name: str, items: list, volumes: list[float], dash: str) -> dic
     """The line through ``items`` ((point [v, y], hover text) in the rows' order) cut
     where the next point is not at the next of the document's ``volumes``: a None
     between the runs, where the page's line stops."""
-    from vesfem.viz.ade_plots import _runs
+    from vesfem.viz.ade_plots import volume_runs
 
-    runs = _runs(np.array([p for p, _ in items], float).reshape(-1, 2), volumes)
+    runs = volume_runs(np.array([p for p, _ in items], float).reshape(-1, 2), volumes)
     ends = np.cumsum([len(run) for run in runs])
     out = None
     for start, end in zip([0, *ends[:-1]], ends, strict=True):

@@ -47,13 +47,13 @@ def draw_da_plane(ax, da: dict) -> None:
     ax.plot(limit_volume(delta_a), delta_a, "k-", lw=1, label="L^pear (4.26)")
     inner = np.linspace(0.0, 1.0, 100)
     ax.plot(inner_limit_volume(inner), inner, "k--", lw=1, label="L^sto")
-    if da["C_sto_computed"]:
-        pts = np.array(da["C_sto_computed"], float)
-        ax.plot(pts[:, 0], pts[:, 1], "s-", color="tab:red", label="C^sto")
-    for name, pts in da["transitions"].items():
-        pts = np.array([p for p in pts if p[1] is not None], float).reshape(-1, 2)
-        if len(pts):
-            ax.plot(pts[:, 0], pts[:, 1], "o-", label=f"D {name}")
+    volumes = sorted({r["v"] for r in da["rows"]})
+    lines = [("C^sto", "s-", "tab:red", da["C_sto_computed"])] + [
+        (f"D {name}", "o-", f"C{k % 10}", [p for p in pts if p[1] is not None])
+        for k, (name, pts) in enumerate(da["transitions"].items())]
+    for label, style, colour, pts in lines:
+        for n, run in enumerate(volume_runs(np.array(pts, float).reshape(-1, 2), volumes)):
+            ax.plot(run[:, 0], run[:, 1], style, color=colour, label=label if n == 0 else None)
     ax.set_xlabel("reduced volume v")
     ax.set_ylabel("Δa")
     ax.set_title("ΔA model (v, Δa)")
@@ -71,7 +71,7 @@ def draw_ade_plane(ax, diagram: dict) -> None:
     volumes = sorted({r["v"] for r in diagram["rows"]})
     for k, (name, pts) in enumerate(diagram["lines"].items()):
         colour = f"C{k % 10}"
-        for n, run in enumerate(_runs(np.array(pts, float).reshape(-1, 2), volumes)):
+        for n, run in enumerate(volume_runs(np.array(pts, float).reshape(-1, 2), volumes)):
             ax.plot(run[:, 0], run[:, 1], "o-", ms=3, color=colour,
                     label=name if n == 0 else None)
     ax.set_xlabel("reduced volume v")
@@ -82,7 +82,7 @@ def draw_ade_plane(ax, diagram: dict) -> None:
     ax.legend(fontsize=7, loc="upper left")
 
 
-def _runs(points: np.ndarray, volumes: list[float]) -> list[np.ndarray]:
+def volume_runs(points: np.ndarray, volumes: list[float]) -> list[np.ndarray]:
     """``points`` ([v, y] rows in order) cut where the next point is not at the next
     volume of ``volumes``: a line is drawn between neighbouring volumes only (a
     transition found at v = 0.64 and 0.9 alone is two dots, not a line across the
