@@ -51,6 +51,12 @@ def main(argv=None):
         for r in d["rows"]:
             print(f"  {r['v']:.3f}  " + "  ".join(f"{t['name']} {t['m0']}"
                                                   for t in r["transitions"]))
+    rows = next(iter(out["ade"].values()))["rows"]
+    print("stomatocytes at C^sto: v, m_C, G''(m_C), α_T = −G''(m_C) (C^sto continuous "
+          "for α > α_T, first order below)")
+    for r in rows:
+        for c in r["bifurcations"]:
+            print(f"  {r['v']:.3f}  {c['m_C']:.6f}  {c['g2_C']:.5f}  {c['alpha_T']}")
     fig = Figure(figsize=(15.0, 5.0), dpi=100 if args.quick else 150)
     draw_da_plane(fig.add_subplot(1, 3, 1), out["da"])
     for i, d in enumerate(out["ade"].values()):
