@@ -36,6 +36,7 @@ from vesfem.solver.collocation import (
     length_scale_of,
     shape_from_solution,
 )
+from vesfem.solver.mesh_adaptation import collocate
 
 
 # ---------------------------------------------------------------------------
@@ -255,17 +256,18 @@ class _BorderedProblem:
 
 def correct(family: Family, cond: ArclengthCondition, ds: float, guess: Guess,
              value: float, opts: dict) -> tuple[Shape, float]:
-    """The bordered collocation solve from the predictor (guess, value)."""
-    from scipy.integrate import cumulative_trapezoid, solve_bvp
+    """The bordered collocation solve from the predictor (guess, value), round by round on
+    residual meshes (:func:`~vesfem.solver.mesh_adaptation.collocate`: a step converges in
+    one or two Newton rounds instead of solve_bvp's three or four of node insertion)."""
+    from scipy.integrate import cumulative_trapezoid
 
     bordered = _BorderedProblem(family, cond, ds)
     prob = family.problem(cond.base_value)
     y = prob.active(guess.y)
     y0, tau = bordered.reference(guess.x)
     w = cumulative_trapezoid(np.sum((y - y0) * tau, axis=0), guess.x, initial=0.0)
-    sol = solve_bvp(bordered.fun, bordered.bc, guess.x, np.vstack([y, w]),
-                    p=np.append(prob.pack(guess), value), fun_jac=bordered.fun_jac,
-                    bc_jac=bordered.bc_jac, tol=opts["tol"], max_nodes=opts["max_nodes"])
+    sol = collocate(bordered, guess.x, np.vstack([y, w]), np.append(prob.pack(guess), value),
+                    opts["tol"], opts["max_nodes"])
     if sol.status != 0:
         raise ConvergenceError(f"bordered solve did not converge: {sol.message}")
     value = float(sol.p[-1])
