@@ -226,3 +226,27 @@ def test_the_dumbbell_past_its_fold_ends_where_it_runs_into_two_equal_spheres():
     assert s.symmetric and mirror_mismatch(s) < SYMMETRY_TOL
     poles = np.gradient(s.psi, s.s)[[0, -1]]
     assert poles == pytest.approx(math.sqrt(2.0), rel=0.01)
+
+
+def test_the_stomatocyte_at_c0_minus_2_comes_back_from_m_sto_to_c_sto():
+    """c0 = −2: from its route's start the stomatocyte runs down its narrow sheet to the
+    neck end and up through its fold M^sto (v ≈ 0.938), then back down to the oblates,
+    where it ends at the pitchfork C^sto, up/down symmetric, at the v where the oblates
+    lose stability to the antisymmetric mode (FEM, a sign change of its eigenvalue).  A
+    long step into the bend next to C^sto used to leave a secant along which no shorter
+    step could follow: the trace stalled at v = 0.70648."""
+    from vesfem.fem.stability import lowest_eigenvalue
+    from vesfem.phases.plane.traced import FOLD_SYMMETRY_TOL
+
+    t = trace_sc_branch("stomatocyte", -2.0, 0.6, 0.95)
+    assert sorted(e.kind for e in t.ends) == ["bifurcation", "neck"]
+    (fold,) = t.folds
+    assert fold.kind == "max" and 0.93 < fold.value < 0.95
+    (c,) = [e for e in t.ends if e.kind == "bifurcation"]
+    assert mirror_mismatch(c.shape) < FOLD_SYMMETRY_TOL and 0.70 < c.v < 0.71
+
+    def antisymmetric(v):
+        return lowest_eigenvalue(solve_shape(Model("sc", v=v, c0=-2.0), "oblate"), -1)
+
+    assert antisymmetric(c.v - 0.005) < -0.1 < 0.1 < antisymmetric(c.v + 0.005)
+    assert abs(antisymmetric(c.v)) < 2e-3   # λ moves by ~190 per unit of v here

@@ -56,7 +56,7 @@ from vesfem.solver.sc_shapes import lean, rejoined, waist_junction
 from vesfem.theory.vesiculation import V_END
 
 __all__ = ["NECK_END", "INNER_NECK_END", "INNER_NECK_JUNCTION", "MAX_STEP_TURN",
-           "EQUAL_SPHERES_END",
+           "EQUAL_SPHERES_END", "STALL_RETRIES",
            "SYMMETRY_TOL", "leg",
            "FOLD_SYMMETRY_TOL", "STOMATOCYTE_ROUTES", "PEAR_LEG",
            "TracedBranch", "BranchEnd", "mirror_mismatch", "start_shape", "half_path",
@@ -110,6 +110,8 @@ INNER_NECK_JUNCTION = (0.08, 0.12)
 #: sharply near v = 0.698 (the cusp where its fold F^pro is born lies between c0 = 2 and
 #: 2.1), and after one long step into the bend the trace stalled there.
 MAX_STEP_TURN = 0.6
+#: How many times a trace in v that stalls is retraced (:func:`half_path`).
+STALL_RETRIES = 1
 #: A prolate path past its fold whose neck is narrower than the first (R_A units) and
 #: narrowing, its v closing in on √2/2 within the second, runs into two equal spheres
 #: (:data:`vesfem.theory.vesiculation.V_END`): a neck end.  Beyond it the path crawls,
@@ -355,7 +357,11 @@ def half_path(shape: Shape, parameter: str, direction: int, bounds, ds: float,
     symmetric one has jumped over the pitchfork: the path is retraced from the last
     asymmetric shape with steps 8× shorter (at most ``refinements`` times), so that the
     bifurcation is located where the path turns; a stall is retraced the same way at most
-    ``stall_retries`` times.  The path ends where the neck falls below ``neck_ends[0]``
+    ``stall_retries`` times.  A retrace that cannot take its first step starts again from
+    the shape before: a long last step into a bend leaves a secant along which every
+    shorter step turns too far (the stomatocyte at c0 = −2 stalled at v = 0.70648 after a
+    step from 0.776, short of C^sto at 0.70440).
+    The path ends where the neck falls below ``neck_ends[0]``
     (``[1]`` with the junction at a stomatocyte's inner neck), and a prolate path in v
     past its fold where it runs into two equal spheres (:func:`_into_equal_spheres`).
     Where a stomatocyte's neck narrows or widens past :data:`INNER_NECK_JUNCTION` its
@@ -416,7 +422,7 @@ def half_path(shape: Shape, parameter: str, direction: int, bounds, ds: float,
         else:
             last = shapes[-1] if shapes else shape
             end = BranchEnd("stalled", getattr(last, parameter), last, str(e))
-    if retrace is not None:   # from the last good shape with steps 8× shorter
+    while retrace is not None:   # from the last good shape with steps 8× shorter
         here = shapes[-1] if shapes else shape
         before = shapes[-2] if len(shapes) > 1 else previous
         toward = (getattr(here, parameter) + direction if before is None else
@@ -424,8 +430,15 @@ def half_path(shape: Shape, parameter: str, direction: int, bounds, ds: float,
         sense = 1 if (toward if ahead is None else ahead) > getattr(here, parameter) else -1
         more, more_folds, end = half_path(here, parameter, sense, bounds, ds / 8.0,
                                           max_points, solve_kwargs, previous=before, **retrace)
+        if not more and end.kind == "stalled" and len(shapes) > 1:
+            # not even a first step: the last one went far into a bend and left a secant
+            # along which every shorter step turns too far; from the shape before it
+            dropped = shapes.pop()
+            folds = [f for f in folds if f.shape is not dropped]
+            continue
         shapes += more
         folds += more_folds
+        retrace = None
     if moved is not None:   # on from the last two shapes with their junction moved
         before, here = moved
         sense = 1 if getattr(here, parameter) > getattr(before, parameter) else -1
@@ -471,8 +484,10 @@ def trace_sc_branch(branch: str, c0: float, v_min: float, v_max: float, *,
     if (wanted := _wanted_junction(start)) is not None:
         start = rejoined(start, wanted, solve_kwargs)
     bounds = (min(v_min, start.v), max(v_max, start.v))
-    down, folds_down, end_down = half_path(start, "v", -1, bounds, ds, max_points, solve_kwargs)
-    up, folds_up, end_up = half_path(start, "v", 1, bounds, ds, max_points, solve_kwargs)
+    down, folds_down, end_down = half_path(start, "v", -1, bounds, ds, max_points, solve_kwargs,
+                                           stall_retries=STALL_RETRIES)
+    up, folds_up, end_up = half_path(start, "v", 1, bounds, ds, max_points, solve_kwargs,
+                                     stall_retries=STALL_RETRIES)
     shapes = [*reversed(down), start, *up]
     if not any(v_min - 1e-12 <= s.v <= v_max + 1e-12 for s in shapes):
         raise ConvergenceError(
