@@ -180,11 +180,9 @@ def _ade_text(out: dict, alpha: float, volumes: list[float]) -> None:
 
 def _neck_end(family_kwargs: dict | None) -> float:
     """The neck end the families were followed to (--neck-end, else the library's)."""
-    if family_kwargs is not None:
-        return family_kwargs["neck_end"]
-    from vesfem.phases.plane.traced import NECK_END
+    from vesfem.phases.ade_plane.da_plane import neck_end_of
 
-    return NECK_END
+    return neck_end_of(family_kwargs)
 
 
 def _store(db: Path | None, kind: str, params: dict, out: dict, command: str) -> None:
