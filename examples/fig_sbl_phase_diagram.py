@@ -7,7 +7,7 @@ kissing spheres, and the folds M^... and bifurcations C^sto, M^pro are solved wh
 they are.  Each grid point is coloured by its lowest-energy branch.  The script prints
 the lines.
 
-    python examples/fig_sbl_phase_diagram.py            # c0 = -2 ... 4, ~8 min on 2 cores
+    python examples/fig_sbl_phase_diagram.py            # c0 = -2 ... 4, ~5 min on 2 cores
     python examples/fig_sbl_phase_diagram.py --quick    # c0 = 0: prolate and oblate only
 """
 from __future__ import annotations
