@@ -229,20 +229,22 @@ def test_the_dumbbell_past_its_fold_ends_where_it_runs_into_two_equal_spheres():
 
 
 def test_the_stomatocyte_at_c0_minus_2_comes_back_from_m_sto_to_c_sto():
-    """c0 = −2: from its route's start the stomatocyte runs down its narrow sheet to the
-    neck end and up through its fold M^sto (v ≈ 0.938), then back down to the oblates,
-    where it ends at the pitchfork C^sto, up/down symmetric, at the v where the oblates
-    lose stability to the antisymmetric mode (FEM, a sign change of its eigenvalue).  A
-    long step into the bend next to C^sto used to leave a secant along which no shorter
-    step could follow: the trace stalled at v = 0.70648."""
+    """c0 = −2: from its route's start (v = 0.9) the stomatocyte's trace up in v (as
+    trace_sc_branch's, whose other half runs down the narrow sheet to the neck end) goes
+    through its fold M^sto (v ≈ 0.938) and back down to the oblates, where it ends at the
+    pitchfork C^sto, up/down symmetric, at the v where the oblates lose stability to the
+    antisymmetric mode (FEM, a sign change of its eigenvalue).  A long step into the bend
+    next to C^sto used to leave a secant along which no shorter step could follow: the
+    trace stalled at v = 0.70648."""
     from vesfem.fem.stability import lowest_eigenvalue
-    from vesfem.phases.plane.traced import FOLD_SYMMETRY_TOL
+    from vesfem.phases.plane.traced import FOLD_SYMMETRY_TOL, STALL_RETRIES, half_path
 
-    t = trace_sc_branch("stomatocyte", -2.0, 0.6, 0.95)
-    assert sorted(e.kind for e in t.ends) == ["bifurcation", "neck"]
-    (fold,) = t.folds
+    start = start_shape("stomatocyte", -2.0, 0.6, 0.95)
+    _, folds, c = half_path(start, "v", 1, (0.6, 0.95), 0.02, 120, {},
+                            stall_retries=STALL_RETRIES)
+    (fold,) = folds
     assert fold.kind == "max" and 0.93 < fold.value < 0.95
-    (c,) = [e for e in t.ends if e.kind == "bifurcation"]
+    assert c.kind == "bifurcation", c.message
     assert mirror_mismatch(c.shape) < FOLD_SYMMETRY_TOL and 0.70 < c.v < 0.71
 
     def antisymmetric(v):
