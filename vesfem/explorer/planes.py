@@ -19,9 +19,6 @@ from vesfem.explorer.figures import drawn_line, verdict_text
 
 __all__ = ["da_plane_diagram", "ade_plane_diagram", "bifurcation_name"]
 
-#: The colour of each lowest branch of the ΔA/ADE planes (those of vesfem.viz.ade_plots).
-_REGION_COLOURS = {"prolate": "#1f77b4", "oblate": "#2ca02c", "stomatocyte": "#d62728",
-                   "pear": "#9467bd", "none": "#bbbbbb"}
 _NONE = {"none": " (no axisymmetric shape of these families)"}
 
 
@@ -88,8 +85,17 @@ def _ade_like_plane(page, stored, kind: str, title: str, y: str, points) -> dict
     for branch, items in regions.items():
         d["lines"].append(drawn_line(f"lowest: {branch}", [p for p, _ in items],
                                      [t for _, t in items], mode="markers", symbol="square",
-                                     colour=_REGION_COLOURS.get(branch)))
+                                     colour=_region_colour(branch)))
     return d
+
+
+def _region_colour(branch: str) -> str | None:
+    """The colour of a lowest branch, as the PNG's (:data:`vesfem.viz.ade_plots.COLOURS`)."""
+    from matplotlib.colors import to_hex
+
+    from vesfem.viz.ade_plots import COLOURS
+
+    return to_hex(COLOURS[branch]) if branch in COLOURS else None
 
 
 def _da_points(r: dict):

@@ -36,7 +36,7 @@ from vesfem.phases.ade_plane.da_plane import (
     regions_of,
     solve_near,
 )
-from vesfem.phases.budding.point import lowest
+from vesfem.phases.budding.point import EnergyBranch, lowest
 
 __all__ = ["NAMES", "transition_name", "ade_volume", "ade_plane"]
 
@@ -127,12 +127,15 @@ def _first_order(v, a, b, m0, sa, sb, verdicts: bool, located: str = "solved") -
            "order": "first", "located": located,
            "W_over_8pi": [sa.energy_value / (8 * math.pi), sb.energy_value / (8 * math.pi)],
            "m": [sa.shape.m, sb.shape.m]}
-    if verdicts:
-        from vesfem.fem.onsets import verdict
-        from vesfem.phases.verdicts import transition_fields
+    return _with_verdicts(row, sa.shape, sb.shape) if verdicts else row
 
-        row.update(transition_fields(verdict(sa.shape), verdict(sb.shape)))
-    return row
+
+def _with_verdicts(row: dict, a, b) -> dict:
+    """``row`` with the m ≥ 1 verdicts of the shapes ``a`` (from) and ``b`` (to)."""
+    from vesfem.fem.onsets import verdict
+    from vesfem.phases.verdicts import transition_fields
+
+    return {**row, **transition_fields(verdict(a), verdict(b))}
 
 
 def _at_bifurcations(fams, mapped, grid, labels, neck_end, v, alpha, energy_at,
@@ -163,7 +166,7 @@ def _at_bifurcations(fams, mapped, grid, labels, neck_end, v, alpha, energy_at,
             ends.append({"v": v, "branch": name, "m0_C": m0, **at,
                          "order": "first" if first else "continuous"})
             if first:
-                if (row := _swallowtail(b, alpha, k, energy_at, located, verdicts,
+                if (row := _swallowtail(b, m0s, alpha, k, energy_at, located, verdicts,
                                         solve_kwargs)):
                     out.append(row)
                 continue
@@ -183,25 +186,21 @@ def _at_bifurcations(fams, mapped, grid, labels, neck_end, v, alpha, energy_at,
                         "W_over_8pi": [float(mapped[name][1][k] / (8 * math.pi))] * 2,
                         "m": [float(b.m[k])] * 2, "on": other, "alpha_T": at["alpha_T"]})
             if verdicts:   # both sides are the family's end shape
-                from vesfem.fem.onsets import verdict
-                from vesfem.phases.verdicts import transition_fields
-
-                end = verdict(b.shapes[k])
-                out[-1].update(transition_fields(end, end))
+                out[-1] = _with_verdicts(out[-1], b.shapes[k], b.shapes[k])
     return out, ends
 
 
-def _swallowtail(b, alpha, k, energy_at, located, verdicts: bool,
+def _swallowtail(b, m0s, alpha, k, energy_at, located, verdicts: bool,
                  solve_kwargs: dict) -> dict | None:
     """D^sto in the swallowtail next to the bifurcation end ``k`` of the stomatocyte
-    family ``b``: from m0_C the unstable stomatocytes run to the fold of m0 (the family's
-    point of extreme m0), where the stable ones turn back past m0_C.  In Landau's form
+    family ``b`` (``m0s``: its shapes mapped onto m0 at ``alpha``): from m0_C the unstable
+    stomatocytes run to the fold of m0 (the family's point of extreme m0), where the
+    stable ones turn back past m0_C.  In Landau's form
     W − W_ob = Aε² − Bε⁴ + Cε⁶ (A ∝ m0 − m0_C) the stable ones lie below the oblate at m0_C
     (by 4B³/27C²) and above it at the fold (by B³/27C²), so the root of W_sto − W_ob lies
     between.  It is found in m, which has no fold there: ΔA stomatocytes solved at m are
     the ADE ones at m0 = m + 2c̄0/α (4.13), the oblates solved at that m0.  None where
     ``located`` has it already."""
-    m0s = b.mapped(alpha, 0.0)[0]
     walk = np.arange(m0s.size) if k == 0 else np.arange(m0s.size - 1, -1, -1)
     j = 1   # walk[j] is the fold
     while j + 1 < walk.size and (m0s[walk[j]] - m0s[walk[j - 1]]) * \
@@ -224,8 +223,8 @@ def _swallowtail(b, alpha, k, energy_at, located, verdicts: bool,
 
     def stomatocyte(m):
         s = solve_near(b, b.m, b.energy, m, Model("da", v=b.v, m=m), solve_kwargs)
-        m0 = s.m + 2.0 * s.c0_bar / alpha
-        return m0, Solved(s, s.bending_energy + 0.5 * alpha * (s.m - m0) ** 2)
+        (m0,), (w,) = EnergyBranch.of(b.v, b.name, [s]).mapped(alpha, 0.0)
+        return float(m0), Solved(s, float(w))
 
     def g(m):
         m0, sto = stomatocyte(m)

@@ -29,7 +29,7 @@ import numpy as np
 from vesfem.core.model import Model
 from vesfem.core.shape import Shape
 from vesfem.phases.budding.branch_store import stored_branch
-from vesfem.phases.budding.point import EnergyBranch
+from vesfem.phases.budding.point import EnergyBranch, curvature_at
 from vesfem.phases.plane.traced import (
     FOLD_SYMMETRY_TOL,
     NECK_END,
@@ -113,20 +113,16 @@ def family_ends(branch: EnergyBranch, neck_end: float = NECK_END) -> list[str]:
 
 def bifurcation_curvature(branch: EnergyBranch, end: int, points: int = 6) -> dict:
     """G''(m_C) at the bifurcation end ``end`` (0 or −1) of a stomatocyte family, the
-    pitchfork C^sto on the oblates: 2 dc̄0/dm (4.18) at m_C of the quadratic c̄0(m − m_C)
-    through the end shape and the ``points`` shapes next to it (as for the pears' C,
-    :func:`vesfem.phases.budding.tricritical.bifurcation`; near a pitchfork m − m_C and
-    c̄0 − c̄0_C both go as the amplitude squared, so c̄0(m) is smooth there).  Keys
+    pitchfork C^sto on the oblates, from the end shape and the ``points`` shapes next to
+    it (:func:`vesfem.phases.budding.point.curvature_at`, as for the pears' C).  Keys
     ``m_C``, ``c0_bar_C`` (of the end shape), ``c0_bar_C_fit`` (the quadratic's, equal to
     it where the fit holds), ``g2_C`` and ``alpha_T`` = −G''(m_C): the ADE transition at
     C^sto is continuous for α > α_T, first order below (4.25), None where G''(m_C) ≥ 0."""
-    k = range(points + 1) if end == 0 else range(branch.m.size - points - 1, branch.m.size)
-    idx = np.array(list(k))
+    idx = slice(0, points + 1) if end == 0 else slice(branch.m.size - points - 1, None)
     m_c, c_c = float(branch.m[end]), float(branch.c0_bar[end])
-    fit = np.polyfit(branch.m[idx] - m_c, branch.c0_bar[idx], 2)
-    g2 = 2.0 * float(np.polyval(np.polyder(fit), 0.0))
-    return {"m_C": m_c, "c0_bar_C": c_c, "c0_bar_C_fit": float(np.polyval(fit, 0.0)),
-            "g2_C": g2, "alpha_T": -g2 if g2 < 0.0 else None}
+    g2, c_fit = curvature_at(branch.m[idx], branch.c0_bar[idx], m_c)
+    return {"m_C": m_c, "c0_bar_C": c_c, "c0_bar_C_fit": c_fit, "g2_C": g2,
+            "alpha_T": -g2 if g2 < 0.0 else None}
 
 
 def legendre_error(branch: EnergyBranch) -> float:

@@ -37,7 +37,7 @@ SYMMETRIC_END = 0.02
 
 __all__ = ["EnergyBranch", "prolate_energy_branch", "pear_energy_branch", "BuddingPoint",
            "budding_point", "end_of", "lower_part", "symmetric_c0_needed",
-           "lowest", "smooth"]
+           "lowest", "smooth", "curvature_at"]
 
 
 @dataclass(frozen=True)
@@ -211,6 +211,15 @@ def lowest(m0: np.ndarray, w: np.ndarray, grid: np.ndarray, also: np.ndarray | N
         out[inside] = np.minimum(out[inside], here)
     out[~np.isfinite(out)] = np.nan
     return out if also is None else (out, other)
+
+
+def curvature_at(m, c0_bar, m_c: float) -> tuple[float, float]:
+    """G''(m_C) = 2 dc̄0/dm (4.18) at ``m_c`` of the quadratic c̄0(m − m_C) through the
+    shapes (``m``, ``c0_bar``) of a branch next to its bifurcation C, and that quadratic's
+    c̄0 at m_C (near a pitchfork m − m_C and c̄0 − c̄0_C both go as the amplitude squared,
+    so c̄0(m) is smooth there)."""
+    fit = np.polyfit(np.asarray(m, float) - m_c, np.asarray(c0_bar, float), 2)
+    return 2.0 * float(np.polyval(np.polyder(fit), 0.0)), float(np.polyval(fit, 0.0))
 
 
 @dataclass(frozen=True)

@@ -17,7 +17,7 @@ from __future__ import annotations
 import numpy as np
 
 from vesfem.core.errors import ConvergenceError
-from vesfem.phases.budding.point import EnergyBranch, end_of, lower_part
+from vesfem.phases.budding.point import EnergyBranch, curvature_at, end_of, lower_part
 
 __all__ = ["bifurcation", "bifurcation_or_end", "lower_end", "tricritical_line",
            "tricritical_point", "trajectory_m0", "special_trajectories", "alpha_2",
@@ -72,13 +72,11 @@ def bifurcation(v: float, c0_values=None, offsets=(0.005, 0.01, 0.015, 0.02),
     if len(pears) < 3:
         raise ConvergenceError(f"fewer than 3 pears seeded just below c0 = {cbar_c:.6g} at "
                                f"v = {v:g} converged to asymmetric shapes")
-    m = np.array([p.m for p in pears]) - m_c
-    fit = np.polyfit(m, [p.c0_bar for p in pears], 2)
-    g2 = 2.0 * float(np.polyval(np.polyder(fit), 0.0))
+    g2, cbar_fit = curvature_at([p.m for p in pears], [p.c0_bar for p in pears], m_c)
     from vesfem.fem.onsets import verdict, verdict_fields
 
     out = {"v": v, "kind": "bifurcation", "m_C": m_c, "c0_bar_C": cbar_c, "g2_C": g2,
-           "alpha_T": None, "m0_T": None, "c0_bar_C_branch": float(np.polyval(fit, 0.0)),
+           "alpha_T": None, "m0_T": None, "c0_bar_C_branch": cbar_fit,
            "verdict_C": verdict_fields(verdict(onset.shape))}    # m ≥ 1 of the shape at C
     if g2 < 0:
         out["alpha_T"] = -g2

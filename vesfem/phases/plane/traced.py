@@ -410,7 +410,7 @@ def half_path(shape: Shape, parameter: str, direction: int, bounds, ds: float,
             if neck is not None and neck < (neck_ends[1] if inner else neck_ends[0]):
                 end = BranchEnd("neck", point.value, point.shape)
                 break
-            if folds and parameter == "v" and _into_equal_spheres(shapes[-2:]):
+            if folds and _into_equal_spheres(shapes[-2:]):   # (never at fixed v)
                 end = BranchEnd("neck", point.value, point.shape,
                                 "it runs into two equal spheres at v = √2/2")
                 break
